@@ -1,0 +1,12 @@
+# flythrough_animation: pure maths on GLM types (paths, arc length, timing, rotation, framing).
+# No I/O, no Embree, no exceptions in evaluation.
+add_library(flythrough_animation
+  curve.cpp
+  arc_length.cpp
+  timing.cpp
+  rotation.cpp
+  camera_rig.cpp)
+add_library(flythrough::animation ALIAS flythrough_animation)
+target_include_directories(flythrough_animation PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(flythrough_animation PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)
+target_link_libraries(flythrough_animation PUBLIC glm::glm PRIVATE flythrough_warnings)

@@ -1,0 +1,37 @@
+// app/commands.h: the subcommands of the flythrough executable.
+// Each returns the process exit code (see kExit*); errors are printed by main().
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+
+namespace app {
+
+// Documented exit codes.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntime = 1;  // rendering or file-system failure
+inline constexpr int kExitInput = 2;    // bad command line, shot file or scene
+
+struct RenderOptions {
+  std::optional<std::filesystem::path> shot;     // empty: the built-in default shot
+  std::optional<std::pair<int, int>> frames;     // inclusive range; overrides output.frames
+  int threads = 0;                               // 0: all hardware threads
+  std::optional<std::filesystem::path> out_dir;  // overrides output.dir
+  bool quiet = false;
+  bool contact_sheet = true;
+};
+
+struct PosesOptions {
+  std::optional<std::filesystem::path> shot;
+  std::string format = "csv";  // csv | json
+};
+
+int run_render(const RenderOptions& options);
+int run_poses(const PosesOptions& options);
+
+// Parses "A-B" or "A" (non-negative, A <= B); nullopt when malformed.
+std::optional<std::pair<int, int>> parse_frame_range(const std::string& text);
+
+}  // namespace app

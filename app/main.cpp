@@ -1,0 +1,71 @@
+// flythrough: ray-traced camera fly-through renderer. See README.md for usage.
+#include "app/commands.h"
+#include "renderer/error.h"
+#include "scenes/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App cli{"flythrough " FLYTHROUGH_VERSION ": ray-traced camera fly-throughs of 3D scenes, written as OpenEXR "
+               "frame sequences.\nExit codes: 0 success, 1 rendering or file-system error, 2 bad command line or "
+               "input file.",
+               "flythrough"};
+  cli.require_subcommand(1);
+  cli.set_version_flag("--version", FLYTHROUGH_VERSION);
+
+  app::RenderOptions render;
+  std::string frames, shot_path, out_dir;
+  CLI::App* r = cli.add_subcommand("render", "Render a shot's frames to EXR files (and a PNG contact sheet).");
+  r->add_option("shot", shot_path, "Shot file (JSON, see docs/shot-format.md); omitted: the built-in default fly-through")
+      ->check(CLI::ExistingFile);
+  r->add_option("--frames", frames, "Frame range A-B (inclusive) or a single frame A; default: the shot's frames");
+  r->add_option("--threads", render.threads, "Worker threads; 0 (default) uses every hardware thread")
+      ->check(CLI::Range(0, 4096));
+  r->add_option("--out", out_dir, "Output directory (overrides the shot's output.dir)");
+  r->add_flag("--quiet,-q", render.quiet, "No progress or summary on stderr");
+  r->add_flag("!--no-contact-sheet", render.contact_sheet,
+              "Do not write contact_sheet.png (by default up to 12 evenly spaced frames of the range)");
+
+  app::PosesOptions poses;
+  std::string poses_shot;
+  CLI::App* p = cli.add_subcommand("poses", "Print the camera pose of every frame (no rendering).");
+  p->add_option("shot", poses_shot, "Shot file; omitted: the built-in default shot")->check(CLI::ExistingFile);
+  p->add_option("--format", poses.format, "Output format: csv (default) or json")
+      ->check(CLI::IsMember({"csv", "json"}));
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = cli.exit(e);
+    return code == 0 ? app::kExitOk : app::kExitInput;
+  }
+
+  try {
+    if (r->parsed()) {
+      if (!shot_path.empty()) render.shot = shot_path;
+      if (!out_dir.empty()) render.out_dir = out_dir;
+      if (!frames.empty()) {
+        render.frames = app::parse_frame_range(frames);
+        if (!render.frames) {
+          std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B, got \"%s\"\n", frames.c_str());
+          return app::kExitInput;
+        }
+      }
+      return app::run_render(render);
+    }
+    if (!poses_shot.empty()) poses.shot = poses_shot;
+    return app::run_poses(poses);
+  } catch (const scenes::InputError& e) {
+    std::fprintf(stderr, "flythrough: %s\n", e.what());
+    return app::kExitInput;
+  } catch (const renderer::Error& e) {
+    std::fprintf(stderr, "flythrough: %s\n", e.what());
+    return app::kExitRuntime;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flythrough: error: %s\n", e.what());
+    return app::kExitRuntime;
+  }
+}

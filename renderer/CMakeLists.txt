@@ -1,0 +1,16 @@
+# flythrough_renderer: Embree scene, camera, integrators, film, EXR and PNG output.
+# Knows nothing about shot files.
+add_library(flythrough_renderer
+  ray_scene.cpp
+  camera.cpp
+  sky.cpp
+  integrator.cpp
+  exr_writer.cpp
+  contact_sheet.cpp
+  atomic_file.cpp)
+add_library(flythrough::renderer ALIAS flythrough_renderer)
+target_include_directories(flythrough_renderer PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(flythrough_renderer PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)
+target_link_libraries(flythrough_renderer
+  PUBLIC glm::glm
+  PRIVATE embree OpenEXR::OpenEXR Imath::Imath OpenImageIO::OpenImageIO TBB::tbb flythrough_warnings)

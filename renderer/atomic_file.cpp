@@ -1,0 +1,56 @@
+#include "renderer/atomic_file.h"
+
+#include "renderer/error.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+namespace renderer {
+namespace {
+
+void fsync_path(const std::filesystem::path& p, int flags) {
+  const int fd = ::open(p.c_str(), flags);
+  if (fd < 0) throw Error(p.string() + ": cannot open for fsync: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw Error(p.string() + ": fsync failed: " + std::strerror(err));
+}
+
+}  // namespace
+
+void write_atomically(const std::filesystem::path& final_path,
+                      const std::function<void(const std::filesystem::path& tmp)>& writer) {
+  static std::atomic<unsigned> counter{0};
+  const std::filesystem::path dir = final_path.has_parent_path() ? final_path.parent_path() : ".";
+  std::string tmp_name = ".";
+  tmp_name += final_path.filename().string();
+  tmp_name += ".tmp-";
+  tmp_name += std::to_string(::getpid());
+  tmp_name += '-';
+  tmp_name += std::to_string(counter.fetch_add(1));
+  const std::filesystem::path tmp = dir / tmp_name;
+  try {
+    writer(tmp);
+    fsync_path(tmp, O_RDONLY);
+    std::error_code ec;
+    std::filesystem::rename(tmp, final_path, ec);
+    if (ec) throw Error(final_path.string() + ": cannot rename temporary file into place: " + ec.message());
+    fsync_path(dir, O_RDONLY | O_DIRECTORY);
+  } catch (const Error&) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw Error(final_path.string() + ": " + e.what());
+  }
+}
+
+}  // namespace renderer

@@ -1,0 +1,56 @@
+#include "renderer/camera.h"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace renderer {
+
+Camera::Camera(const glm::dvec3& position, const glm::dquat& orientation, double fov_y_rad, int width, int height)
+    : position_(position), orientation_(glm::normalize(orientation)), width_(std::max(width, 1)),
+      height_(std::max(height, 1)) {
+  fov_y_rad = std::clamp(fov_y_rad, 1e-6, 3.14159);
+  tan_half_y_ = std::tan(0.5 * fov_y_rad);
+  aspect_ = static_cast<double>(width_) / static_cast<double>(height_);
+  const glm::dvec3 right = orientation_ * glm::dvec3(1, 0, 0);
+  const glm::dvec3 up = orientation_ * glm::dvec3(0, 1, 0);
+  const glm::dvec3 forward = orientation_ * glm::dvec3(0, 0, -1);
+  const double tx = tan_half_y_ * aspect_, ty = tan_half_y_;
+  du_ = glm::vec3(right * (2.0 * tx / width_));
+  dv_ = glm::vec3(-up * (2.0 * ty / height_));
+  d0_ = glm::vec3(forward - right * tx + up * ty);
+}
+
+glm::vec3 Camera::direction(float x, float y) const { return glm::normalize(x * du_ + y * dv_ + d0_); }
+
+glm::dmat4 Camera::camera_from_world() const {
+  const glm::dmat4 world_from_camera = glm::translate(glm::dmat4(1.0), position_) * glm::mat4_cast(orientation_);
+  return glm::inverse(world_from_camera);
+}
+
+glm::dmat4 Camera::ndc_from_world() const {
+  // Rows (math notation) of the projective map from camera space, w = -z:
+  //   x_ndc w = 0.5 x / (tan_y aspect) + 0.5 (-z)
+  //   y_ndc w = -0.5 y / tan_y + 0.5 (-z)
+  //   z_ndc w = 1,  w = -z
+  glm::dmat4 p(0.0);  // column-major: p[col][row]
+  p[0][0] = 0.5 / (tan_half_y_ * aspect_);
+  p[2][0] = -0.5;
+  p[1][1] = -0.5 / tan_half_y_;
+  p[2][1] = -0.5;
+  p[3][2] = 1.0;
+  p[2][3] = -1.0;
+  return p * camera_from_world();
+}
+
+std::optional<glm::dvec2> Camera::project(const glm::dvec3& world) const {
+  const glm::dvec4 c = camera_from_world() * glm::dvec4(world, 1.0);
+  if (!(c.z < 0.0)) return std::nullopt;
+  const double sx = c.x / (-c.z) / (tan_half_y_ * aspect_);
+  const double sy = c.y / (-c.z) / tan_half_y_;
+  return glm::dvec2((sx + 1.0) * 0.5 * width_, (1.0 - sy) * 0.5 * height_);
+}
+
+}  // namespace renderer

@@ -1,0 +1,55 @@
+// renderer/camera.h: a pinhole camera from a pose, with its pixel <-> world mapping.
+//
+//   renderer::Camera cam(position, orientation, fov_y_rad, 640, 360);
+//   glm::vec3 d = cam.direction(320.0f, 180.0f);   // through the image centre: the view axis
+//   auto px = cam.project(world_point);            // pixel coordinates, if in front
+//
+// Conventions: right-handed camera space looking down -z with +y up (glTF). Image coordinates
+// are in pixels with (0, 0) the top-left corner of the image, x right, y down; pixel (i, j)
+// covers [i, i+1) x [j, j+1) and its centre is (i + 0.5, j + 0.5). The pixel-to-direction map is
+// baked into one affine basis per camera (as Embree's tutorial camera does). Square pixels.
+#pragma once
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <optional>
+
+namespace renderer {
+
+class Camera {
+ public:
+  // orientation: camera-to-world unit quaternion (normalised here); fov_y_rad in (0, pi);
+  // width, height >= 1 pixels.
+  Camera(const glm::dvec3& position, const glm::dquat& orientation, double fov_y_rad, int width, int height);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  glm::vec3 position() const { return glm::vec3(position_); }
+
+  // Unit direction through image point (x, y) in pixels.
+  glm::vec3 direction(float x, float y) const;
+
+  // Image point of a world point, or nullopt when it is not in front of the camera (camera-space
+  // z >= 0). The result may lie outside the image.
+  std::optional<glm::dvec2> project(const glm::dvec3& world) const;
+
+  // camera_from_world: world -> our camera space (-z forward), rigid.
+  glm::dmat4 camera_from_world() const;
+  // ndc_from_world: projective map to NDC in OpenEXR's sense, (0, 0) top-left and (1, 1)
+  // bottom-right of the image after dividing by w; z carries 1 / depth. Column vectors.
+  glm::dmat4 ndc_from_world() const;
+
+ private:
+  glm::dvec3 position_;
+  glm::dquat orientation_;
+  double tan_half_y_ = 0.0;
+  double aspect_ = 1.0;
+  int width_ = 1, height_ = 1;
+  // direction(x, y) = normalize(x * du_ + y * dv_ + d0_)
+  glm::vec3 du_{0.0f}, dv_{0.0f}, d0_{0.0f};
+};
+
+}  // namespace renderer

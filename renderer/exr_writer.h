@@ -1,0 +1,37 @@
+// renderer/exr_writer.h: writes a frame as OpenEXR through the OpenEXR library.
+//
+//   renderer::ExrMetadata meta{.world_to_camera = cam.camera_from_world(),
+//                              .world_to_ndc = cam.ndc_from_world(), .fps = 24.0};
+//   renderer::write_exr("out/frame.0001.exr", image, meta);   // throws renderer::Error
+//
+// Format: scanline RGBA, HALF, ZIP compression (level 4), display window = data window = the
+// image. Standard attributes: worldToCamera (converted to OpenEXR's left-handed, +z forward
+// camera space by negating camera z), worldToNDC, framesPerSecond (as a rational). Pixel values
+// that are NaN or infinite are written as 0 / the largest half; none occur in our renders.
+// The file is written atomically (see atomic_file.h).
+#pragma once
+
+#include "renderer/image.h"
+
+#include <glm/mat4x4.hpp>
+
+#include <filesystem>
+
+namespace renderer {
+
+struct ExrMetadata {
+  glm::dmat4 world_to_camera{1.0};  // our camera space (-z forward), column vectors
+  glm::dmat4 world_to_ndc{1.0};     // Camera::ndc_from_world(), column vectors
+  double fps = 24.0;
+  int frame = 0;                    // written as the int attribute "flythrough:frame"
+};
+
+void write_exr(const std::filesystem::path& path, const Image& image, const ExrMetadata& meta);
+
+// The matrices as OpenEXR stores them (row vectors, p' = p M), exposed for tests:
+// element [i][j] of the returned array is M[i][j].
+using RowMatrix = float[4][4];
+void exr_world_to_camera(const glm::dmat4& world_to_camera, RowMatrix out);
+void exr_world_to_ndc(const glm::dmat4& world_to_ndc, RowMatrix out);
+
+}  // namespace renderer

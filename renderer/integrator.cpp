@@ -1,0 +1,251 @@
+#include "renderer/integrator.h"
+
+#include "renderer/sampler.h"
+#include "renderer/sky.h"
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+namespace renderer {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Sampler dimensions.
+constexpr std::uint32_t kDimPixel = 0;  // 0, 1
+constexpr std::uint32_t kDimSun = 2;    // 2, 3
+constexpr std::uint32_t kDimSky = 4;    // 4, 5 (sample index: camera sample * sky_samples + j)
+
+// Orthonormal basis around unit n (Duff et al. 2017).
+void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) {
+  glm::vec3 t, b;
+  basis(n, t, b);
+  const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+  const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
+  return glm::normalize(r * std::cos(phi) * t + r * std::sin(phi) * b + z * n);
+}
+
+glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2) {
+  glm::vec3 t, b;
+  basis(axis, t, b);
+  const float c = 1.0f - u1 * (1.0f - cos_max);
+  const float s = std::sqrt(std::max(0.0f, 1.0f - c * c)), phi = 2.0f * kPi * u2;
+  return glm::normalize(s * std::cos(phi) * t + s * std::sin(phi) * b + c * axis);
+}
+
+float fract(float x) { return x - std::floor(x); }
+
+// What the shading pass keeps per camera sample that hit something.
+struct Shade {
+  int pixel = 0;        // index within the tile
+  glm::vec3 albedo{0};
+  float sun_cos = 0.0f;  // n . l for the sampled sun direction (0: below the horizon)
+};
+
+struct Scratch {
+  std::vector<RayHit> camera;
+  std::vector<Shade> shade;
+  std::vector<Ray> shadow;
+  std::vector<Ray> sky;
+  std::vector<glm::vec3> sum;
+  std::vector<float> coverage;
+};
+
+}  // namespace
+
+glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm::vec3& n) {
+  switch (m.pattern) {
+    case Pattern::kSolid: return m.base_color;
+    case Pattern::kGrid: {
+      const float s = std::max(m.scale, 1e-6f), w = m.line_width / s;
+      const float h = 0.5f * w;
+      const float fx = fract((p.x - m.offset) / s + h), fz = fract((p.z - m.offset) / s + h);
+      const bool line = fx < w || fz < w;
+      return line ? m.secondary_color : m.base_color;
+    }
+    case Pattern::kWindows: {
+      if (std::abs(n.y) > 0.5f) return m.base_color;  // roofs and floors
+      const float h = std::abs(n.x) > std::abs(n.z) ? p.z : p.x;
+      const float cx = h / std::max(m.scale, 1e-6f), cy = p.y / std::max(m.scale_y, 1e-6f);
+      const float fx = fract(cx), fy = fract(cy);
+      const float margin = 0.5f * (1.0f - std::clamp(m.line_width, 0.0f, 1.0f));
+      if (cy < 1.0f || fx < margin || fx > 1.0f - margin || fy < 0.3f || fy > 0.85f) return m.base_color;
+      // Vary the glass per window so facades are not uniform.
+      const std::uint32_t cell = hash32(static_cast<std::uint32_t>(static_cast<int>(std::floor(cx)) * 73856093) ^
+                                        static_cast<std::uint32_t>(static_cast<int>(std::floor(cy)) * 19349663) ^
+                                        static_cast<std::uint32_t>(static_cast<int>(std::floor(std::abs(n.x) > std::abs(n.z) ? p.x : p.z)) * 83492791));
+      const float k = 0.6f + 0.8f * static_cast<float>(cell & 0xffu) / 255.0f;
+      return glm::clamp(m.secondary_color * k, 0.0f, 1.0f);
+    }
+  }
+  return m.base_color;
+}
+
+Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
+  const SceneDesc& desc = scene.desc();
+  const int width = camera.width(), height = camera.height();
+  const int spp = std::max(settings.spp, 1);
+  const int sky_n = std::max(settings.sky_samples, 0);
+  const int tiles_x = (width + kTileSize - 1) / kTileSize;
+  const int tiles_y = (height + kTileSize - 1) / kTileSize;
+  const glm::vec3 sun_dir = glm::normalize(desc.sun.direction);
+  const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
+  const glm::vec3 origin = camera.position();
+  const Material fallback_material;
+
+  Image image(width, height);
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::combinable<FrameStats> counts;
+
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
+    Scratch& s = scratch.local();
+    FrameStats& count = counts.local();
+    for (int tile = range.begin(); tile != range.end(); ++tile) {
+      const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
+      const int tw = std::min(kTileSize, width - x0), th = std::min(kTileSize, height - y0);
+      const int n = tw * th;
+      s.sum.assign(static_cast<std::size_t>(n), glm::vec3(0.0f));
+      s.coverage.assign(static_cast<std::size_t>(n), 0.0f);
+
+      for (int sample = 0; sample < spp; ++sample) {
+        const auto si = static_cast<std::uint32_t>(sample);
+        // 1. Camera rays: one coherent batch for the tile.
+        s.camera.resize(static_cast<std::size_t>(n));
+        for (int k = 0; k < n; ++k) {
+          const int px = x0 + k % tw, py = y0 + k / tw;
+          const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
+          const float jx = sample_value(settings.frame, upx, upy, si, kDimPixel);
+          const float jy = sample_value(settings.frame, upx, upy, si, kDimPixel + 1);
+          RayHit& r = s.camera[static_cast<std::size_t>(k)];
+          r = RayHit{};
+          r.ray.origin = origin;
+          r.ray.direction = camera.direction(static_cast<float>(px) + jx, static_cast<float>(py) + jy);
+          r.ray.tnear = 0.0f;
+          r.ray.tfar = kInf;
+        }
+        scene.intersect(s.camera, /*coherent=*/true);
+        count.camera_rays += static_cast<std::uint64_t>(n);
+
+        // 2. Shade hits; build shadow and sky rays. Misses see the background.
+        s.shade.clear();
+        s.shadow.clear();
+        s.sky.clear();
+        for (int k = 0; k < n; ++k) {
+          const RayHit& r = s.camera[static_cast<std::size_t>(k)];
+          const glm::vec3 dir = r.ray.direction;
+          if (r.hit.geom_id == kNoHit) {
+            s.sum[static_cast<std::size_t>(k)] += background_radiance(desc.sky, desc.sun, dir);
+            continue;
+          }
+          s.coverage[static_cast<std::size_t>(k)] += 1.0f;
+          const Mesh& mesh = desc.meshes[r.hit.geom_id];
+          const glm::vec3 p = r.ray.origin + r.ray.tfar * dir;
+          glm::vec3 ng = glm::normalize(r.hit.ng);
+          if (glm::dot(ng, dir) > 0.0f) ng = -ng;  // double-sided: face the viewer
+          glm::vec3 ns = ng;
+          if (!mesh.normals.empty()) {
+            const glm::uvec3 tri = mesh.triangles[r.hit.prim_id];
+            const glm::vec3 interp = (1.0f - r.hit.uv.x - r.hit.uv.y) * mesh.normals[tri.x] +
+                                     r.hit.uv.x * mesh.normals[tri.y] + r.hit.uv.y * mesh.normals[tri.z];
+            const float len = glm::length(interp);
+            if (len > 0.0f) {
+              ns = interp / len;
+              if (glm::dot(ns, ng) < 0.0f) ns = -ns;
+            }
+          }
+          const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : fallback_material;
+          const float scale = 1.0f + std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+          const glm::vec3 o = p + ng * (2e-5f * scale);
+          const int px = x0 + k % tw, py = y0 + k / tw;
+          const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
+
+          Shade sh;
+          sh.pixel = k;
+          sh.albedo = surface_albedo(mat, p, ns);
+          const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
+                                             sample_value(settings.frame, upx, upy, si, kDimSun + 1));
+          sh.sun_cos = std::max(glm::dot(ns, l), 0.0f);
+          if (glm::dot(ng, l) <= 0.0f) sh.sun_cos = 0.0f;
+          Ray shadow;
+          shadow.origin = o;
+          shadow.direction = l;
+          shadow.tnear = 0.0f;
+          shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
+          if (sh.sun_cos > 0.0f) s.shadow.push_back(shadow);
+          for (int j = 0; j < sky_n; ++j) {
+            // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
+            const auto index = si * static_cast<std::uint32_t>(sky_n) + static_cast<std::uint32_t>(j);
+            Ray sky;
+            sky.origin = o;
+            sky.direction = cosine_direction(ns, sample_value(settings.frame, upx, upy, index, kDimSky),
+                                             sample_value(settings.frame, upx, upy, index, kDimSky + 1));
+            // Directions below the geometric surface cannot see the sky.
+            sky.tfar = glm::dot(sky.direction, ng) > 0.0f ? kInf : -kInf;
+            s.sky.push_back(sky);
+          }
+          s.shade.push_back(sh);
+        }
+
+        // 3. Shadow rays (coherent: all towards the sun) and sky rays (incoherent).
+        scene.occluded(s.shadow, /*coherent=*/true);
+        scene.occluded(s.sky, /*coherent=*/false);
+        count.shadow_rays += s.shadow.size();
+        count.sky_rays += s.sky.size();
+
+        // 4. Accumulate in a fixed order.
+        std::size_t shadow_i = 0, sky_i = 0;
+        for (const Shade& sh : s.shade) {
+          glm::vec3 l(0.0f);
+          if (sh.sun_cos > 0.0f) {
+            const Ray& r = s.shadow[shadow_i++];
+            if (r.tfar >= 0.0f) l += desc.sun.irradiance * (sh.sun_cos / kPi);
+          }
+          glm::vec3 sky_sum(0.0f);
+          for (int j = 0; j < sky_n; ++j) {
+            const Ray& r = s.sky[sky_i++];
+            if (r.tfar >= 0.0f) sky_sum += sky_radiance(desc.sky, desc.sun, r.direction);
+          }
+          if (sky_n > 0) l += sky_sum / static_cast<float>(sky_n);
+          s.sum[static_cast<std::size_t>(sh.pixel)] += sh.albedo * l;
+        }
+      }
+
+      const float inv = 1.0f / static_cast<float>(spp);
+      for (int k = 0; k < n; ++k) {
+        const glm::vec3 c = s.sum[static_cast<std::size_t>(k)] * inv;
+        image.at(x0 + k % tw, y0 + k / tw) = glm::vec4(c, s.coverage[static_cast<std::size_t>(k)] * inv);
+      }
+    }
+  });
+
+  if (stats) {
+    *stats = FrameStats{};
+    counts.combine_each([&](const FrameStats& c) {
+      stats->camera_rays += c.camera_rays;
+      stats->shadow_rays += c.shadow_rays;
+      stats->sky_rays += c.sky_rays;
+    });
+  }
+  return image;
+}
+
+}  // namespace renderer

@@ -1,0 +1,50 @@
+// renderer/integrator.h: renders one frame of a RayScene through a Camera.
+//
+//   renderer::RenderSettings s{.spp = 4, .frame = 12};
+//   renderer::FrameStats stats;
+//   renderer::Image img = renderer::render_frame(scene, camera, s, &stats);
+//
+// Integrator `direct` (the only one in this version): base colour lit by the sun (one shadow
+// ray per sample towards a point on the sun's disc) plus sky light (sky_samples cosine-weighted
+// occlusion rays per sample that take the sky's radiance where they escape). Escaping camera
+// rays see the sky and sun; alpha is the fraction of a pixel's samples that hit geometry.
+//
+// The image is split into fixed 16x16 tiles rendered in parallel with TBB; each tile traces its
+// primary and shadow rays as coherent rtcIntersect1M / rtcOccluded1M batches, and its sky rays as
+// one incoherent batch. Tiles write only their own pixels and every sample is a pure function
+// of (frame, pixel, sample, dimension), so the result is bit-identical for any thread count.
+#pragma once
+
+#include "renderer/camera.h"
+#include "renderer/image.h"
+#include "renderer/ray_scene.h"
+
+#include <cstdint>
+
+namespace renderer {
+
+inline constexpr int kTileSize = 16;
+
+struct RenderSettings {
+  int spp = 4;                // camera samples per pixel, >= 1
+  int sky_samples = 4;        // sky-light rays per camera sample, >= 0
+  std::uint32_t frame = 0;    // frame number: seeds the sampler
+};
+
+struct FrameStats {
+  std::uint64_t camera_rays = 0;
+  std::uint64_t shadow_rays = 0;
+  std::uint64_t sky_rays = 0;
+  std::uint64_t total() const { return camera_rays + shadow_rays + sky_rays; }
+};
+
+// Renders with the TBB arena of the caller (limit threads with tbb::global_control or a
+// tbb::task_arena). stats, when given, receives ray counts.
+Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings,
+                   FrameStats* stats = nullptr);
+
+// Base colour at a surface point with world position p and unit shading normal n (patterns
+// applied). Exposed for tests.
+glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm::vec3& n);
+
+}  // namespace renderer

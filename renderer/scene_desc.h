@@ -1,0 +1,76 @@
+// renderer/scene_desc.h: what the renderer draws, as plain values (no Embree types).
+//
+//   renderer::SceneDesc d;
+//   d.materials.push_back({.base_color = {0.8f, 0.8f, 0.8f}});
+//   d.meshes.push_back({.positions = ..., .triangles = ..., .material = 0});
+//
+// World units are metres, +y up. Colours are linear Rec.709; radiance in arbitrary but
+// consistent units (a sky of radiance 1 lights a white floor to 1).
+#pragma once
+
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace renderer {
+
+// Procedural patterns modulate the base colour from the world-space hit point.
+enum class Pattern : std::uint8_t {
+  kSolid,    // base_color everywhere
+  kGrid,     // lines of secondary_color, `line_width` wide, every `scale` metres in x and z
+  kWindows,  // on vertical faces: windows of secondary_color on a `scale` x `scale_y` grid
+};
+
+struct Material {
+  glm::vec3 base_color{0.8f, 0.8f, 0.8f};  // albedo in [0, 1]
+  Pattern pattern = Pattern::kSolid;
+  glm::vec3 secondary_color{0.1f, 0.1f, 0.1f};
+  float scale = 1.0f;       // metres
+  float scale_y = 1.0f;     // metres (kWindows storey height)
+  float line_width = 0.1f;  // metres (kGrid), or window fraction of a cell (kWindows)
+  float offset = 0.0f;      // metres: kGrid lines sit at x, z = offset + k * scale
+};
+
+// A triangle mesh in world space. normals are optional (empty: flat shading from the geometric
+// normal); when given they have one entry per position. Triangles index positions.
+struct Mesh {
+  std::string name;
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<glm::uvec3> triangles;
+  std::uint32_t material = 0;  // index into SceneDesc::materials
+};
+
+// A distant sun: `direction` points from the scene towards the sun (need not be unit length);
+// `irradiance` is the illuminance it gives a surface facing it; `angular_radius_rad` > 0 gives
+// soft shadows.
+struct Sun {
+  glm::vec3 direction{0.4f, 0.8f, 0.3f};
+  glm::vec3 irradiance{3.0f, 2.85f, 2.6f};
+  float angular_radius_rad = 0.00465f;  // the real sun's
+};
+
+// A simple analytic sky: radiance blends from `horizon` to `zenith` with elevation, `ground`
+// below the horizon, plus a glow around the sun.
+struct Sky {
+  glm::vec3 zenith{0.25f, 0.45f, 0.85f};
+  glm::vec3 horizon{0.75f, 0.85f, 0.95f};
+  glm::vec3 ground{0.35f, 0.33f, 0.30f};
+};
+
+struct SceneDesc {
+  std::vector<Mesh> meshes;
+  std::vector<Material> materials;  // at least one when meshes reference index 0
+  Sun sun;
+  Sky sky;
+
+  std::size_t triangle_count() const {
+    std::size_t n = 0;
+    for (const auto& m : meshes) n += m.triangles.size();
+    return n;
+  }
+};
+
+}  // namespace renderer

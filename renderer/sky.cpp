@@ -1,0 +1,39 @@
+#include "renderer/sky.h"
+
+#include <glm/common.hpp>
+#include <glm/exponential.hpp>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace renderer {
+
+glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
+  const float e = dir.y;
+  glm::vec3 base;
+  if (e >= 0.0f) {
+    base = glm::mix(sky.horizon, sky.zenith, std::sqrt(std::min(e, 1.0f)));
+  } else {
+    base = glm::mix(sky.horizon, sky.ground, std::min(-e * 8.0f, 1.0f));
+  }
+  const glm::vec3 s = glm::normalize(sun.direction);
+  const float c = std::max(glm::dot(s, dir), 0.0f);
+  // The glow scales with the horizon's brightness and takes the sun's tint: a black sky has none.
+  const float glow = 0.6f * std::pow(c, 48.0f) + 0.15f * std::pow(c, 6.0f);
+  const float m = std::max({sun.irradiance.x, sun.irradiance.y, sun.irradiance.z, 1e-6f});
+  return base + glow * sky.horizon * (sun.irradiance / m) * (e > -0.05f ? 1.0f : 0.0f);
+}
+
+glm::vec3 background_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
+  glm::vec3 l = sky_radiance(sky, sun, dir);
+  const float r = std::max(sun.angular_radius_rad, 1e-4f);
+  if (glm::dot(glm::normalize(sun.direction), dir) >= std::cos(r)) {
+    const float solid_angle = 2.0f * std::numbers::pi_v<float> * (1.0f - std::cos(r));
+    l += sun.irradiance / solid_angle;
+  }
+  return l;
+}
+
+}  // namespace renderer

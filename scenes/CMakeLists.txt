@@ -1,0 +1,12 @@
+# flythrough_scenes: shot files (JSON) and built-in procedural scenes -> renderer/animation types.
+add_library(flythrough_scenes
+  error.cpp
+  json_reader.cpp
+  shot.cpp
+  builtin_scenes.cpp
+  mesh_builder.cpp)
+add_library(flythrough::scenes ALIAS flythrough_scenes)
+target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flythrough_scenes
+  PUBLIC flythrough::animation flythrough::renderer
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF flythrough_warnings)

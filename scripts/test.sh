@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Quick start 2: set up, build, and run the whole test suite (CTest; every GoogleTest case is
+# its own CTest test). Extra arguments go to ctest (e.g. -R Cli).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/build.sh -DFLYTHROUGH_BUILD_TESTS=ON
+cd build
+ctest --output-on-failure -j "$(nproc)" "$@"

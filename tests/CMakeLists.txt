@@ -1,0 +1,32 @@
+include(GoogleTest)
+
+# One test binary per module; each test is discovered into CTest on its own.
+function(flythrough_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main flythrough_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+flythrough_test(animation_tests
+  SOURCES animation/curve_test.cpp animation/arc_length_test.cpp animation/timing_test.cpp
+          animation/rotation_test.cpp animation/camera_rig_test.cpp
+  LIBS flythrough::animation)
+
+flythrough_test(renderer_tests
+  SOURCES renderer/camera_test.cpp renderer/sampler_test.cpp renderer/integrator_test.cpp
+          renderer/exr_writer_test.cpp renderer/contact_sheet_test.cpp
+  LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO TBB::tbb)
+
+flythrough_test(scenes_tests
+  SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp
+  LIBS flythrough::scenes)
+target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+flythrough_test(app_tests
+  SOURCES app/cli_test.cpp
+  LIBS OpenImageIO::OpenImageIO)
+add_dependencies(app_tests flythrough)
+target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flythrough>"
+                                             FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,192 @@
+// End-to-end tests: run the flythrough executable as a user would.
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("flythrough_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string("'") + FLYTHROUGH_EXE + "' " + args + " >'" + out.string() + "' 2>'" +
+                            err.string() + "' </dev/null";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+
+  // A tiny shot: 3 frames of 64 x 36 at 2 spp through the built-in city.
+  fs::path write_shot(const std::string& name, const std::string& extra_camera = "") const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << R"({
+  "scene": {"builtin": "city"},
+  "camera": {
+    "path": {"type": "catmull-rom", "points": [[18, 12, 60], [18, 8, 20], [0, 10, 22]]},
+    "timing": {"duration": 0.125, "ease": "sine")" << extra_camera << R"(},
+    "look": {"mode": "focus", "target": [0, 8.5, 0]},
+    "fov_y": 60
+  },
+  "output": {"dir": "frames", "name": "shot.###.exr", "fps": 24, "resolution": [64, 36], "spp": 2}
+})";
+    return p;
+  }
+
+  std::set<std::string> files_in(const fs::path& d) const {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(d)) names.insert(e.path().filename().string());
+    return names;
+  }
+
+  fs::path dir_;
+};
+
+std::vector<float> read_pixels(const fs::path& p, OIIO::ImageSpec* spec_out = nullptr) {
+  auto in = OIIO::ImageInput::open(p.string());
+  EXPECT_TRUE(in) << p;
+  if (!in) return {};
+  const OIIO::ImageSpec spec = in->spec();
+  if (spec_out) *spec_out = spec;
+  std::vector<float> px(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
+                        static_cast<std::size_t>(spec.nchannels));
+  EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
+  return px;
+}
+
+TEST_F(Cli, RenderWritesExactlyTheExpectedFramesWithMetadata) {
+  const fs::path shot = write_shot("tiny.json");
+  const Result r = run("render '" + shot.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames"), std::string::npos) << r.out;  // says where the frames are
+  EXPECT_NE(r.err.find("frame 3/3"), std::string::npos) << r.err;  // progress
+  const fs::path frames = dir_ / "frames";  // relative to the shot file
+  EXPECT_EQ(files_in(frames), (std::set<std::string>{"shot.000.exr", "shot.001.exr", "shot.002.exr", "contact_sheet.png"}));
+  std::vector<float> first;
+  for (int f = 0; f < 3; ++f) {
+    OIIO::ImageSpec spec;
+    const std::vector<float> px = read_pixels(frames / ("shot.00" + std::to_string(f) + ".exr"), &spec);
+    EXPECT_EQ(spec.width, 64);
+    EXPECT_EQ(spec.height, 36);
+    ASSERT_EQ(spec.nchannels, 4);
+    EXPECT_EQ(spec.channelnames, (std::vector<std::string>{"R", "G", "B", "A"}));
+    EXPECT_EQ(spec.format, OIIO::TypeDesc::HALF);
+    EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
+    EXPECT_NE(spec.find_attribute("worldToCamera"), nullptr);
+    EXPECT_NE(spec.find_attribute("worldToNDC"), nullptr);
+    EXPECT_NE(spec.find_attribute("framesPerSecond"), nullptr);
+    EXPECT_EQ(spec.get_int_attribute("flythrough:frame", -1), f);
+    ASSERT_FALSE(px.empty());
+    for (float v : px) ASSERT_TRUE(std::isfinite(v));
+    const auto [lo, hi] = std::minmax_element(px.begin(), px.end());
+    EXPECT_LT(*lo + 0.05f, *hi);  // not constant
+    if (f == 0) first = px;
+    else EXPECT_NE(px, first);  // the camera moves
+  }
+}
+
+TEST_F(Cli, TypoInAShotKeyFailsNamingItAndWritesNothing) {
+  const fs::path shot = write_shot("typo.json", R"(, "ease_inn": 0.05)");
+  const Result r = run("render '" + shot.string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("typo.json: /camera/timing/ease_inn: unknown key 'ease_inn' (did you mean 'ease_in'?)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one clear message
+  EXPECT_FALSE(fs::exists(dir_ / "frames"));
+}
+
+TEST_F(Cli, FramesAndOutOptionsOverrideTheShot) {
+  const fs::path shot = write_shot("tiny.json");
+  const Result r = run("render '" + shot.string() + "' --frames 1-2 --out '" + (dir_ / "o").string() +
+                       "' --quiet --no-contact-sheet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_EQ(files_in(dir_ / "o"), (std::set<std::string>{"shot.001.exr", "shot.002.exr"}));
+}
+
+TEST_F(Cli, OneThreadAndAllThreadsGiveBitIdenticalFrames) {
+  const fs::path shot = write_shot("tiny.json");
+  ASSERT_EQ(run("render '" + shot.string() + "' --frames 1 --threads 1 --quiet --out '" + (dir_ / "t1").string() + "'").code, 0);
+  ASSERT_EQ(run("render '" + shot.string() + "' --frames 1 --quiet --out '" + (dir_ / "tn").string() + "'").code, 0);
+  EXPECT_EQ(read_pixels(dir_ / "t1" / "shot.001.exr"), read_pixels(dir_ / "tn" / "shot.001.exr"));
+  EXPECT_EQ(slurp(dir_ / "t1" / "shot.001.exr"), slurp(dir_ / "tn" / "shot.001.exr"));  // same bytes too
+}
+
+TEST_F(Cli, BadCommandLinesExitWithCode2) {
+  EXPECT_EQ(run("render --frames 5-2").code, 2);
+  EXPECT_EQ(run("render --frames abc").code, 2);
+  EXPECT_EQ(run("render /nonexistent.json").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("").code, 2);
+}
+
+TEST_F(Cli, HelpExplainsEveryOption) {
+  const Result top = run("--help");
+  EXPECT_EQ(top.code, 0);
+  EXPECT_NE(top.out.find("render"), std::string::npos);
+  EXPECT_NE(top.out.find("poses"), std::string::npos);
+  const Result r = run("render --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* opt : {"--frames", "--threads", "--out", "--quiet", "--no-contact-sheet", "shot"}) {
+    EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
+  }
+}
+
+TEST_F(Cli, PosesPrintsTheDocumentedColumns) {
+  const fs::path shot = write_shot("tiny.json");
+  const Result r = run("poses '" + shot.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string header, row;
+  std::getline(lines, header);
+  EXPECT_EQ(header, "frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y");
+  int rows = 0;
+  while (std::getline(lines, row)) {
+    EXPECT_EQ(std::count(row.begin(), row.end(), ','), 16);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_NE(r.out.find("\n0,0,0,18,12,60,"), std::string::npos) << r.out;
+}
+
+}  // namespace

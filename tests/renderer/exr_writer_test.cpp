@@ -1,0 +1,101 @@
+#include "renderer/exr_writer.h"
+
+#include "renderer/atomic_file.h"
+#include "renderer/camera.h"
+#include "renderer/error.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace renderer {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("flythrough_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::size_t file_count(const fs::path& d) {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(d), fs::directory_iterator()));
+}
+
+TEST(ExrWriter, WritesRgbaHalfZipWithStandardAttributes) {
+  const fs::path dir = fresh_dir("exr");
+  Image img(13, 7);
+  for (int y = 0; y < 7; ++y)
+    for (int x = 0; x < 13; ++x) img.at(x, y) = glm::vec4(x * 0.1f, y * 0.2f, 0.5f, 1.0f);
+  const Camera cam({1, 2, 3}, glm::dquat(1, 0, 0, 0), 0.7, 13, 7);
+  write_exr(dir / "f.0001.exr", img,
+            {.world_to_camera = cam.camera_from_world(), .world_to_ndc = cam.ndc_from_world(), .fps = 24.0, .frame = 1});
+  EXPECT_EQ(file_count(dir), 1u);  // no temporary left behind
+
+  auto in = OIIO::ImageInput::open((dir / "f.0001.exr").string());
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  EXPECT_EQ(spec.width, 13);
+  EXPECT_EQ(spec.height, 7);
+  ASSERT_EQ(spec.nchannels, 4);
+  EXPECT_EQ(spec.channelnames[3], "A");
+  EXPECT_EQ(spec.format, OIIO::TypeDesc::HALF);
+  EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
+  const OIIO::ParamValue* w2c = spec.find_attribute("worldToCamera");
+  ASSERT_NE(w2c, nullptr);
+  ASSERT_EQ(w2c->type(), OIIO::TypeMatrix44);
+  EXPECT_NE(spec.find_attribute("worldToNDC"), nullptr);
+  EXPECT_EQ(spec.get_int_attribute("flythrough:frame"), 1);
+  const OIIO::ParamValue* fps = spec.find_attribute("framesPerSecond");
+  ASSERT_NE(fps, nullptr);
+  ASSERT_EQ(fps->type(), OIIO::TypeRational);
+  EXPECT_EQ(static_cast<const int*>(fps->data())[0], 24);
+  EXPECT_EQ(static_cast<const int*>(fps->data())[1], 1);
+  // worldToCamera carries the translation of the camera at (1, 2, 3): p = (1, 2, 3) maps to 0.
+  const auto* m = static_cast<const float*>(w2c->data());
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(1 * m[0 * 4 + j] + 2 * m[1 * 4 + j] + 3 * m[2 * 4 + j] + m[3 * 4 + j], 0.0f, 1e-5f);
+  std::vector<float> px(13 * 7 * 4);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, px.data()));
+  EXPECT_NEAR(px[(3 * 13 + 5) * 4 + 0], 0.5f, 1e-3f);
+  EXPECT_NEAR(px[(3 * 13 + 5) * 4 + 1], 0.6f, 1e-3f);
+  fs::remove_all(dir);
+}
+
+TEST(ExrWriter, UnwritableDirectoryThrowsAndLeavesNothing) {
+  const fs::path dir = fresh_dir("exr_missing");
+  Image img(4, 4);
+  EXPECT_THROW(write_exr(dir / "no" / "such" / "f.exr", img, {}), Error);
+  EXPECT_EQ(file_count(dir), 0u);
+  fs::remove_all(dir);
+}
+
+TEST(AtomicFile, FailingWriterLeavesNoFileAndKeepsTheOldOne) {
+  const fs::path dir = fresh_dir("atomic");
+  const fs::path target = dir / "frame.exr";
+  std::ofstream(target) << "old";
+  EXPECT_THROW(write_atomically(target,
+                                [](const fs::path& tmp) {
+                                  std::ofstream(tmp) << "partial";
+                                  throw std::runtime_error("disk full");
+                                }),
+               Error);
+  EXPECT_EQ(file_count(dir), 1u);
+  std::ifstream in(target);
+  std::string s;
+  in >> s;
+  EXPECT_EQ(s, "old");
+  write_atomically(target, [](const fs::path& tmp) { std::ofstream(tmp) << "new"; });
+  std::ifstream in2(target);
+  in2 >> s;
+  EXPECT_EQ(s, "new");
+  EXPECT_EQ(file_count(dir), 1u);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace renderer

@@ -1,0 +1,132 @@
+#include "renderer/integrator.h"
+
+#include "animation/camera_rig.h"
+#include "scenes/builtin_scenes.h"
+#include "scenes/shot.h"
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+namespace renderer {
+namespace {
+
+// A 400 m square floor at y = 0 with one material.
+SceneDesc floor_scene(const glm::vec3& albedo) {
+  SceneDesc d;
+  d.materials.push_back({.base_color = albedo});
+  Mesh m;
+  m.name = "floor";
+  m.positions = {{-200, 0, -200}, {200, 0, -200}, {200, 0, 200}, {-200, 0, 200}};
+  m.triangles = {{0, 2, 1}, {0, 3, 2}};
+  d.meshes.push_back(m);
+  return d;
+}
+
+// Camera 2 m above the floor looking straight down: every pixel sees the floor.
+Camera down_camera(int w, int h) {
+  const glm::dquat down = glm::angleAxis(-std::numbers::pi / 2, glm::dvec3(1, 0, 0));
+  return Camera({0, 2, 0}, down, 0.6, w, h);
+}
+
+glm::dvec3 mean_rgb(const Image& img) {
+  glm::dvec3 s(0.0);
+  for (const auto& p : img.pixels) s += glm::dvec3(p);
+  return s / static_cast<double>(img.pixels.size());
+}
+
+TEST(Integrator, ConstantSkyLightsAnOpenFloorToAlbedoTimesSky) {
+  SceneDesc d = floor_scene({0.5f, 0.25f, 0.8f});
+  d.sun.irradiance = glm::vec3(0.0f);
+  d.sky = {.zenith = glm::vec3(1.5f), .horizon = glm::vec3(1.5f), .ground = glm::vec3(1.5f)};
+  const RayScene scene(d);
+  const Image img = render_frame(scene, down_camera(48, 32), {.spp = 2});
+  const glm::dvec3 m = mean_rgb(img);
+  EXPECT_NEAR(m.x, 0.75, 1e-4);
+  EXPECT_NEAR(m.y, 0.375, 1e-4);
+  EXPECT_NEAR(m.z, 1.2, 1e-4);
+  for (const auto& p : img.pixels) EXPECT_EQ(p.a, 1.0f);  // full coverage
+}
+
+TEST(Integrator, SunLightsAFloorByLambertsCosineLaw) {
+  SceneDesc d = floor_scene(glm::vec3(0.6f));
+  d.sky = {.zenith = glm::vec3(0.0f), .horizon = glm::vec3(0.0f), .ground = glm::vec3(0.0f)};
+  const float elevation = 0.6f;  // radians above the horizon
+  d.sun = {.direction = {std::cos(elevation), std::sin(elevation), 0.0f}, .irradiance = glm::vec3(2.0f),
+           .angular_radius_rad = 0.001f};
+  const RayScene scene(d);
+  const Image img = render_frame(scene, down_camera(32, 32), {.spp = 4});
+  const double expected = 0.6 * 2.0 * std::sin(0.6) / std::numbers::pi;
+  EXPECT_NEAR(mean_rgb(img).x, expected, 1e-3 * expected);
+}
+
+TEST(Integrator, ShadowsDarkenWhatTheSunCannotSee) {
+  SceneDesc d = floor_scene(glm::vec3(0.6f));
+  d.sky = {.zenith = glm::vec3(0.0f), .horizon = glm::vec3(0.0f), .ground = glm::vec3(0.0f)};
+  d.sun = {.direction = {0, 1, 0}, .irradiance = glm::vec3(2.0f), .angular_radius_rad = 0.001f};
+  // A roof at y = 1 over x < 0 casts a shadow on the left half.
+  Mesh roof;
+  roof.name = "roof";
+  roof.positions = {{-100, 1, -100}, {0, 1, -100}, {0, 1, 100}, {-100, 1, 100}};
+  roof.triangles = {{0, 2, 1}, {0, 3, 2}};
+  d.meshes.push_back(roof);
+  const RayScene scene(d);
+  // Camera under the roof's level (at y = 0.5) looking down: the left half is shadowed floor.
+  const glm::dquat down = glm::angleAxis(-std::numbers::pi / 2, glm::dvec3(1, 0, 0));
+  const Image img = render_frame(scene, Camera({0, 0.5, 0}, down, 0.6, 32, 16), {.spp = 1});
+  EXPECT_EQ(img.at(2, 8).r, 0.0f);
+  EXPECT_GT(img.at(29, 8).r, 0.3f);
+}
+
+TEST(Integrator, MissesSeeTheSkyWithZeroAlpha) {
+  SceneDesc d;
+  d.materials.push_back({});
+  const RayScene scene(d);
+  const Camera up({0, 0, 0}, glm::angleAxis(std::numbers::pi / 2, glm::dvec3(1, 0, 0)), 0.5, 8, 8);
+  const Image img = render_frame(scene, up, {.spp = 1});
+  for (const auto& p : img.pixels) {
+    EXPECT_EQ(p.a, 0.0f);
+    EXPECT_GT(p.b, 0.1f);
+  }
+}
+
+// The same frame of the default fly-through, rendered with 1 thread and with all threads,
+// and on two separately built BVHs, is bit-identical.
+TEST(Integrator, FramesAreBitIdenticalForAnyThreadCount) {
+  const scenes::Shot shot = scenes::default_shot();
+  const SceneDesc desc = scenes::builtin_scene(shot.scene.builtin);
+  const animation::CameraRig rig(shot.camera);
+  const animation::Pose pose = rig.pose(shot.frame_time(50));
+  const Camera cam(pose.position, pose.orientation, pose.fov_y_rad, 160, 90);
+  const RenderSettings settings{.spp = 2, .frame = 50};
+
+  Image one, all;
+  tbb::task_arena single(1);
+  single.execute([&] {
+    const RayScene scene(desc, "threads=1");
+    one = render_frame(scene, cam, settings);
+  });
+  const RayScene scene(desc);
+  all = render_frame(scene, cam, settings);
+  ASSERT_EQ(one.pixels.size(), all.pixels.size());
+  EXPECT_EQ(std::memcmp(one.pixels.data(), all.pixels.data(), one.pixels.size() * sizeof(glm::vec4)), 0);
+  // And the frame is not trivially constant.
+  EXPECT_NE(one.pixels.front(), one.pixels[one.pixels.size() / 2]);
+}
+
+TEST(Integrator, StatsCountEveryRay) {
+  const SceneDesc d = floor_scene(glm::vec3(0.5f));
+  const RayScene scene(d);
+  FrameStats stats;
+  render_frame(scene, down_camera(20, 10), {.spp = 3, .sky_samples = 2}, &stats);
+  EXPECT_EQ(stats.camera_rays, 600u);
+  EXPECT_EQ(stats.sky_rays, 1200u);
+  EXPECT_EQ(stats.shadow_rays, 600u);  // default sun is above the floor
+}
+
+}  // namespace
+}  // namespace renderer
