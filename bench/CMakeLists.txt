@@ -1,1 +1,4 @@
-
+# flythrough_bench: render throughput against raw Embree ray casting, measured in one run.
+add_executable(flythrough_bench render_bench.cpp)
+target_link_libraries(flythrough_bench PRIVATE flythrough::renderer flythrough::scenes flythrough::animation
+  TBB::tbb flythrough_warnings)

@@ -5,6 +5,7 @@
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -62,6 +63,7 @@ struct Shade {
 };
 
 struct Scratch {
+  std::vector<glm::ivec2> pixels;  // the tile's pixels, in tracing order
   std::vector<RayHit> camera;
   std::vector<Shade> shade;
   std::vector<Ray> shadow;
@@ -121,8 +123,13 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
     FrameStats& count = counts.local();
     for (int tile = range.begin(); tile != range.end(); ++tile) {
       const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-      const int tw = std::min(kTileSize, width - x0), th = std::min(kTileSize, height - y0);
-      const int n = tw * th;
+      // The tile's pixels in packet-friendly order (4x4 quads), clipped to the image.
+      s.pixels.clear();
+      for (int k = 0; k < kTileSize * kTileSize; ++k) {
+        const int px = x0 + tile_pixel_x(k), py = y0 + tile_pixel_y(k);
+        if (px < width && py < height) s.pixels.push_back({px, py});
+      }
+      const int n = static_cast<int>(s.pixels.size());
       s.sum.assign(static_cast<std::size_t>(n), glm::vec3(0.0f));
       s.coverage.assign(static_cast<std::size_t>(n), 0.0f);
 
@@ -131,7 +138,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         // 1. Camera rays: one coherent batch for the tile.
         s.camera.resize(static_cast<std::size_t>(n));
         for (int k = 0; k < n; ++k) {
-          const int px = x0 + k % tw, py = y0 + k / tw;
+          const int px = s.pixels[static_cast<std::size_t>(k)].x, py = s.pixels[static_cast<std::size_t>(k)].y;
           const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
           const float jx = sample_value(settings.frame, upx, upy, si, kDimPixel);
           const float jy = sample_value(settings.frame, upx, upy, si, kDimPixel + 1);
@@ -175,7 +182,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : fallback_material;
           const float scale = 1.0f + std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
           const glm::vec3 o = p + ng * (2e-5f * scale);
-          const int px = x0 + k % tw, py = y0 + k / tw;
+          const int px = s.pixels[static_cast<std::size_t>(k)].x, py = s.pixels[static_cast<std::size_t>(k)].y;
           const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
 
           Shade sh;
@@ -232,7 +239,8 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
       const float inv = 1.0f / static_cast<float>(spp);
       for (int k = 0; k < n; ++k) {
         const glm::vec3 c = s.sum[static_cast<std::size_t>(k)] * inv;
-        image.at(x0 + k % tw, y0 + k / tw) = glm::vec4(c, s.coverage[static_cast<std::size_t>(k)] * inv);
+        const int px = s.pixels[static_cast<std::size_t>(k)].x, py = s.pixels[static_cast<std::size_t>(k)].y;
+        image.at(px, py) = glm::vec4(c, s.coverage[static_cast<std::size_t>(k)] * inv);
       }
     }
   });

@@ -25,6 +25,11 @@ namespace renderer {
 
 inline constexpr int kTileSize = 16;
 
+// Order of pixels inside a tile: 4x4 quads, so that each run of 16 consecutive rays (one
+// Embree packet) covers a compact 4x4 block of the image. k in [0, kTileSize^2).
+constexpr int tile_pixel_x(int k) { return (k & 3) | (((k >> 4) & 3) << 2); }
+constexpr int tile_pixel_y(int k) { return ((k >> 2) & 3) | ((k >> 6) << 2); }
+
 struct RenderSettings {
   int spp = 4;                // camera samples per pixel, >= 1
   int sky_samples = 4;        // sky-light rays per camera sample, >= 0

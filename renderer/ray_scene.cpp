@@ -4,6 +4,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cstring>
 #include <mutex>
 
@@ -110,6 +111,12 @@ void RayScene::intersect1(RayHit& ray) const {
   ray.hit.geom_id = RTC_INVALID_GEOMETRY_ID;
   ray.hit.inst_id = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &ctx, reinterpret_cast<RTCRayHit*>(&ray));
+}
+
+void RayScene::occluded1(Ray& ray) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  rtcOccluded1(impl_->scene, &ctx, reinterpret_cast<RTCRay*>(&ray));
 }
 
 }  // namespace renderer

@@ -62,8 +62,10 @@ class RayScene {
   void intersect(std::span<RayHit> rays, bool coherent) const;
   // Occlusion for a batch (rtcOccluded1M): on return tfar is -inf for occluded rays.
   void occluded(std::span<Ray> rays, bool coherent) const;
-  // One ray at a time (rtcIntersect1); for benchmarks that compare against the batched path.
+  // One ray at a time (rtcIntersect1 / rtcOccluded1, default incoherent context); for benchmarks
+  // that compare against the batched path. Not used by the integrators.
   void intersect1(RayHit& ray) const;
+  void occluded1(Ray& ray) const;
 
   const SceneDesc& desc() const { return desc_; }
 

@@ -1,0 +1,157 @@
+// flythrough_bench: how fast the renderer traces compared with one rtcIntersect1 per ray.
+//
+//   build/bench/flythrough_bench [--frame F] [--width W] [--height H] [--repeats N]
+//
+// On the default shot's frame F (default 40, camera inside the city) it measures, all threads,
+// best of N runs:
+//   1. camera rays, one rtcIntersect1 per ray, tiles in parallel       (the Embree baseline)
+//   2. the same camera rays as coherent rtcIntersect1M batches per tile (what render_frame does)
+//   3. shadow rays to the sun from the hits, rtcOccluded1 vs coherent rtcOccluded1M batches
+//   4. a whole frame of the `direct` integrator (4 spp, 4 sky rays per sample)
+// and prints Mrays/s and the ratios, all from this one run on this machine.
+#include "animation/camera_rig.h"
+#include "renderer/integrator.h"
+#include "renderer/ray_scene.h"
+#include "renderer/sampler.h"
+#include "scenes/builtin_scenes.h"
+#include "scenes/shot.h"
+
+#include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace {
+
+double best_seconds(int repeats, const std::function<void()>& fn) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fn();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frame = 40, width = 1280, height = 720, repeats = 5;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    const int v = std::atoi(argv[i + 1]);
+    if (a == "--frame") frame = v;
+    else if (a == "--width") width = v;
+    else if (a == "--height") height = v;
+    else if (a == "--repeats") repeats = std::max(v, 1);
+    else {
+      std::fprintf(stderr, "usage: flythrough_bench [--frame F] [--width W] [--height H] [--repeats N]\n");
+      return 2;
+    }
+  }
+
+  const scenes::Shot shot = scenes::default_shot();
+  const renderer::SceneDesc desc = scenes::builtin_scene(shot.scene.builtin);
+  const auto t0 = std::chrono::steady_clock::now();
+  const renderer::RayScene scene(desc);
+  const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const animation::Pose pose = animation::CameraRig(shot.camera).pose(shot.frame_time(frame));
+  const renderer::Camera cam(pose.position, pose.orientation, pose.fov_y_rad, width, height);
+
+  // The camera rays of one sample per pixel, grouped by 16x16 tile as render_frame groups them.
+  const int tiles_x = (width + renderer::kTileSize - 1) / renderer::kTileSize;
+  const int tiles_y = (height + renderer::kTileSize - 1) / renderer::kTileSize;
+  std::vector<std::vector<renderer::RayHit>> tiles(static_cast<std::size_t>(tiles_x * tiles_y));
+  for (int t = 0; t < tiles_x * tiles_y; ++t) {
+    const int x0 = (t % tiles_x) * renderer::kTileSize, y0 = (t / tiles_x) * renderer::kTileSize;
+    for (int k = 0; k < renderer::kTileSize * renderer::kTileSize; ++k) {
+      const int x = x0 + renderer::tile_pixel_x(k), y = y0 + renderer::tile_pixel_y(k);
+      if (x >= width || y >= height) continue;
+      {
+        renderer::RayHit r;
+        r.ray.origin = cam.position();
+        r.ray.direction = cam.direction(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+        r.ray.tfar = std::numeric_limits<float>::infinity();
+        tiles[static_cast<std::size_t>(t)].push_back(r);
+      }
+    }
+  }
+  const double n_rays = static_cast<double>(width) * height;
+  auto fresh = tiles;
+  auto reset = [&] {
+    for (std::size_t t = 0; t < tiles.size(); ++t) std::copy(tiles[t].begin(), tiles[t].end(), fresh[t].begin());
+  };
+  auto over_tiles = [&](const std::function<void(std::vector<renderer::RayHit>&)>& fn) {
+    tbb::parallel_for(std::size_t{0}, fresh.size(), [&](std::size_t t) { fn(fresh[t]); });
+  };
+
+  const double single = best_seconds(repeats, [&] {
+    reset();
+    over_tiles([&](std::vector<renderer::RayHit>& rays) {
+      for (auto& r : rays) scene.intersect1(r);
+    });
+  });
+  const double batched = best_seconds(repeats, [&] {
+    reset();
+    over_tiles([&](std::vector<renderer::RayHit>& rays) { scene.intersect(rays, true); });
+  });
+
+  // Shadow rays from the batched hits towards the sun.
+  const glm::vec3 sun = glm::normalize(desc.sun.direction);
+  std::vector<std::vector<renderer::Ray>> shadow(fresh.size());
+  std::size_t n_shadow = 0;
+  for (std::size_t t = 0; t < fresh.size(); ++t) {
+    for (const auto& r : fresh[t]) {
+      if (r.hit.geom_id == renderer::kNoHit) continue;
+      renderer::Ray s;
+      const glm::vec3 p = r.ray.origin + r.ray.tfar * r.ray.direction;
+      glm::vec3 ng = glm::normalize(r.hit.ng);
+      if (glm::dot(ng, r.ray.direction) > 0.0f) ng = -ng;
+      s.origin = p + ng * 1e-3f;
+      s.direction = sun;
+      s.tfar = std::numeric_limits<float>::infinity();
+      shadow[t].push_back(s);
+    }
+    n_shadow += shadow[t].size();
+  }
+  auto shadow_work = shadow;
+  const double shadow_single = best_seconds(repeats, [&] {
+    shadow_work = shadow;
+    tbb::parallel_for(std::size_t{0}, shadow_work.size(), [&](std::size_t t) {
+      for (auto& r : shadow_work[t]) scene.occluded1(r);
+    });
+  });
+  const double shadow_batched = best_seconds(repeats, [&] {
+    shadow_work = shadow;
+    tbb::parallel_for(std::size_t{0}, shadow_work.size(), [&](std::size_t t) { scene.occluded(shadow_work[t], true); });
+  });
+
+  renderer::FrameStats stats;
+  const renderer::RenderSettings settings{.spp = 4, .sky_samples = 4, .frame = static_cast<std::uint32_t>(frame)};
+  const double full = best_seconds(std::max(1, repeats / 2), [&] { renderer::render_frame(scene, cam, settings, &stats); });
+
+  std::printf("flythrough_bench: default shot frame %d, %dx%d, %zu triangles (BVH build %.0f ms)\n", frame, width,
+              height, desc.triangle_count(), build * 1e3);
+  std::printf("%-44s %10s %10s\n", "measurement", "Mrays/s", "ratio");
+  std::printf("%-44s %10.1f %10s\n", "camera rays, rtcIntersect1 per ray", n_rays / single * 1e-6, "1.00");
+  std::printf("%-44s %10.1f %10.2f\n", "camera rays, coherent rtcIntersect1M per tile", n_rays / batched * 1e-6,
+              single / batched);
+  std::printf("%-44s %10.1f %10s\n", "shadow rays, rtcOccluded1 per ray", static_cast<double>(n_shadow) / shadow_single * 1e-6, "1.00");
+  std::printf("%-44s %10.1f %10.2f\n", "shadow rays, coherent rtcOccluded1M per tile",
+              static_cast<double>(n_shadow) / shadow_batched * 1e-6, shadow_single / shadow_batched);
+  std::printf("%-44s %10.1f %10.2f\n", "render_frame direct 4 spp x 4 sky, all rays",
+              static_cast<double>(stats.total()) / full * 1e-6,
+              (static_cast<double>(stats.total()) / full) / (n_rays / single));
+  std::printf("render_frame: %.3f s per frame (%.1f Mrays: camera %.2f, shadow %.2f, sky %.2f)\n", full,
+              static_cast<double>(stats.total()) * 1e-6, static_cast<double>(stats.camera_rays) * 1e-6,
+              static_cast<double>(stats.shadow_rays) * 1e-6, static_cast<double>(stats.sky_rays) * 1e-6);
+  std::printf("ratio column: throughput relative to one rtcIntersect1/rtcOccluded1 per ray on the same rays\n");
+  return 0;
+}
