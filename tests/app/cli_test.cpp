@@ -142,6 +142,9 @@ TEST_F(Cli, FramesAndOutOptionsOverrideTheShot) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   EXPECT_EQ(files_in(dir_ / "o"), (std::set<std::string>{"shot.001.exr", "shot.002.exr"}));
+  // A frame does not depend on the range it was rendered in.
+  ASSERT_EQ(run("render '" + shot.string() + "' --frames 2 -q --out '" + (dir_ / "alone").string() + "'").code, 0);
+  EXPECT_EQ(read_pixels(dir_ / "o" / "shot.002.exr"), read_pixels(dir_ / "alone" / "shot.002.exr"));
 }
 
 TEST_F(Cli, OneThreadAndAllThreadsGiveBitIdenticalFrames) {
@@ -150,6 +153,16 @@ TEST_F(Cli, OneThreadAndAllThreadsGiveBitIdenticalFrames) {
   ASSERT_EQ(run("render '" + shot.string() + "' --frames 1 --quiet --out '" + (dir_ / "tn").string() + "'").code, 0);
   EXPECT_EQ(read_pixels(dir_ / "t1" / "shot.001.exr"), read_pixels(dir_ / "tn" / "shot.001.exr"));
   EXPECT_EQ(slurp(dir_ / "t1" / "shot.001.exr"), slurp(dir_ / "tn" / "shot.001.exr"));  // same bytes too
+}
+
+TEST_F(Cli, UnwritableOutputDirectoryIsAClearErrorWithCode1) {
+  const fs::path shot = write_shot("tiny.json");
+  std::ofstream(dir_ / "a_file") << "not a directory";
+  const fs::path out = dir_ / "a_file" / "frames";
+  const Result r = run("render '" + shot.string() + "' --quiet --out '" + out.string() + "'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot create output directory"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, BadCommandLinesExitWithCode2) {
