@@ -3,6 +3,6 @@
 # its own CTest test). Warnings are errors here. Extra arguments go to ctest (e.g. -R Cli).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh -DFLYTHROUGH_BUILD_TESTS=ON -DFLYTHROUGH_WERROR=ON
+bash scripts/build.sh -DFLYTHROUGH_BUILD_TESTS=ON -DFLYTHROUGH_BUILD_BENCH=ON -DFLYTHROUGH_WERROR=ON
 cd build
 ctest --output-on-failure -j "$(nproc)" "$@"
