@@ -12,25 +12,42 @@ Curve make_curve(const PathSpec& spec) {
   switch (spec.type) {
     case PathType::kLinear: return Curve::linear(spec.points, spec.closed);
     case PathType::kCatmullRom: return Curve::catmull_rom(spec.points, spec.alpha, spec.closed);
+    case PathType::kKochanekBartels: return Curve::kochanek_bartels(spec.points, spec.tcb, spec.closed);
+    case PathType::kBSpline:
+      return spec.interpolate ? Curve::bspline_interpolating(spec.points, spec.closed)
+                              : Curve::bspline_approximating(spec.points, spec.closed);
+    case PathType::kBezier: return Curve::bezier(spec.points, spec.closed);
   }
   return Curve::linear(spec.points, spec.closed);
 }
 
+bool passes_through_points(const PathSpec& spec) { return !(spec.type == PathType::kBSpline && !spec.interpolate); }
+
+std::size_t key_count(const PathSpec& spec) {
+  const std::size_t n = spec.points.size();
+  if (spec.type == PathType::kBezier) return spec.closed ? n / 3 + 1 : (n >= 1 ? (n - 1) / 3 + 1 : 0);
+  return n + (spec.closed ? 1 : 0);
+}
+
+Timing CameraRig::make_timing(const RigSpec& spec, const ArcLength& arc) {
+  std::vector<double> key_distances;
+  for (double u : arc.curve().key_params()) key_distances.push_back(arc.distance_at_param(u));
+  return Timing(spec.timing, arc.length(), key_distances);
+}
+
 CameraRig::CameraRig(const RigSpec& spec)
-    : spec_(spec), arc_(make_curve(spec.path)), timing_(spec.timing) {}
+    : spec_(spec), arc_(make_curve(spec.path), spec.path.arc_length), timing_(make_timing(spec_, arc_)) {}
 
 Pose CameraRig::pose(double t) const {
   Pose p;
   p.time = t;
-  p.distance = timing_.fraction(t) * arc_.length();
+  p.distance = timing_.distance(t);
   const double u = arc_.param_at_distance(p.distance);
   const Curve& c = arc_.curve();
   p.position = c.position(u);
   p.fov_y_rad = spec_.fov_y_rad;
 
-  glm::dvec3 travel = c.derivative(u);
-  if (!(glm::length(travel) > 0.0)) travel = glm::dvec3(0.0, 0.0, -1.0);
-  glm::dvec3 view = travel;
+  glm::dvec3 view = c.tangent(u);
   if (spec_.look.mode == LookSpec::Mode::kFocus) {
     const glm::dvec3 to_target = spec_.look.target - p.position;
     const double scale = std::max({1.0, glm::length(spec_.look.target), glm::length(p.position)});

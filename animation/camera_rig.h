@@ -4,8 +4,8 @@
 //   animation::CameraRig rig(spec);       // builds curve, arc-length table, timing
 //   animation::Pose p = rig.pose(1.5);    // pure and const: safe from any thread
 //
-// Position: C(u(s(t))) with s(t) = timing fraction x true arc length. Orientation: the view
-// direction from the look mode, the up from the up mode, combined by look_rotation().
+// Position: C(u(s(t))) with s(t) from the timing in metres of true arc length. Orientation: the
+// view direction from the look mode, the up from the up mode, combined by look_rotation().
 #pragma once
 
 #include "animation/arc_length.h"
@@ -19,17 +19,26 @@
 
 namespace animation {
 
-enum class PathType { kLinear, kCatmullRom };
+enum class PathType { kLinear, kCatmullRom, kKochanekBartels, kBSpline, kBezier };
 
 struct PathSpec {
   PathType type = PathType::kCatmullRom;
-  std::vector<glm::dvec3> points;  // at least 1 (coincident neighbours are merged)
-  double alpha = 0.5;              // Catmull-Rom knot exponent, [0, 1]
+  std::vector<glm::dvec3> points;  // see Curve's factories for what each type needs
+  double alpha = 0.5;              // kCatmullRom knot exponent, [0, 1]
+  std::vector<glm::dvec3> tcb;     // kKochanekBartels: (tension, continuity, bias) per point
+  bool interpolate = true;         // kBSpline: through the points (true) or over them as de Boor points
   bool closed = false;
+  ArcLengthSpec arc_length;        // how distance along the path is measured and inverted
 };
 
 // Builds the curve a path spec describes.
 Curve make_curve(const PathSpec& spec);
+// Whether the path passes through its points (every type but an approximating B-spline), which
+// key_times need.
+bool passes_through_points(const PathSpec& spec);
+// Number of key times a key_times timing needs for this path: one per point (open), one more for
+// the return to the start (closed); bezier counts its on-curve points 0, 3, 6, ... only.
+std::size_t key_count(const PathSpec& spec);
 
 // View direction. kFocus looks from the camera at `target`; where the target coincides with
 // the camera it falls back to the path's direction of travel (and to -z on a still path).
@@ -72,8 +81,11 @@ class CameraRig {
   double duration() const { return timing_.duration(); }
   double path_length() const { return arc_.length(); }
   const ArcLength& arc_length() const { return arc_; }
+  const Timing& timing() const { return timing_; }
 
  private:
+  static Timing make_timing(const RigSpec& spec, const ArcLength& arc);
+
   RigSpec spec_;
   ArcLength arc_;
   Timing timing_;

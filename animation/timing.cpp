@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace animation {
@@ -9,25 +10,15 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Ramp speed shape r(x) on [0, 1] with r(1) = 1, and its integral R(x) = int_0^x r.
+// Ramp speed shape r(x) on [0, 1] with r(1) = 1, its derivative and its integral R(x).
 double ramp_integral(Ease e, double x) {
   if (e == Ease::kSine) return (1.0 - std::cos(0.5 * kPi * x)) * 2.0 / kPi;
   return 0.5 * x * x;
 }
-double ramp_speed(Ease e, double x) {
-  if (e == Ease::kSine) return std::sin(0.5 * kPi * x);
-  return x;
-}
+double ramp_speed(Ease e, double x) { return e == Ease::kSine ? std::sin(0.5 * kPi * x) : x; }
+double ramp_slope(Ease e, double x) { return e == Ease::kSine ? 0.5 * kPi * std::cos(0.5 * kPi * x) : 1.0; }
 
-double ease_rate(Ease e, double x) {
-  if (x <= 0.0 || x >= 1.0) return e == Ease::kLinear ? 1.0 : 0.0;
-  switch (e) {
-    case Ease::kLinear: return 1.0;
-    case Ease::kSine: return 0.5 * kPi * std::cos(x * kPi - 0.5 * kPi);
-    case Ease::kParabolic: return x < 0.5 ? 4.0 * x : 4.0 * (1.0 - x);
-  }
-  return 1.0;
-}
+double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
 }  // namespace
 
@@ -41,19 +32,102 @@ double ease(Ease e, double x) {
   return x;
 }
 
-Timing::Timing(const TimingSpec& spec) : spec_(spec) {
-  spec_.duration = std::isfinite(spec_.duration) && spec_.duration > 0.0 ? spec_.duration : 1.0;
-  spec_.ease_in = std::clamp(std::isfinite(spec_.ease_in) ? spec_.ease_in : 0.0, 0.0, spec_.duration);
-  spec_.ease_out = std::clamp(std::isfinite(spec_.ease_out) ? spec_.ease_out : 0.0, 0.0,
-                              spec_.duration - spec_.ease_in);
-  ramps_ = spec_.ease_in > 0.0 || spec_.ease_out > 0.0;
-  if (ramps_) {
-    k_ = ramp_integral(spec_.ease, 1.0);
-    v0_ = 1.0 / (spec_.duration - (spec_.ease_in + spec_.ease_out) * (1.0 - k_));
+Timing::Timing(const TimingSpec& spec, double path_length, std::span<const double> key_distances)
+    : spec_(spec), length_(std::max(finite_or(path_length, 0.0), 0.0)) {
+  switch (spec_.mode) {
+    case TimingSpec::Mode::kEase: {
+      spec_.duration = finite_or(spec_.duration, 1.0) > 0.0 ? spec_.duration : 1.0;
+      spec_.ease_in = std::clamp(finite_or(spec_.ease_in, 0.0), 0.0, spec_.duration);
+      spec_.ease_out = std::clamp(finite_or(spec_.ease_out, 0.0), 0.0, spec_.duration - spec_.ease_in);
+      duration_ = spec_.duration;
+      ramps_ = spec_.ease_in > 0.0 || spec_.ease_out > 0.0;
+      if (ramps_) {
+        k_ = ramp_integral(spec_.ease, 1.0);
+        v0_ = 1.0 / (spec_.duration - (spec_.ease_in + spec_.ease_out) * (1.0 - k_));
+      }
+      break;
+    }
+    case TimingSpec::Mode::kKeyTimes: {
+      const std::size_t n = std::min(spec_.key_times.size(), key_distances.size());
+      for (std::size_t i = 0; i < n; ++i) {
+        const double t = finite_or(spec_.key_times[i], 0.0);
+        const double s = std::clamp(finite_or(key_distances[i], 0.0), ks_.empty() ? 0.0 : ks_.back(), length_);
+        if (!kt_.empty() && !(t > kt_.back())) continue;  // not strictly increasing: skip
+        kt_.push_back(t);
+        ks_.push_back(s);
+      }
+      if (kt_.empty()) {
+        kt_ = {0.0};
+        ks_ = {0.0};
+      }
+      // Fritsch-Carlson slopes; the ends are at rest so speed is continuous with the waits.
+      const std::size_t m = kt_.size();
+      km_.assign(m, 0.0);
+      std::vector<double> delta(m > 1 ? m - 1 : 0);
+      for (std::size_t i = 0; i + 1 < m; ++i) delta[i] = (ks_[i + 1] - ks_[i]) / (kt_[i + 1] - kt_[i]);
+      for (std::size_t i = 1; i + 1 < m; ++i) {
+        km_[i] = delta[i - 1] > 0.0 && delta[i] > 0.0 ? 0.5 * (delta[i - 1] + delta[i]) : 0.0;
+      }
+      for (std::size_t i = 0; i + 1 < m; ++i) {
+        if (delta[i] == 0.0) {
+          km_[i] = km_[i + 1] = 0.0;
+          continue;
+        }
+        const double a = km_[i] / delta[i], b = km_[i + 1] / delta[i];
+        const double r = a * a + b * b;
+        if (r > 9.0) {
+          const double tau = 3.0 / std::sqrt(r);
+          km_[i] = tau * a * delta[i];
+          km_[i + 1] = tau * b * delta[i];
+        }
+      }
+      duration_ = kt_.back();
+      break;
+    }
+    case TimingSpec::Mode::kSpeed: {
+      for (const glm::dvec2& k : spec_.speed) {
+        const double t = std::max(finite_or(k.x, 0.0), 0.0), v = std::max(finite_or(k.y, 0.0), 0.0);
+        if (!sp_t_.empty() && !(t > sp_t_.back())) continue;
+        sp_t_.push_back(t);
+        sp_v_.push_back(v);
+      }
+      if (sp_t_.empty()) {
+        sp_t_ = {0.0};
+        sp_v_ = {0.0};
+      }
+      sp_s_.assign(sp_t_.size(), 0.0);
+      sp_s_[0] = sp_v_[0] * sp_t_[0];
+      for (std::size_t j = 1; j < sp_t_.size(); ++j) {
+        sp_s_[j] = sp_s_[j - 1] + 0.5 * (sp_v_[j - 1] + sp_v_[j]) * (sp_t_[j] - sp_t_[j - 1]);
+      }
+      // When is the end reached? Solve s(t) = L on the first piece that crosses it.
+      end_time_ = std::numeric_limits<double>::infinity();
+      if (length_ <= 0.0) {
+        end_time_ = 0.0;
+      } else if (sp_s_[0] >= length_) {
+        end_time_ = length_ / sp_v_[0];
+      } else {
+        for (std::size_t j = 0; j + 1 < sp_t_.size() && !std::isfinite(end_time_); ++j) {
+          if (sp_s_[j + 1] < length_) continue;
+          const double h = sp_t_[j + 1] - sp_t_[j], a = 0.5 * (sp_v_[j + 1] - sp_v_[j]) / h, b = sp_v_[j];
+          const double c = sp_s_[j] - length_;  // a x^2 + b x + c = 0, x in [0, h]
+          double x;
+          if (std::abs(a) < 1e-300) x = -c / b;
+          else x = (-b + std::sqrt(std::max(b * b - 4 * a * c, 0.0))) / (2 * a);
+          end_time_ = sp_t_[j] + std::clamp(x, 0.0, h);
+        }
+        if (!std::isfinite(end_time_) && sp_v_.back() > 0.0) {
+          end_time_ = sp_t_.back() + (length_ - sp_s_.back()) / sp_v_.back();
+        }
+      }
+      const double d = finite_or(spec_.duration, 0.0);
+      duration_ = d > 0.0 ? d : (std::isfinite(end_time_) ? end_time_ : sp_t_.back());
+      break;
+    }
   }
 }
 
-double Timing::fraction(double t) const {
+double Timing::ease_fraction(double t) const {
   const double T = spec_.duration;
   if (!(t > 0.0)) return 0.0;
   if (t >= T) return 1.0;
@@ -64,14 +138,110 @@ double Timing::fraction(double t) const {
   return std::clamp(v0_ * (a * k_ + (t - a)), 0.0, 1.0);
 }
 
-double Timing::fraction_rate(double t) const {
+double Timing::ease_rate(double t) const {
   const double T = spec_.duration;
   if (t < 0.0 || t > T) return 0.0;
-  if (!ramps_) return ease_rate(spec_.ease, t / T) / T;
+  if (!ramps_) {
+    const double x = t / T;
+    switch (spec_.ease) {
+      case Ease::kLinear: return 1.0 / T;
+      case Ease::kSine: return 0.5 * kPi * std::cos(x * kPi - 0.5 * kPi) / T;
+      case Ease::kParabolic: return (x < 0.5 ? 4.0 * x : 4.0 * (1.0 - x)) / T;
+    }
+  }
   const double a = spec_.ease_in, b = spec_.ease_out;
   if (t < a) return v0_ * ramp_speed(spec_.ease, t / a);
   if (t > T - b) return v0_ * ramp_speed(spec_.ease, (T - t) / b);
   return v0_;
+}
+
+double Timing::ease_accel(double t) const {
+  const double T = spec_.duration;
+  if (t < 0.0 || t > T) return 0.0;
+  if (!ramps_) {
+    const double x = t / T;
+    switch (spec_.ease) {
+      case Ease::kLinear: return 0.0;
+      case Ease::kSine: return -0.5 * kPi * kPi * std::sin(x * kPi - 0.5 * kPi) / (T * T);
+      case Ease::kParabolic: return (x < 0.5 ? 4.0 : -4.0) / (T * T);
+    }
+  }
+  const double a = spec_.ease_in, b = spec_.ease_out;
+  if (t < a) return v0_ * ramp_slope(spec_.ease, t / a) / a;
+  if (t > T - b) return -v0_ * ramp_slope(spec_.ease, (T - t) / b) / b;
+  return 0.0;
+}
+
+double Timing::distance(double t) const {
+  t = finite_or(t, 0.0);
+  switch (spec_.mode) {
+    case TimingSpec::Mode::kEase: return length_ * ease_fraction(t);
+    case TimingSpec::Mode::kKeyTimes: {
+      if (t <= kt_.front()) return ks_.front();
+      if (t >= kt_.back()) return ks_.back();
+      const std::size_t i = static_cast<std::size_t>(std::upper_bound(kt_.begin(), kt_.end(), t) - kt_.begin()) - 1;
+      const double h = kt_[i + 1] - kt_[i], w = (t - kt_[i]) / h, w2 = w * w, w3 = w2 * w;
+      const double s = (2 * w3 - 3 * w2 + 1) * ks_[i] + (w3 - 2 * w2 + w) * h * km_[i] + (-2 * w3 + 3 * w2) * ks_[i + 1] +
+                       (w3 - w2) * h * km_[i + 1];
+      return std::clamp(s, ks_[i], ks_[i + 1]);
+    }
+    case TimingSpec::Mode::kSpeed: {
+      if (t <= 0.0) return 0.0;
+      if (t >= end_time_) return length_;
+      double s;
+      if (t <= sp_t_.front()) {
+        s = sp_v_.front() * t;
+      } else if (t >= sp_t_.back()) {
+        s = sp_s_.back() + sp_v_.back() * (t - sp_t_.back());
+      } else {
+        const std::size_t j = static_cast<std::size_t>(std::upper_bound(sp_t_.begin(), sp_t_.end(), t) - sp_t_.begin()) - 1;
+        const double h = sp_t_[j + 1] - sp_t_[j], x = t - sp_t_[j];
+        s = sp_s_[j] + sp_v_[j] * x + 0.5 * (sp_v_[j + 1] - sp_v_[j]) / h * x * x;
+      }
+      return std::clamp(s, 0.0, length_);
+    }
+  }
+  return 0.0;
+}
+
+double Timing::speed(double t) const {
+  switch (spec_.mode) {
+    case TimingSpec::Mode::kEase: return length_ * ease_rate(t);
+    case TimingSpec::Mode::kKeyTimes: {
+      if (t <= kt_.front() || t >= kt_.back()) return 0.0;
+      const std::size_t i = static_cast<std::size_t>(std::upper_bound(kt_.begin(), kt_.end(), t) - kt_.begin()) - 1;
+      const double h = kt_[i + 1] - kt_[i], w = (t - kt_[i]) / h, w2 = w * w;
+      return ((6 * w2 - 6 * w) * ks_[i] + (3 * w2 - 4 * w + 1) * h * km_[i] + (-6 * w2 + 6 * w) * ks_[i + 1] +
+              (3 * w2 - 2 * w) * h * km_[i + 1]) / h;
+    }
+    case TimingSpec::Mode::kSpeed: {
+      if (t < 0.0 || t >= end_time_) return 0.0;
+      if (t <= sp_t_.front()) return sp_v_.front();
+      if (t >= sp_t_.back()) return sp_v_.back();
+      const std::size_t j = static_cast<std::size_t>(std::upper_bound(sp_t_.begin(), sp_t_.end(), t) - sp_t_.begin()) - 1;
+      return sp_v_[j] + (sp_v_[j + 1] - sp_v_[j]) * (t - sp_t_[j]) / (sp_t_[j + 1] - sp_t_[j]);
+    }
+  }
+  return 0.0;
+}
+
+double Timing::acceleration(double t) const {
+  switch (spec_.mode) {
+    case TimingSpec::Mode::kEase: return length_ * ease_accel(t);
+    case TimingSpec::Mode::kKeyTimes: {
+      if (t <= kt_.front() || t >= kt_.back()) return 0.0;
+      const std::size_t i = static_cast<std::size_t>(std::upper_bound(kt_.begin(), kt_.end(), t) - kt_.begin()) - 1;
+      const double h = kt_[i + 1] - kt_[i], w = (t - kt_[i]) / h;
+      return ((12 * w - 6) * ks_[i] + (6 * w - 4) * h * km_[i] + (-12 * w + 6) * ks_[i + 1] + (6 * w - 2) * h * km_[i + 1]) /
+             (h * h);
+    }
+    case TimingSpec::Mode::kSpeed: {
+      if (t < 0.0 || t >= end_time_ || t <= sp_t_.front() || t >= sp_t_.back()) return 0.0;
+      const std::size_t j = static_cast<std::size_t>(std::upper_bound(sp_t_.begin(), sp_t_.end(), t) - sp_t_.begin()) - 1;
+      return (sp_v_[j + 1] - sp_v_[j]) / (sp_t_[j + 1] - sp_t_[j]);
+    }
+  }
+  return 0.0;
 }
 
 }  // namespace animation

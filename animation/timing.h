@@ -1,48 +1,75 @@
-// animation/timing.h: the distance function s(t) — how far along the path the camera is.
+// animation/timing.h: the distance function s(t), speed v(t) and acceleration a(t) of a camera
+// along a path of known arc length.
 //
-//   animation::Timing timing({.duration = 4.0, .ease = animation::Ease::kSine,
-//                             .ease_in = 1.0, .ease_out = 1.0});
-//   double s = timing.fraction(t) * path_length;
+//   animation::Timing timing(spec, path_length, key_distances);
+//   double s = timing.distance(t);   // metres along the path, in [0, path_length]
 //
-// Without ramps (ease_in == ease_out == 0) the fraction is ease(t / duration):
-//   linear    f(x) = x
-//   sine      f(x) = (sin(x pi - pi/2) + 1) / 2            (peak speed pi/2)
-//   parabolic f(x) = 2x^2 on [0, 1/2], 1 - 2(1-x)^2 after  (constant acceleration, peak 2)
-// With ramps the camera accelerates from rest over ease_in seconds, cruises at constant speed
-// and decelerates to rest over the last ease_out seconds; speed is continuous at the joins and the
-// whole distance is covered in exactly `duration`. Ramp speed shapes: `sine` v ~ sin(pi x / 2)
-// (the lecture's cosine ramp); `parabolic` and `linear` v ~ x (constant acceleration).
-// ease_in = ease_out = duration / 2 reproduces the whole-duration sine / parabolic eases.
+// Modes (exactly one per shot):
+// - kEase: `duration` seconds with `ease` over the whole duration,
+//     linear f(x) = x;  sine f(x) = (sin(x pi - pi/2) + 1) / 2 (peak speed pi/2);
+//     parabolic f(x) = 2x^2 on [0, 1/2], 1 - 2(1-x)^2 after (constant acceleration, peak 2);
+//   or, with ease_in / ease_out seconds, ramps: accelerate from rest over ease_in, cruise at
+//   constant speed, decelerate to rest over ease_out; speed continuous at the joins, the whole
+//   path covered in exactly `duration`. Ramp speed shapes: sine v ~ sin(pi x / 2) (the lecture's
+//   cosine ramp); parabolic and linear v ~ x (constant acceleration). ease_in = ease_out =
+//   duration / 2 reproduces the whole-duration sine / parabolic eases.
+// - kKeyTimes: the camera is at key i (arc length key_distances[i]) at key_times[i]; in between
+//   distance follows the monotone cubic (Fritsch-Carlson) through (t_i, s_i): C1, never
+//   backwards, still where two keys share a distance. Before the first key time the camera waits
+//   at the first key, after the last it stays at the last; duration = the last key time.
+// - kSpeed: speed keys (t, m/s), linear between keys and held outside them, integrated from
+//   t = 0; the camera stops at the path's end (speed 0 from then on). duration = `duration` if
+//   given (> 0), else the time the end is reached (or the last key time if it never is).
 #pragma once
+
+#include <glm/vec2.hpp>
+
+#include <span>
+#include <vector>
 
 namespace animation {
 
 enum class Ease { kLinear, kSine, kParabolic };
 
 struct TimingSpec {
-  double duration = 1.0;  // seconds, > 0
+  enum class Mode { kEase, kKeyTimes, kSpeed };
+  Mode mode = Mode::kEase;
+  double duration = 1.0;  // seconds; kEase: > 0; kSpeed: <= 0 means "until the end is reached"
   Ease ease = Ease::kLinear;
   double ease_in = 0.0;   // seconds, >= 0
   double ease_out = 0.0;  // seconds, >= 0, ease_in + ease_out <= duration
+  std::vector<double> key_times;  // kKeyTimes: strictly increasing, one per key distance
+  std::vector<glm::dvec2> speed;  // kSpeed: (t, metres per second >= 0), t strictly increasing
 };
 
 class Timing {
  public:
-  // spec must satisfy the ranges above (scenes/ validates them with messages); out-of-range
-  // values are clamped here so that evaluation never produces NaN.
-  explicit Timing(const TimingSpec& spec);
+  // The spec must satisfy the rules above (scenes/ validates them with messages); violations
+  // are clamped or ignored here so that evaluation never produces NaN. key_distances is used by
+  // kKeyTimes only (one per key time, non-decreasing).
+  Timing(const TimingSpec& spec, double path_length, std::span<const double> key_distances = {});
 
-  double duration() const { return spec_.duration; }
-  // Fraction of the path covered at time t, in [0, 1]; clamped outside [0, duration].
-  double fraction(double t) const;
-  // d fraction / dt, in 1/s (0 outside [0, duration]).
-  double fraction_rate(double t) const;
+  double duration() const { return duration_; }
+  double path_length() const { return length_; }
+  // Distance travelled at time t in metres, in [0, path_length()]; t is clamped to the timing.
+  double distance(double t) const;
+  // ds/dt in m/s and d2s/dt2 in m/s^2 at t (one-sided at joins).
+  double speed(double t) const;
+  double acceleration(double t) const;
 
  private:
+  double ease_fraction(double t) const;
+  double ease_rate(double t) const;
+  double ease_accel(double t) const;
+
   TimingSpec spec_;
+  double length_ = 0.0;
+  double duration_ = 1.0;
   bool ramps_ = false;
-  double v0_ = 0.0;  // cruise rate (fraction per second) when ramps_
-  double k_ = 0.0;   // integral of the ramp speed shape over [0, 1]
+  double v0_ = 0.0, k_ = 0.0;       // kEase ramps: cruise rate (fraction / s), ramp integral
+  std::vector<double> kt_, ks_, km_;  // kKeyTimes: times, distances, Fritsch-Carlson slopes
+  std::vector<double> sp_t_, sp_v_, sp_s_;  // kSpeed: key times, speeds, distance at each key
+  double end_time_ = 0.0;           // kSpeed: when the path's end is reached (inf if never)
 };
 
 // The whole-duration ease curves f(x), x clamped to [0, 1].

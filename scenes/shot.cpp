@@ -44,39 +44,126 @@ SceneRef parse_scene(const JsonObject& o) {
   return s;
 }
 
+animation::ArcLengthSpec parse_arc_length(const JsonObject& o) {
+  animation::ArcLengthSpec a;
+  const std::string method = o.choice("method", {"newton", "table-u", "table-s", "polyline"}, "newton");
+  a.method = method == "table-u"   ? animation::ArcLengthMethod::kTableU
+             : method == "table-s" ? animation::ArcLengthMethod::kTableS
+             : method == "polyline" ? animation::ArcLengthMethod::kPolyline
+                                    : animation::ArcLengthMethod::kNewton;
+  a.tolerance = o.number("tolerance", a.tolerance);
+  if (!(a.tolerance >= 1e-15 && a.tolerance <= 1e-2)) o.fail("tolerance", "expected a relative tolerance in [1e-15, 1e-2]");
+  a.table_size = o.integer("table_size", a.table_size);
+  if (a.table_size < 2 || a.table_size > 65536) o.fail("table_size", "expected table entries per segment in [2, 65536]");
+  o.finish();
+  return a;
+}
+
 animation::PathSpec parse_path(const JsonObject& o) {
   animation::PathSpec p;
-  const std::string type = o.string("type", "catmull-rom");
+  const std::string type =
+      o.choice("type", {"linear", "catmull-rom", "kochanek-bartels", "bspline", "bezier"}, "catmull-rom");
+  p.closed = o.boolean("closed", false);
+  p.points = o.vec3_list("points", 0);
+  const std::size_t n = p.points.size();
+  auto need = [&](bool ok, const std::string& what) {
+    if (!ok) o.fail("points", "a " + std::string(p.closed ? "closed " : "") + type + " path needs " + what + ", got " + std::to_string(n));
+  };
   if (type == "linear") {
     p.type = animation::PathType::kLinear;
+    need(n >= 2, "at least 2 points");
   } else if (type == "catmull-rom") {
     p.type = animation::PathType::kCatmullRom;
     p.alpha = o.number("alpha", 0.5);
     if (p.alpha < 0.0 || p.alpha > 1.0) o.fail("alpha", "expected a number in [0, 1] (0 uniform, 0.5 centripetal, 1 chordal)");
-  } else if (type == "kochanek-bartels" || type == "bspline" || type == "bezier") {
-    unsupported_value(o, "type", type, "\"linear\", \"catmull-rom\"");
+    need(n >= 2, "at least 2 points");
+  } else if (type == "kochanek-bartels") {
+    p.type = animation::PathType::kKochanekBartels;
+    need(n >= 2, "at least 2 points");
+    if (o.has("tcb")) {
+      p.tcb = o.vec3_list("tcb", 0);
+      if (p.tcb.size() != n) o.fail("tcb", "expected one [tension, continuity, bias] per point (" + std::to_string(n) + "), got " + std::to_string(p.tcb.size()));
+      for (std::size_t i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k) {
+          if (std::abs(p.tcb[i][k]) > 1.0) {
+            throw InputError(o.file(), json_pointer(json_pointer(o.at("tcb"), i), static_cast<std::size_t>(k)), "expected a value in [-1, 1]");
+          }
+        }
+      }
+    }
+  } else if (type == "bspline") {
+    p.type = animation::PathType::kBSpline;
+    p.interpolate = o.boolean("interpolate", true);
+    if (p.interpolate) need(n >= 2, "at least 2 points");
+    else need(n >= (p.closed ? 3u : 4u), p.closed ? "at least 3 de Boor points" : "at least 4 de Boor points");
   } else {
-    o.fail("type", "expected one of \"linear\", \"catmull-rom\", \"kochanek-bartels\", \"bspline\", \"bezier\", got \"" + type + "\"");
+    p.type = animation::PathType::kBezier;
+    if (p.closed) need(n >= 3 && n % 3 == 0, "3k control points (k >= 1; the last segment returns to point 0)");
+    else need(n >= 4 && n % 3 == 1, "3k + 1 control points (k >= 1)");
   }
-  reject_unsupported(o, {"tcb", "interpolate"});
-  p.points = o.vec3_list("points", 2);
-  p.closed = o.boolean("closed", false);
+  if (auto arc = o.optional_object("arc_length")) p.arc_length = parse_arc_length(*arc);
   o.finish();
   return p;
 }
 
-animation::TimingSpec parse_timing(const JsonObject& o) {
-  reject_unsupported(o, {"key_times", "speed"});
+animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpec& path) {
   animation::TimingSpec t;
-  t.duration = o.number("duration");
-  if (!(t.duration > 0.0)) o.fail("duration", "expected a duration in seconds > 0");
-  const std::string ease = o.choice("ease", {"linear", "sine", "parabolic"}, "linear");
-  t.ease = ease == "sine" ? animation::Ease::kSine : ease == "parabolic" ? animation::Ease::kParabolic : animation::Ease::kLinear;
-  t.ease_in = o.number("ease_in", 0.0);
-  t.ease_out = o.number("ease_out", 0.0);
-  if (t.ease_in < 0.0) o.fail("ease_in", "expected seconds >= 0");
-  if (t.ease_out < 0.0) o.fail("ease_out", "expected seconds >= 0");
-  if (t.ease_in + t.ease_out > t.duration) o.fail("ease_out", "expected ease_in + ease_out <= duration");
+  const bool keys = o.has("key_times"), speed = o.has("speed");
+  if (keys && speed) o.fail("speed", "give one of 'duration', 'key_times' or 'speed', not several");
+  if (keys) {
+    for (const char* k : {"duration", "ease", "ease_in", "ease_out"}) {
+      if (o.has(k)) o.fail(k, "'key_times' sets the timing; remove '" + std::string(k) + "'");
+    }
+    t.mode = animation::TimingSpec::Mode::kKeyTimes;
+    if (!animation::passes_through_points(path)) {
+      o.fail("key_times", "key_times need a path through its points; an approximating bspline does not pass through them");
+    }
+    const nlohmann::json& v = o.raw("key_times");
+    const std::size_t want = animation::key_count(path);
+    if (!v.is_array() || v.size() != want) {
+      o.fail("key_times", "expected " + std::to_string(want) + " times in seconds (" +
+                              (path.type == animation::PathType::kBezier ? "one per on-curve point 0, 3, 6, ..." : "one per point") +
+                              (path.closed ? ", plus one for the return to the start" : "") + ")");
+    }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string at = json_pointer(o.at("key_times"), i);
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) throw InputError(o.file(), at, "expected a finite number of seconds");
+      const double x = v[i].get<double>();
+      if (x < 0.0) throw InputError(o.file(), at, "expected a time >= 0");
+      if (!t.key_times.empty() && !(x > t.key_times.back())) throw InputError(o.file(), at, "expected key_times to increase strictly");
+      t.key_times.push_back(x);
+    }
+  } else if (speed) {
+    for (const char* k : {"ease", "ease_in", "ease_out"}) {
+      if (o.has(k)) o.fail(k, "'speed' sets the timing; remove '" + std::string(k) + "'");
+    }
+    t.mode = animation::TimingSpec::Mode::kSpeed;
+    t.duration = o.number("duration", 0.0);
+    if (o.has("duration") && !(t.duration > 0.0)) o.fail("duration", "expected a duration in seconds > 0");
+    const nlohmann::json& v = o.raw("speed");
+    if (!v.is_array() || v.empty()) o.fail("speed", "expected a non-empty array of [t, metres per second] keys");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string at = json_pointer(o.at("speed"), i);
+      if (!v[i].is_array() || v[i].size() != 2 || !v[i][0].is_number() || !v[i][1].is_number()) {
+        throw InputError(o.file(), at, "expected [t, metres per second]");
+      }
+      const double kt = v[i][0].get<double>(), kv = v[i][1].get<double>();
+      if (!std::isfinite(kt) || kt < 0.0) throw InputError(o.file(), json_pointer(at, 0), "expected a finite time >= 0");
+      if (!std::isfinite(kv) || kv < 0.0) throw InputError(o.file(), json_pointer(at, 1), "expected a finite speed >= 0 (the camera never moves backwards)");
+      if (!t.speed.empty() && !(kt > t.speed.back().x)) throw InputError(o.file(), json_pointer(at, 0), "expected speed key times to increase strictly");
+      t.speed.push_back({kt, kv});
+    }
+  } else {
+    t.duration = o.number("duration");
+    if (!(t.duration > 0.0)) o.fail("duration", "expected a duration in seconds > 0");
+    const std::string ease = o.choice("ease", {"linear", "sine", "parabolic"}, "linear");
+    t.ease = ease == "sine" ? animation::Ease::kSine : ease == "parabolic" ? animation::Ease::kParabolic : animation::Ease::kLinear;
+    t.ease_in = o.number("ease_in", 0.0);
+    t.ease_out = o.number("ease_out", 0.0);
+    if (t.ease_in < 0.0) o.fail("ease_in", "expected seconds >= 0");
+    if (t.ease_out < 0.0) o.fail("ease_out", "expected seconds >= 0");
+    if (t.ease_in + t.ease_out > t.duration) o.fail(o.has("ease_out") ? "ease_out" : "ease_in", "expected ease_in + ease_out <= duration");
+  }
   o.finish();
   return t;
 }
@@ -115,7 +202,7 @@ animation::RigSpec parse_camera(const JsonObject& o) {
   reject_unsupported(o, {"roll_deg"});
   animation::RigSpec r;
   r.path = parse_path(o.object("path"));
-  r.timing = parse_timing(o.object("timing"));
+  r.timing = parse_timing(o.object("timing"), r.path);
   if (auto look = o.optional_object("look")) r.look = parse_look(*look);
   if (auto up = o.optional_object("up")) r.up = parse_up(*up);
   const double fov = o.number("fov_y", 50.0);
@@ -173,8 +260,8 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
 }  // namespace
 
 int Shot::frame_count() const {
-  const double n = std::ceil(camera.timing.duration * output.fps - 1e-9);
-  return std::max(1, static_cast<int>(n));
+  const double n = std::ceil(duration * output.fps - 1e-9);
+  return std::max(1, static_cast<int>(std::min(n, 1e8)));
 }
 int Shot::first_frame() const { return output.frames ? output.frames->first : 0; }
 int Shot::last_frame() const { return output.frames ? output.frames->second : frame_count() - 1; }
@@ -204,6 +291,7 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
   else shot.output.dir = base_dir / shot.output.dir;
   reject_unsupported(root, {"deform"});
   root.finish();
+  shot.duration = animation::CameraRig(shot.camera).duration();
   return shot;
 }
 
@@ -230,6 +318,7 @@ Shot default_shot() {
   c.up = {.vector = {0.0, 1.0, 0.0}};
   c.fov_y_rad = 55.0 * kDegToRad;
   s.output = OutputSpec{};
+  s.duration = animation::CameraRig(s.camera).duration();
   return s;
 }
 

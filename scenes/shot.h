@@ -5,16 +5,25 @@
 //   for (int f = shot.first_frame(); f <= shot.last_frame(); ++f) rig.pose(shot.frame_time(f));
 //
 // The keys and their meaning are fixed by docs/shot-format.md. This version accepts:
-//   scene.builtin; camera.path {type linear | catmull-rom, points, alpha, closed};
-//   camera.timing {duration, ease, ease_in, ease_out}; camera.look {mode focus + target |
-//   tangent}; camera.up {mode world + vector}; camera.fov_y; output {dir, name, fps, resolution,
-//   spp, integrator, frames, aovs}.
+//   scene.builtin;
+//   camera.path {type linear | catmull-rom | kochanek-bartels | bspline | bezier, points, alpha,
+//     tcb, interpolate, closed, arc_length {method newton | table-u | table-s | polyline,
+//     tolerance, table_size}};
+//   camera.timing {duration, ease, ease_in, ease_out} | {key_times} | {speed, duration};
+//   camera.look {mode focus + target | tangent}; camera.up {mode world + vector}; camera.fov_y;
+//   output {dir, name, fps, resolution, spp, integrator, frames, aovs}.
 // Validation rules (each violation is an InputError naming the JSON pointer):
 //   - the document and every block are objects; unknown keys are errors (with a suggestion);
 //     keys that shot-format.md defines but this version does not support yet are errors that
-//     say so, never silently ignored;
-//   - path points: >= 2 entries of 3 finite numbers; alpha in [0, 1];
-//   - timing: duration > 0; ease_in, ease_out >= 0 with ease_in + ease_out <= duration;
+//     say so, never silently ignored; numbers must be finite;
+//   - points: [x, y, z] each; linear, catmull-rom, kochanek-bartels, interpolating bspline: >= 2;
+//     approximating bspline: >= 4 (closed >= 3); bezier: 3k + 1 (closed 3k), k >= 1;
+//     alpha in [0, 1]; tcb: one [t, c, b] per point, each in [-1, 1];
+//     arc_length.tolerance in [1e-15, 1e-2], table_size in [2, 65536];
+//   - timing, exactly one of: duration > 0 with ease_in, ease_out >= 0, ease_in + ease_out <=
+//     duration; key_times: one per point (bezier: per on-curve point; closed: one more for the
+//     return), finite, >= 0, strictly increasing, not with an approximating bspline; speed: [t, v]
+//     keys, t >= 0 strictly increasing, v >= 0, optional duration > 0;
 //   - fov_y in (0, 180) degrees; up vector non-zero;
 //   - output: fps in (0, 1000]; resolution [w, h] each in [1, 16384]; spp in [1, 65536];
 //     name contains one run of '#' and ends in ".exr"; frames [first, last] with first <= last;
@@ -51,6 +60,7 @@ struct Shot {
   SceneRef scene;
   animation::RigSpec camera;
   OutputSpec output;
+  double duration = 1.0;  // seconds, from the camera's timing (derived for key_times / speed)
 
   // Frames of the duration: ceil(duration * fps) (at least 1).
   int frame_count() const;

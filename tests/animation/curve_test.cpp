@@ -109,3 +109,130 @@ TEST(Curve, SecondDerivativeMatchesFiniteDifferences) {
 
 }  // namespace
 }  // namespace animation
+
+namespace animation {
+namespace {
+
+std::vector<glm::dvec3> uneven_points(std::uint64_t seed, int n) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> step(0.3, 15.0), coord(-1.0, 1.0);
+  std::vector<glm::dvec3> p;
+  glm::dvec3 at(0.0);
+  for (int i = 0; i < n; ++i) {
+    p.push_back(at);
+    at += glm::normalize(glm::dvec3(coord(rng), 0.4 * coord(rng), coord(rng)) + glm::dvec3(1e-3)) * step(rng);
+  }
+  return p;
+}
+
+TEST(KochanekBartels, ZeroTcbIsUniformCatmullRom) {
+  const auto p = uneven_points(1, 6);
+  for (bool closed : {false, true}) {
+    const Curve kb = Curve::kochanek_bartels(p, {}, closed);
+    const Curve cr = Curve::catmull_rom(p, 0.0, closed);
+    ASSERT_EQ(kb.segment_count(), cr.segment_count());
+    for (double u = 0.0; u <= kb.u_max(); u += 0.07) EXPECT_LT(glm::length(kb.position(u) - cr.position(u)), 1e-12);
+  }
+}
+
+TEST(KochanekBartels, TangentsFollowTheFormulas) {
+  const std::vector<glm::dvec3> p = {{0, 0, 0}, {2, 1, 0}, {5, 1, 1}, {6, -2, 3}};
+  const std::vector<glm::dvec3> tcb = {{0, 0, 0}, {0.3, -0.5, 0.7}, {-0.2, 0.4, -0.6}, {0, 0, 0}};
+  const Curve c = Curve::kochanek_bartels(p, tcb, false);
+  for (int i = 1; i <= 2; ++i) {
+    const double T = tcb[static_cast<size_t>(i)].x, C = tcb[static_cast<size_t>(i)].y, B = tcb[static_cast<size_t>(i)].z;
+    const glm::dvec3 before = p[static_cast<size_t>(i)] - p[static_cast<size_t>(i - 1)];
+    const glm::dvec3 after = p[static_cast<size_t>(i + 1)] - p[static_cast<size_t>(i)];
+    const glm::dvec3 d_in = (1 - T) * (1 + B) * (1 - C) / 2 * before + (1 - T) * (1 - B) * (1 + C) / 2 * after;
+    const glm::dvec3 d_out = (1 - T) * (1 + B) * (1 + C) / 2 * before + (1 - T) * (1 - B) * (1 - C) / 2 * after;
+    EXPECT_LT(glm::length(c.derivative(i - 1e-14) - d_in), 1e-9) << i;
+    EXPECT_LT(glm::length(c.derivative(i + 1e-14) - d_out), 1e-9) << i;
+    EXPECT_LT(glm::length(c.position(i) - p[static_cast<size_t>(i)]), kTight);
+  }
+  // Tension 1 everywhere: zero tangents at the keys.
+  const std::vector<glm::dvec3> tight(4, glm::dvec3(1, 0, 0));
+  const Curve t = Curve::kochanek_bartels(p, tight, false);
+  EXPECT_LT(glm::length(t.derivative(1.0 + 1e-15)), 1e-12);
+}
+
+TEST(BSpline, InterpolatingPassesThroughPointsIsC2AndNaturalAtTheEnds) {
+  for (bool closed : {false, true}) {
+    const auto p = uneven_points(2, 7);
+    const Curve c = Curve::bspline_interpolating(p, closed);
+    ASSERT_EQ(c.segment_count(), closed ? 7 : 6);
+    for (int i = 0; i < 7; ++i) EXPECT_LT(glm::length(c.position(i) - p[static_cast<size_t>(i)]), 1e-9) << i;
+    const int joins = closed ? 7 : 6;
+    for (int i = 1; i < joins; ++i) {
+      EXPECT_LT(glm::length(c.derivative(i - 1e-13) - c.derivative(i + 1e-13)), 1e-8) << i;
+      EXPECT_LT(glm::length(c.second_derivative(i - 1e-13) - c.second_derivative(i + 1e-13)), 1e-7) << i;
+    }
+    if (closed) {
+      EXPECT_LT(glm::length(c.derivative(0.0) - c.derivative(c.u_max())), 1e-8);
+      EXPECT_LT(glm::length(c.second_derivative(0.0) - c.second_derivative(c.u_max())), 1e-7);
+    } else {
+      EXPECT_LT(glm::length(c.second_derivative(0.0)), 1e-9);
+      EXPECT_LT(glm::length(c.second_derivative(c.u_max())), 1e-9);
+    }
+  }
+}
+
+TEST(BSpline, ApproximatingUsesConsecutiveDeBoorPointsAndIsC2) {
+  const auto d = uneven_points(3, 6);
+  const Curve open = Curve::bspline_approximating(d, false);
+  ASSERT_EQ(open.segment_count(), 3);
+  EXPECT_LT(glm::length(open.position(0.0) - (d[0] + 4.0 * d[1] + d[2]) / 6.0), kTight);
+  for (int i = 1; i < 3; ++i) EXPECT_LT(glm::length(open.second_derivative(i - 1e-13) - open.second_derivative(i + 1e-13)), 1e-7);
+  const Curve loop = Curve::bspline_approximating(d, true);
+  EXPECT_EQ(loop.segment_count(), 6);
+  EXPECT_LT(glm::length(loop.position(0.0) - loop.position(6.0)), kTight);
+  EXPECT_TRUE(loop.key_params().empty());
+}
+
+TEST(Bezier, ChainsCubicSegmentsThroughEveryThirdPoint) {
+  const auto p = uneven_points(4, 7);
+  const Curve c = Curve::bezier(p, false);
+  ASSERT_EQ(c.segment_count(), 2);
+  EXPECT_LT(glm::length(c.position(0.0) - p[0]), kTight);
+  EXPECT_LT(glm::length(c.position(1.0) - p[3]), kTight);
+  EXPECT_LT(glm::length(c.position(2.0) - p[6]), kTight);
+  EXPECT_LT(glm::length(c.derivative(0.0) - 3.0 * (p[1] - p[0])), 1e-12);
+  EXPECT_EQ(c.key_params(), (std::vector<double>{0.0, 1.0, 2.0}));
+  const std::vector<glm::dvec3> six(p.begin(), p.begin() + 6);
+  const Curve loop = Curve::bezier(six, true);
+  ASSERT_EQ(loop.segment_count(), 2);
+  EXPECT_LT(glm::length(loop.position(2.0) - p[0]), kTight);
+  // A doubled end control point gives C' = 0 there, but the tangent stays defined.
+  std::vector<glm::dvec3> q = {{0, 0, 0}, {0, 0, 0}, {1, 1, 0}, {2, 0, 0}};
+  const Curve cusp = Curve::bezier(q, false);
+  const glm::dvec3 t = cusp.tangent(0.0);
+  EXPECT_NEAR(glm::length(t), 1.0, 1e-12);
+  EXPECT_GT(glm::dot(t, glm::normalize(glm::dvec3(1, 1, 0))), 0.99);
+  q = {{0, 0, 0}, {1, 1, 0}, {2, 0, 0}, {2, 0, 0}};
+  EXPECT_GT(glm::dot(Curve::bezier(q, false).tangent(1.0), glm::normalize(glm::dvec3(1, -1, 0))), 0.99);
+}
+
+TEST(Curve, EveryTypeSurvivesCoincidentPointsWithoutNaN) {
+  const std::vector<glm::dvec3> p = {{0, 0, 0}, {0, 0, 0}, {4, 0, 0}, {4, 0, 0}, {4, 0, 0}, {4, 3, 0}, {4, 3, 0}};
+  const std::vector<glm::dvec3> same(7, glm::dvec3(1, 2, 3));
+  for (const auto* pts : {&p, &same}) {
+    for (bool closed : {false, true}) {
+      const Curve curves[] = {Curve::linear(*pts, closed), Curve::catmull_rom(*pts, 0.5, closed),
+                              Curve::catmull_rom(*pts, 1.0, closed), Curve::kochanek_bartels(*pts, {}, closed),
+                              Curve::bspline_interpolating(*pts, closed), Curve::bspline_approximating(*pts, closed),
+                              Curve::bezier(*pts, closed)};
+      for (const Curve& c : curves) {
+        for (double u = 0.0; u <= std::max(c.u_max(), 0.5); u += 0.01) {
+          const glm::dvec3 v[] = {c.position(u), c.derivative(u), c.second_derivative(u), c.tangent(u)};
+          for (const auto& x : v) ASSERT_TRUE(std::isfinite(x.x + x.y + x.z)) << u;
+          EXPECT_NEAR(glm::length(c.tangent(u)), 1.0, 1e-9);
+        }
+      }
+    }
+  }
+  // Key parameters of merged points coincide.
+  const Curve c = Curve::catmull_rom(p, 0.5, false);
+  EXPECT_EQ(c.key_params(), (std::vector<double>{0, 0, 1, 1, 1, 2, 2}));
+}
+
+}  // namespace
+}  // namespace animation

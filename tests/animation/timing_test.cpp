@@ -4,9 +4,29 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace animation {
 namespace {
+
+TimingSpec ease_spec(double duration, Ease e, double in = 0.0, double out = 0.0) {
+  TimingSpec s;
+  s.duration = duration;
+  s.ease = e;
+  s.ease_in = in;
+  s.ease_out = out;
+  return s;
+}
+
+// Speed and acceleration are the derivatives of distance and speed (central differences).
+void expect_consistent_derivatives(const Timing& t, double from, double to, double tol) {
+  const double h = 1e-6;
+  for (double x = from + 0.0137; x < to - 0.01; x += 0.0731) {
+    EXPECT_NEAR((t.distance(x + h) - t.distance(x - h)) / (2 * h), t.speed(x), tol * (1 + std::abs(t.speed(x)))) << x;
+    EXPECT_NEAR((t.speed(x + h) - t.speed(x - h)) / (2 * h), t.acceleration(x), 1e3 * tol * (1 + std::abs(t.acceleration(x))))
+        << x;
+  }
+}
 
 TEST(Timing, EaseCurvesMatchTheirFormulas) {
   for (double x = 0.0; x <= 1.0; x += 0.03125) {
@@ -15,47 +35,113 @@ TEST(Timing, EaseCurvesMatchTheirFormulas) {
     const double par = x < 0.5 ? 2 * x * x : 1 - 2 * (1 - x) * (1 - x);
     EXPECT_NEAR(ease(Ease::kParabolic, x), par, 1e-15);
   }
+  // Peak speeds of the whole-duration eases: pi/2 (sine) and 2 (parabolic) times L / T.
+  EXPECT_NEAR(Timing(ease_spec(2.0, Ease::kSine), 10.0).speed(1.0), std::numbers::pi / 2 * 5.0, 1e-12);
+  EXPECT_NEAR(Timing(ease_spec(2.0, Ease::kParabolic), 10.0).speed(1.0), 2.0 * 5.0, 1e-12);
 }
 
-TEST(Timing, StartsAtZeroEndsAtOneAndNeverGoesBack) {
+TEST(Timing, EaseStartsAtZeroEndsAtPathLengthAndNeverGoesBack) {
   for (Ease e : {Ease::kLinear, Ease::kSine, Ease::kParabolic}) {
     for (auto [in, out] : {std::pair{0.0, 0.0}, std::pair{1.0, 1.0}, std::pair{0.5, 2.0}, std::pair{3.0, 0.0}}) {
-      const Timing t({.duration = 4.0, .ease = e, .ease_in = in, .ease_out = out});
-      EXPECT_EQ(t.fraction(0.0), 0.0);
-      EXPECT_NEAR(t.fraction(4.0), 1.0, 1e-15);
+      const Timing t(ease_spec(4.0, e, in, out), 25.0);
+      EXPECT_EQ(t.duration(), 4.0);
+      EXPECT_EQ(t.distance(0.0), 0.0);
+      EXPECT_NEAR(t.distance(4.0), 25.0, 1e-13);
       double last = 0.0;
       for (double x = 0.0; x <= 4.0; x += 0.001) {
-        const double f = t.fraction(x);
-        EXPECT_GE(f, last - 1e-15);
-        last = f;
+        const double d = t.distance(x);
+        EXPECT_GE(d, last - 1e-13);
+        last = d;
       }
-      EXPECT_EQ(t.fraction(-1.0), 0.0);
-      EXPECT_EQ(t.fraction(5.0), 1.0);
+      EXPECT_EQ(t.distance(-1.0), 0.0);
+      EXPECT_EQ(t.distance(5.0), 25.0);
+      expect_consistent_derivatives(t, 0.0, 4.0, 1e-6);
     }
   }
 }
 
 TEST(Timing, RampsStartAndEndAtRestWithContinuousSpeed) {
-  for (Ease e : {Ease::kSine, Ease::kParabolic}) {
-    const Timing t({.duration = 4.0, .ease = e, .ease_in = 1.0, .ease_out = 1.5});
-    EXPECT_NEAR(t.fraction_rate(0.0), 0.0, 1e-12);
-    EXPECT_NEAR(t.fraction_rate(4.0), 0.0, 1e-12);
-    for (double join : {1.0, 2.5}) {
-      EXPECT_NEAR(t.fraction_rate(join - 1e-9), t.fraction_rate(join + 1e-9), 1e-7);
-    }
-    // The rate is the derivative of the fraction.
-    for (double x = 0.01; x < 4.0; x += 0.173) {
-      const double h = 1e-6;
-      EXPECT_NEAR((t.fraction(x + h) - t.fraction(x - h)) / (2 * h), t.fraction_rate(x), 1e-6) << x;
-    }
+  for (Ease e : {Ease::kSine, Ease::kParabolic, Ease::kLinear}) {
+    const Timing t(ease_spec(4.0, e, 1.0, 1.5), 30.0);
+    EXPECT_NEAR(t.speed(0.0), 0.0, 1e-12);
+    EXPECT_NEAR(t.speed(4.0), 0.0, 1e-12);
+    for (double join : {1.0, 2.5}) EXPECT_NEAR(t.speed(join - 1e-9), t.speed(join + 1e-9), 1e-6);
+    // Cruise: constant speed, zero acceleration.
+    EXPECT_NEAR(t.speed(1.5), t.speed(2.2), 1e-12);
+    EXPECT_EQ(t.acceleration(1.7), 0.0);
   }
 }
 
 TEST(Timing, HalfDurationRampsReproduceWholeDurationEases) {
   for (Ease e : {Ease::kSine, Ease::kParabolic}) {
-    const Timing ramps({.duration = 2.0, .ease = e, .ease_in = 1.0, .ease_out = 1.0});
-    const Timing whole({.duration = 2.0, .ease = e});
-    for (double x = 0.0; x <= 2.0; x += 0.01) EXPECT_NEAR(ramps.fraction(x), whole.fraction(x), 1e-12) << x;
+    const Timing ramps(ease_spec(2.0, e, 1.0, 1.0), 1.0);
+    const Timing whole(ease_spec(2.0, e), 1.0);
+    for (double x = 0.0; x <= 2.0; x += 0.01) EXPECT_NEAR(ramps.distance(x), whole.distance(x), 1e-12) << x;
+  }
+}
+
+TEST(Timing, KeyTimesPutTheCameraAtEachKeyOnTimeMovingForwardWithContinuousSpeed) {
+  TimingSpec s;
+  s.mode = TimingSpec::Mode::kKeyTimes;
+  s.key_times = {0.5, 1.0, 3.0, 3.5, 6.0};
+  const std::vector<double> keys = {0.0, 10.0, 12.0, 12.0, 40.0};  // keys 2 and 3 coincide: a hold
+  const Timing t(s, 40.0, keys);
+  EXPECT_EQ(t.duration(), 6.0);
+  for (std::size_t i = 0; i < keys.size(); ++i) EXPECT_NEAR(t.distance(s.key_times[i]), keys[i], 1e-12) << i;
+  EXPECT_EQ(t.distance(0.2), 0.0);  // waits at the first key
+  EXPECT_EQ(t.distance(7.0), 40.0);
+  for (double x = 3.0; x <= 3.5; x += 0.05) EXPECT_NEAR(t.distance(x), 12.0, 1e-12);  // holds
+  double last = 0.0;
+  for (double x = 0.0; x <= 6.5; x += 0.0005) {
+    const double d = t.distance(x);
+    EXPECT_GE(d, last - 1e-12);
+    EXPECT_GE(t.speed(x), -1e-12);
+    last = d;
+  }
+  for (double key : s.key_times) EXPECT_NEAR(t.speed(key - 1e-9), t.speed(key + 1e-9), 1e-6) << key;
+  expect_consistent_derivatives(t, 0.5, 6.0, 1e-6);
+}
+
+TEST(Timing, SpeedKeysIntegrateToDistanceAndStopAtThePathEnd) {
+  TimingSpec s;
+  s.mode = TimingSpec::Mode::kSpeed;
+  s.duration = 0.0;  // until the end is reached
+  s.speed = {{0.0, 0.0}, {2.0, 10.0}, {4.0, 10.0}};
+  const Timing t(s, 50.0);
+  EXPECT_NEAR(t.distance(2.0), 10.0, 1e-12);  // area under 0 -> 10 m/s over 2 s
+  EXPECT_NEAR(t.distance(4.0), 30.0, 1e-12);
+  EXPECT_NEAR(t.duration(), 6.0, 1e-12);      // 20 m more at 10 m/s after the last key
+  EXPECT_NEAR(t.distance(6.0), 50.0, 1e-12);
+  EXPECT_EQ(t.distance(9.0), 50.0);
+  EXPECT_EQ(t.speed(7.0), 0.0);               // stopped at the end
+  EXPECT_NEAR(t.acceleration(1.0), 5.0, 1e-12);
+  expect_consistent_derivatives(t, 0.0, 5.9, 1e-6);
+
+  s.duration = 3.0;  // an explicit duration wins
+  EXPECT_EQ(Timing(s, 50.0).duration(), 3.0);
+  s.duration = 0.0;
+  s.speed = {{0.0, 1.0}, {1.0, 0.0}};  // never reaches the end: lasts until the last key
+  const Timing stuck(s, 50.0);
+  EXPECT_EQ(stuck.duration(), 1.0);
+  EXPECT_NEAR(stuck.distance(5.0), 0.5, 1e-12);
+}
+
+TEST(Timing, DegenerateSpecsNeverGiveNaN) {
+  TimingSpec s = ease_spec(-1.0, Ease::kSine, 5.0, 5.0);
+  const Timing a(s, std::nan(""));
+  TimingSpec k;
+  k.mode = TimingSpec::Mode::kKeyTimes;
+  const Timing b(k, 10.0);
+  TimingSpec v;
+  v.mode = TimingSpec::Mode::kSpeed;
+  const Timing c(v, 0.0);
+  for (const Timing* t : {&a, &b, &c}) {
+    for (double x : {-1.0, 0.0, 0.5, 2.0, 1e9}) {
+      EXPECT_TRUE(std::isfinite(t->distance(x)));
+      EXPECT_TRUE(std::isfinite(t->speed(x)));
+      EXPECT_TRUE(std::isfinite(t->acceleration(x)));
+    }
+    EXPECT_TRUE(std::isfinite(t->duration()));
   }
 }
 

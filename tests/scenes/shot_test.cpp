@@ -92,10 +92,9 @@ TEST(Shot, WrongTypesAndRangesNameTheValue) {
 }
 
 TEST(Shot, FeaturesOfLaterVersionsAreRejectedExplicitly) {
-  const InputError e = error_of(with("\"catmull-rom\"", "\"bspline\""));
-  EXPECT_EQ(e.where(), "/camera/path/type");
+  const InputError e = error_of(with("\"mode\": \"focus\"", "\"mode\": \"secant\""));
+  EXPECT_EQ(e.where(), "/camera/look/mode");
   EXPECT_NE(std::string(e.what()).find("not supported by this version"), std::string::npos);
-  EXPECT_EQ(error_of(with("\"mode\": \"focus\"", "\"mode\": \"secant\"")).where(), "/camera/look/mode");
   EXPECT_EQ(error_of(with("\"direct\"", "\"path\"")).where(), "/output/integrator");
   EXPECT_EQ(error_of(with("\"fov_y\":  50", "\"fov_y\": 50, \"roll_deg\": [[0, 1]]")).where(), "/camera/roll_deg");
 }
