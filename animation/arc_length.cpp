@@ -224,7 +224,8 @@ double ArcLength::newton_inverse(double s) const {
 
 double ArcLength::param_at_distance(double s) const {
   if (!(length_ > 0.0)) return 0.0;
-  s = std::clamp(s, 0.0, length_);
+  if (s >= length_) return curve_.u_max();
+  s = std::max(s, 0.0);
   switch (spec_.method) {
     case ArcLengthMethod::kNewton: return newton_inverse(s);
     case ArcLengthMethod::kTableS: {

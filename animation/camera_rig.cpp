@@ -29,20 +29,31 @@ std::size_t key_count(const PathSpec& spec) {
   return n + (spec.closed ? 1 : 0);
 }
 
-Timing CameraRig::make_timing(const RigSpec& spec, const ArcLength& arc) {
-  std::vector<double> key_distances;
-  for (double u : arc.curve().key_params()) key_distances.push_back(arc.distance_at_param(u));
+Timing CameraRig::make_timing(const RigSpec& spec, const ArcLength& arc, std::vector<double>& key_distances) {
+  key_distances.clear();
+  for (double u : arc.curve().key_params()) {
+    key_distances.push_back(std::max(arc.distance_at_param(u), key_distances.empty() ? 0.0 : key_distances.back()));
+  }
   return Timing(spec.timing, arc.length(), key_distances);
 }
 
 CameraRig::CameraRig(const RigSpec& spec)
-    : spec_(spec), arc_(make_curve(spec.path), spec.path.arc_length), timing_(make_timing(spec_, arc_)) {}
+    : spec_(spec), arc_(make_curve(spec.path), spec.path.arc_length), timing_(make_timing(spec_, arc_, key_s_)) {}
+
+double CameraRig::param_at(double distance) const {
+  // Exactly on a key (as key_times timing gives at key times): its parameter, exactly.
+  const auto it = std::lower_bound(key_s_.begin(), key_s_.end(), distance);
+  if (it != key_s_.end() && *it == distance) {
+    return arc_.curve().key_params()[static_cast<std::size_t>(it - key_s_.begin())];
+  }
+  return arc_.param_at_distance(distance);
+}
 
 Pose CameraRig::pose(double t) const {
   Pose p;
   p.time = t;
   p.distance = timing_.distance(t);
-  const double u = arc_.param_at_distance(p.distance);
+  const double u = param_at(p.distance);
   const Curve& c = arc_.curve();
   p.position = c.position(u);
   p.fov_y_rad = spec_.fov_y_rad;

@@ -84,10 +84,12 @@ class CameraRig {
   const Timing& timing() const { return timing_; }
 
  private:
-  static Timing make_timing(const RigSpec& spec, const ArcLength& arc);
+  static Timing make_timing(const RigSpec& spec, const ArcLength& arc, std::vector<double>& key_distances);
+  double param_at(double distance) const;
 
   RigSpec spec_;
   ArcLength arc_;
+  std::vector<double> key_s_;  // arc length of each key (non-decreasing), parallel to key_params()
   Timing timing_;
 };
 

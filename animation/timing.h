@@ -40,6 +40,16 @@ struct TimingSpec {
   double ease_out = 0.0;  // seconds, >= 0, ease_in + ease_out <= duration
   std::vector<double> key_times;  // kKeyTimes: strictly increasing, one per key distance
   std::vector<glm::dvec2> speed;  // kSpeed: (t, metres per second >= 0), t strictly increasing
+
+  // A kEase spec: `duration` seconds with `ease`, optional ramps.
+  static TimingSpec eased(double duration, Ease ease, double ease_in = 0.0, double ease_out = 0.0) {
+    TimingSpec s;
+    s.duration = duration;
+    s.ease = ease;
+    s.ease_in = ease_in;
+    s.ease_out = ease_out;
+    return s;
+  }
 };
 
 class Timing {

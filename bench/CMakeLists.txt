@@ -2,3 +2,7 @@
 add_executable(flythrough_bench render_bench.cpp)
 target_link_libraries(flythrough_bench PRIVATE flythrough::renderer flythrough::scenes flythrough::animation
   TBB::tbb flythrough_warnings)
+
+find_package(benchmark CONFIG REQUIRED)
+add_executable(flythrough_animation_bench animation_bench.cpp)
+target_link_libraries(flythrough_animation_bench PRIVATE flythrough::animation benchmark::benchmark flythrough_warnings)

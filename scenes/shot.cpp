@@ -268,19 +268,33 @@ int Shot::last_frame() const { return output.frames ? output.frames->second : fr
 
 Shot parse_shot(const std::string& text, const std::string& file, const std::filesystem::path& base_dir) {
   nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.byte is the offset of the error; turn it into line:column for humans.
+  auto line_column = [&](std::size_t byte) {
     std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+    for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
       if (text[i] == '\n') ++line, col = 1;
       else ++col;
     }
-    std::string what = e.what();
+    return "line " + std::to_string(line) + ", column " + std::to_string(col);
+  };
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is one past the offending character.
+    const std::string what = e.what();
     const auto pos = what.find("syntax error");
-    throw InputError(file, "line " + std::to_string(line) + ", column " + std::to_string(col),
+    throw InputError(file, line_column(e.byte > 0 ? e.byte - 1 : 0),
                      "invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const nlohmann::json::exception& e) {
+    // E.g. "number overflow parsing '1e999'": locate the quoted token in the text.
+    const std::string what = e.what();
+    const auto q1 = what.find('\''), q2 = what.rfind('\'');
+    std::string where;
+    if (q1 != std::string::npos && q2 > q1) {
+      const auto at = text.find(what.substr(q1 + 1, q2 - q1 - 1));
+      if (at != std::string::npos) where = line_column(at);
+    }
+    const auto bracket = what.find("] ");
+    throw InputError(file, where, "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
   const JsonObject root(doc, "", file);
   Shot shot;
@@ -313,7 +327,7 @@ Shot default_shot() {
   c.path.alpha = 0.5;
   c.path.points = {{62.0, 80.0, 112.0}, {18.0, 54.0, 52.0}, {18.0, 14.0, 20.0},
                    {-6.0, 10.0, 18.0},  {-18.0, 11.0, 4.0},  {-22.0, 26.0, -22.0}};
-  c.timing = {.duration = 4.0, .ease = animation::Ease::kSine, .ease_in = 1.0, .ease_out = 1.0};
+  c.timing = animation::TimingSpec::eased(4.0, animation::Ease::kSine, 1.0, 1.0);
   c.look = {.mode = animation::LookSpec::Mode::kFocus, .target = {0.0, kCityDomeY, 0.0}};
   c.up = {.vector = {0.0, 1.0, 0.0}};
   c.fov_y_rad = 55.0 * kDegToRad;

@@ -146,7 +146,9 @@ TEST(ArcLength, ChordsEqualTheStepOnPolylines) {
     const glm::dvec3 x = al.curve().position(al.param_at_distance(k * step));
     // Steps that turn a corner are shorter as chords; straight ones must equal the step.
     const glm::dvec3 d = glm::abs(x - prev);
-    if ((d.x > 0) + (d.y > 0) + (d.z > 0) == 1) EXPECT_NEAR(glm::length(x - prev), step, 1e-7 * step) << k;
+    if ((d.x > 0) + (d.y > 0) + (d.z > 0) == 1) {
+      EXPECT_NEAR(glm::length(x - prev), step, 1e-7 * step) << k;
+    }
     prev = x;
   }
 }

@@ -12,7 +12,7 @@ RigSpec focus_rig() {
   RigSpec s;
   s.path.type = PathType::kCatmullRom;
   s.path.points = {{20, 5, 30}, {10, 8, 5}, {-5, 3, -10}, {-20, 12, -2}};
-  s.timing = {.duration = 3.0, .ease = Ease::kSine, .ease_in = 1.0, .ease_out = 1.0};
+  s.timing = TimingSpec::eased(3.0, Ease::kSine, 1.0, 1.0);
   s.look = {.mode = LookSpec::Mode::kFocus, .target = {0, 1, 0}};
   s.up = {.vector = {0, 1, 0}};
   return s;
@@ -68,6 +68,64 @@ TEST(CameraRig, TangentModeLooksAlongTravelAndTargetAtCameraFallsBack) {
   const Pose q = at_target.pose(0.0);  // camera sits on the target
   EXPECT_TRUE(std::isfinite(q.orientation.w));
   EXPECT_NEAR(glm::length(q.forward()), 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace animation
+
+namespace animation {
+namespace {
+
+TEST(CameraRig, KeyTimesPutTheCameraOnEachPointAtItsTime) {
+  const std::vector<glm::dvec3> pts = {{0, 2, 0}, {10, 3, 4}, {10, 3, 4}, {20, 5, -6}, {25, 2, 3}};
+  for (PathType type : {PathType::kLinear, PathType::kCatmullRom, PathType::kKochanekBartels, PathType::kBSpline}) {
+    for (bool closed : {false, true}) {
+      RigSpec s;
+      s.path.type = type;
+      s.path.points = pts;
+      s.path.closed = closed;
+      s.timing.mode = TimingSpec::Mode::kKeyTimes;
+      s.timing.key_times = {0.0, 1.0, 1.5, 3.0, 4.0};
+      if (closed) s.timing.key_times.push_back(5.0);
+      ASSERT_EQ(s.timing.key_times.size(), key_count(s.path));
+      const CameraRig rig(s);
+      EXPECT_EQ(rig.duration(), closed ? 5.0 : 4.0);
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        EXPECT_LT(glm::length(rig.pose(s.timing.key_times[i]).position - pts[i]), 1e-9)
+            << static_cast<int>(type) << " closed " << closed << " key " << i;
+      }
+      if (closed) {
+        EXPECT_LT(glm::length(rig.pose(5.0).position - pts[0]), 1e-9);
+      }
+      // Keys 1 and 2 coincide: the camera holds between their times.
+      EXPECT_LT(glm::length(rig.pose(1.25).position - pts[1]), 1e-9);
+    }
+  }
+}
+
+TEST(CameraRig, BezierKeyTimesUseOnCurvePoints) {
+  RigSpec s;
+  s.path.type = PathType::kBezier;
+  s.path.points = {{0, 0, 0}, {3, 0, 0}, {6, 3, 0}, {6, 6, 0}, {6, 9, 0}, {3, 12, 0}, {0, 12, 0}};
+  s.timing.mode = TimingSpec::Mode::kKeyTimes;
+  s.timing.key_times = {0.0, 2.0, 3.0};
+  ASSERT_EQ(key_count(s.path), 3u);
+  const CameraRig rig(s);
+  EXPECT_LT(glm::length(rig.pose(2.0).position - glm::dvec3(6, 6, 0)), 1e-9);
+  EXPECT_LT(glm::length(rig.pose(3.0).position - glm::dvec3(0, 12, 0)), 1e-9);
+}
+
+TEST(CameraRig, SpeedTimingMovesAtTheGivenSpeed) {
+  RigSpec s;
+  s.path.type = PathType::kLinear;
+  s.path.points = {{0, 0, 0}, {100, 0, 0}};
+  s.timing.mode = TimingSpec::Mode::kSpeed;
+  s.timing.duration = 0.0;
+  s.timing.speed = {{0.0, 20.0}};
+  const CameraRig rig(s);
+  EXPECT_NEAR(rig.duration(), 5.0, 1e-12);
+  EXPECT_NEAR(rig.pose(2.0).position.x, 40.0, 1e-9);
+  EXPECT_NEAR(rig.pose(2.0).distance, 40.0, 1e-12);
 }
 
 }  // namespace

@@ -10,12 +10,7 @@ namespace animation {
 namespace {
 
 TimingSpec ease_spec(double duration, Ease e, double in = 0.0, double out = 0.0) {
-  TimingSpec s;
-  s.duration = duration;
-  s.ease = e;
-  s.ease_in = in;
-  s.ease_out = out;
-  return s;
+  return TimingSpec::eased(duration, e, in, out);
 }
 
 // Speed and acceleration are the derivatives of distance and speed (central differences).

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -99,6 +100,71 @@ TEST(Shot, FeaturesOfLaterVersionsAreRejectedExplicitly) {
   EXPECT_EQ(error_of(with("\"fov_y\":  50", "\"fov_y\": 50, \"roll_deg\": [[0, 1]]")).where(), "/camera/roll_deg");
 }
 
+// A shot whose camera.path and camera.timing are replaced.
+std::string with_path_timing(const std::string& path, const std::string& timing) {
+  return R"({"scene": {"builtin": "city"}, "camera": {"path": )" + path + R"(, "timing": )" + timing + "}}";
+}
+
+TEST(Shot, EveryPathTypeAndTimingModeParses) {
+  const char* five = R"([[0,0,0],[1,0,0],[2,1,0],[3,1,1],[4,0,1]])";
+  const char* seven = R"([[0,0,0],[1,0,0],[2,1,0],[3,1,1],[4,0,1],[5,0,2],[6,1,2]])";
+  const std::string paths[] = {
+      std::string(R"({"type": "linear", "points": )") + five + "}",
+      std::string(R"({"type": "catmull-rom", "alpha": 1, "closed": true, "points": )") + five + "}",
+      std::string(R"({"type": "kochanek-bartels", "tcb": [[0,0,0],[0.5,0,0],[0,-1,0],[0,0,1],[0,0,0]], "points": )") + five + "}",
+      std::string(R"({"type": "bspline", "points": )") + five + "}",
+      std::string(R"({"type": "bspline", "interpolate": false, "points": )") + five + "}",
+      std::string(R"({"type": "bezier", "points": )") + seven + R"(, "arc_length": {"method": "table-s", "table_size": 16}})"};
+  for (const auto& p : paths) {
+    EXPECT_NO_THROW(parse_shot(with_path_timing(p, R"({"duration": 3, "ease": "parabolic"})"), "s.json", "/")) << p;
+    EXPECT_NO_THROW(parse_shot(with_path_timing(p, R"({"speed": [[0, 1], [2, 3]]})"), "s.json", "/")) << p;
+  }
+  const Shot keys = parse_shot(with_path_timing(paths[0], R"({"key_times": [0, 1, 2, 4, 5]})"), "s.json", "/");
+  EXPECT_EQ(keys.camera.timing.mode, animation::TimingSpec::Mode::kKeyTimes);
+  EXPECT_EQ(keys.duration, 5.0);
+  EXPECT_EQ(keys.frame_count(), 120);
+  const Shot closed = parse_shot(with_path_timing(paths[1], R"({"key_times": [0, 1, 2, 3, 4, 6]})"), "s.json", "/");
+  EXPECT_EQ(closed.duration, 6.0);
+  const Shot bez = parse_shot(with_path_timing(paths[5], R"({"key_times": [0, 1, 3]})"), "s.json", "/");
+  EXPECT_EQ(bez.camera.path.arc_length.method, animation::ArcLengthMethod::kTableS);
+  // speed without duration lasts until the path's end.
+  const Shot sp = parse_shot(with_path_timing(paths[0], R"({"speed": [[0, 2]]})"), "s.json", "/");
+  EXPECT_NEAR(sp.duration, animation::CameraRig(sp.camera).path_length() / 2.0, 1e-9);
+}
+
+TEST(Shot, PathAndTimingRulesNameTheOffendingValue) {
+  const char* five = R"([[0,0,0],[1,0,0],[2,1,0],[3,1,1],[4,0,1]])";
+  const std::string lin = std::string(R"({"type": "linear", "points": )") + five + "}";
+  const std::string dur = R"({"duration": 2})";
+  auto where = [](const std::string& text) { return error_of(text).where(); };
+  EXPECT_EQ(where(with_path_timing(R"({"type": "linear", "points": [[0,0,0]]})", dur)), "/camera/path/points");
+  EXPECT_EQ(where(with_path_timing(R"({"type": "bezier", "points": )" + std::string(five) + "}", dur)), "/camera/path/points");
+  EXPECT_EQ(where(with_path_timing(R"({"type": "bspline", "interpolate": false, "points": [[0,0,0],[1,0,0],[2,0,0]]})", dur)),
+            "/camera/path/points");
+  EXPECT_EQ(where(with_path_timing(R"({"type": "kochanek-bartels", "tcb": [[0,0,0]], "points": )" + std::string(five) + "}", dur)),
+            "/camera/path/tcb");
+  EXPECT_EQ(where(with_path_timing(R"({"type": "kochanek-bartels", "tcb": [[0,0,0],[0,0,0],[0,2,0],[0,0,0],[0,0,0]], "points": )" +
+                                   std::string(five) + "}", dur)),
+            "/camera/path/tcb/2/1");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"key_times": [0, 1, 2, 3]})")), "/camera/timing/key_times");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"key_times": [0, 1, 1, 3, 4]})")), "/camera/timing/key_times/2");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"key_times": [0, 1, 2, 3, 4], "duration": 4})")), "/camera/timing/duration");
+  EXPECT_EQ(where(with_path_timing(R"({"type": "bspline", "interpolate": false, "points": )" + std::string(five) + "}",
+                                   R"({"key_times": [0, 1, 2, 3, 4]})")),
+            "/camera/timing/key_times");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"speed": [[0, 1], [1, -1]]})")), "/camera/timing/speed/1/1");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"speed": [[1, 1], [1, 2]]})")), "/camera/timing/speed/1/0");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"speed": [[0, 1]], "ease": "sine"})")), "/camera/timing/ease");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"speed": [[0, 1]], "key_times": [0, 1, 2, 3, 4]})")), "/camera/timing/speed");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"duration": 0})")), "/camera/timing/duration");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"duration": 2, "ease_in": 3})")), "/camera/timing/ease_in");
+  const InputError overflow = error_of(with_path_timing(lin, "{\n\"duration\": 1e999}"));
+  EXPECT_EQ(overflow.where(), "line 2, column 13") << overflow.what();
+  EXPECT_NE(std::string(overflow.what()).find("number overflow"), std::string::npos);
+  EXPECT_EQ(where(with_path_timing(R"({"type": "linear", "points": )" + std::string(five) + R"(, "arc_length": {"method": "exact"}})", dur)),
+            "/camera/path/arc_length/method");
+}
+
 TEST(Shot, MalformedJsonReportsLineAndColumn) {
   const InputError e = error_of("{\n  \"scene\": {\"builtin\": \"city\"},\n  \"camera\": [1,,2]\n}");
   EXPECT_EQ(e.where().rfind("line 3", 0), 0u) << e.where();
@@ -129,10 +195,17 @@ TEST(Shot, ShippedExamplesParse) {
   int n = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".json") continue;
-    EXPECT_NO_THROW(load_shot(entry.path())) << entry.path();
+    Shot shot;
+    ASSERT_NO_THROW(shot = load_shot(entry.path())) << entry.path();
+    const animation::CameraRig rig(shot.camera);
+    for (int f = shot.first_frame(); f <= shot.last_frame(); ++f) {
+      const animation::Pose p = rig.pose(shot.frame_time(f));
+      ASSERT_TRUE(std::isfinite(p.position.x + p.position.y + p.position.z)) << entry.path() << " frame " << f;
+      ASSERT_NEAR(glm::length(p.orientation), 1.0, 1e-12) << entry.path() << " frame " << f;
+    }
     ++n;
   }
-  EXPECT_GE(n, 1);
+  EXPECT_GE(n, 6);  // one per path type and timing mode
 }
 
 }  // namespace
