@@ -30,9 +30,11 @@
 
 namespace {
 
-double best_seconds(int repeats, const std::function<void()>& fn) {
+// Best wall time of `fn` over `repeats` runs; `setup` runs before each, untimed.
+double best_seconds(int repeats, const std::function<void()>& fn, const std::function<void()>& setup = [] {}) {
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < repeats; ++i) {
+    setup();
     const auto t0 = std::chrono::steady_clock::now();
     fn();
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -92,16 +94,16 @@ int main(int argc, char** argv) {
     tbb::parallel_for(std::size_t{0}, fresh.size(), [&](std::size_t t) { fn(fresh[t]); });
   };
 
-  const double single = best_seconds(repeats, [&] {
-    reset();
-    over_tiles([&](std::vector<renderer::RayHit>& rays) {
-      for (auto& r : rays) scene.intersect1(r);
-    });
-  });
-  const double batched = best_seconds(repeats, [&] {
-    reset();
-    over_tiles([&](std::vector<renderer::RayHit>& rays) { scene.intersect(rays, true); });
-  });
+  const double single = best_seconds(
+      repeats,
+      [&] {
+        over_tiles([&](std::vector<renderer::RayHit>& rays) {
+          for (auto& r : rays) scene.intersect1(r);
+        });
+      },
+      reset);
+  const double batched = best_seconds(
+      repeats, [&] { over_tiles([&](std::vector<renderer::RayHit>& rays) { scene.intersect(rays, true); }); }, reset);
 
   // Shadow rays from the batched hits towards the sun.
   const glm::vec3 sun = glm::normalize(desc.sun.direction);
@@ -122,16 +124,21 @@ int main(int argc, char** argv) {
     n_shadow += shadow[t].size();
   }
   auto shadow_work = shadow;
-  const double shadow_single = best_seconds(repeats, [&] {
-    shadow_work = shadow;
-    tbb::parallel_for(std::size_t{0}, shadow_work.size(), [&](std::size_t t) {
-      for (auto& r : shadow_work[t]) scene.occluded1(r);
-    });
-  });
-  const double shadow_batched = best_seconds(repeats, [&] {
-    shadow_work = shadow;
-    tbb::parallel_for(std::size_t{0}, shadow_work.size(), [&](std::size_t t) { scene.occluded(shadow_work[t], true); });
-  });
+  const auto reset_shadow = [&] { shadow_work = shadow; };
+  const double shadow_single = best_seconds(
+      repeats,
+      [&] {
+        tbb::parallel_for(std::size_t{0}, shadow_work.size(), [&](std::size_t t) {
+          for (auto& r : shadow_work[t]) scene.occluded1(r);
+        });
+      },
+      reset_shadow);
+  const double shadow_batched = best_seconds(
+      repeats,
+      [&] {
+        tbb::parallel_for(std::size_t{0}, shadow_work.size(), [&](std::size_t t) { scene.occluded(shadow_work[t], true); });
+      },
+      reset_shadow);
 
   renderer::FrameStats stats;
   const renderer::RenderSettings settings{.spp = 4, .sky_samples = 4, .frame = static_cast<std::uint32_t>(frame)};
