@@ -5,6 +5,8 @@ add_library(flythrough_animation
   arc_length.cpp
   timing.cpp
   rotation.cpp
+  orientation_track.cpp
+  frames.cpp
   camera_rig.cpp)
 add_library(flythrough::animation ALIAS flythrough_animation)
 target_include_directories(flythrough_animation PUBLIC ${PROJECT_SOURCE_DIR})

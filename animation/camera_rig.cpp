@@ -5,8 +5,21 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace animation {
+namespace {
+
+// sin of the half-angle of the degenerate cone around the up hint (2 degrees).
+const double kConeSin = std::sin(2.0 * 3.14159265358979323846 / 180.0);
+
+double sin_between(const glm::dvec3& a, const glm::dvec3& b) {
+  const double la = glm::length(a), lb = glm::length(b);
+  if (!(la > 0.0) || !(lb > 0.0)) return 0.0;
+  return glm::length(glm::cross(a / la, b / lb));
+}
+
+}  // namespace
 
 Curve make_curve(const PathSpec& spec) {
   switch (spec.type) {
@@ -29,18 +42,18 @@ std::size_t key_count(const PathSpec& spec) {
   return n + (spec.closed ? 1 : 0);
 }
 
-Timing CameraRig::make_timing(const RigSpec& spec, const ArcLength& arc, std::vector<double>& key_distances) {
+Timing PathMotion::make_timing(const TimingSpec& spec, const ArcLength& arc, std::vector<double>& key_distances) {
   key_distances.clear();
   for (double u : arc.curve().key_params()) {
     key_distances.push_back(std::max(arc.distance_at_param(u), key_distances.empty() ? 0.0 : key_distances.back()));
   }
-  return Timing(spec.timing, arc.length(), key_distances);
+  return Timing(spec, arc.length(), key_distances);
 }
 
-CameraRig::CameraRig(const RigSpec& spec)
-    : spec_(spec), arc_(make_curve(spec.path), spec.path.arc_length), timing_(make_timing(spec_, arc_, key_s_)) {}
+PathMotion::PathMotion(const PathSpec& path, const TimingSpec& timing)
+    : arc_(make_curve(path), path.arc_length), timing_(make_timing(timing, arc_, key_s_)) {}
 
-double CameraRig::param_at(double distance) const {
+double PathMotion::param_at(double distance) const {
   // Exactly on a key (as key_times timing gives at key times): its parameter, exactly.
   const auto it = std::lower_bound(key_s_.begin(), key_s_.end(), distance);
   if (it != key_s_.end() && *it == distance) {
@@ -49,22 +62,153 @@ double CameraRig::param_at(double distance) const {
   return arc_.param_at_distance(distance);
 }
 
+CameraRig::CameraRig(const RigSpec& spec) : spec_(spec), motion_(spec.path, spec.timing) {
+  if (spec_.look.mode == LookSpec::Mode::kFocus && spec_.look.target_path) target_.emplace(*spec_.look.target_path, spec_.timing);
+  if (spec_.up.mode == UpSpec::Mode::kCurve && spec_.up.path) up_curve_.emplace(*spec_.up.path, spec_.timing);
+  if (spec_.up.mode == UpSpec::Mode::kFrenet) frenet_.emplace(motion_.arc_length().curve(), spec_.up.vector);
+  if (spec_.up.mode == UpSpec::Mode::kRmf) rmf_.emplace(motion_.arc_length().curve(), spec_.up.vector);
+  if (spec_.look.mode == LookSpec::Mode::kKeys) {
+    std::vector<glm::dquat> q = spec_.look.quaternions;
+    if (q.empty()) {
+      for (const glm::dvec3& e : spec_.look.euler) q.push_back(quat_from_euler(spec_.look.order, e));
+    }
+    keys_ = OrientationTrack(spec_.look.key_times, q, spec_.look.interpolation, spec_.look.order, spec_.look.euler);
+  }
+  roll_ = ScalarTrack(spec_.roll_keys);
+  fov_ = spec_.fov_keys.empty() ? ScalarTrack(spec_.fov_y_rad) : ScalarTrack(spec_.fov_keys);
+  if (spec_.look.mode != LookSpec::Mode::kKeys) find_cones();
+}
+
+void CameraRig::view_and_hint(double t, double s, double u, const glm::dvec3& position, glm::dvec3& view,
+                              glm::dvec3& hint) const {
+  const ArcLength& arc = motion_.arc_length();
+  const Curve& c = arc.curve();
+  const glm::dvec3 travel = c.tangent(u);
+  const double scale = std::max(1.0, glm::length(position));
+  view = travel;
+  switch (spec_.look.mode) {
+    case LookSpec::Mode::kFocus: {
+      const glm::dvec3 f = target_ ? target_->position(t) : spec_.look.target;
+      if (glm::length(f - position) > 1e-12 * std::max(scale, glm::length(f))) view = f - position;
+      break;
+    }
+    case LookSpec::Mode::kSecant: {
+      const double L = arc.length();
+      double s2 = s + spec_.look.ahead;
+      glm::dvec3 p2;
+      if (spec_.path.closed && L > 0.0) {
+        s2 = std::fmod(s2, L);
+        p2 = c.position(arc.param_at_distance(s2));
+      } else if (s2 <= L) {
+        p2 = c.position(arc.param_at_distance(s2));
+      } else {
+        p2 = c.position(c.u_max()) + (s2 - L) * c.tangent(c.u_max());
+      }
+      if (glm::length(p2 - position) > 1e-12 * scale) view = p2 - position;
+      break;
+    }
+    case LookSpec::Mode::kTangent:
+    case LookSpec::Mode::kKeys: break;
+  }
+  switch (spec_.up.mode) {
+    case UpSpec::Mode::kWorld: hint = spec_.up.vector; break;
+    case UpSpec::Mode::kCurve: hint = up_curve_ ? up_curve_->position(t) - position : spec_.up.vector; break;
+    case UpSpec::Mode::kFrenet: hint = frenet_->normal(u); break;
+    case UpSpec::Mode::kRmf: hint = rmf_->up(u); break;
+  }
+}
+
+glm::dquat CameraRig::frame(double t, double s, double u, const glm::dvec3& position) const {
+  glm::dvec3 view, hint;
+  view_and_hint(t, s, u, position, view, hint);
+  for (const Cone& cone : cones_) {
+    if (t > cone.t0 && t < cone.t1) {
+      // Inside a degenerate cone: the up of the minimal rotation between the boundary frames.
+      glm::dquat q;
+      if (cone.has0 && cone.has1) q = slerp(cone.q0, cone.q1, (t - cone.t0) / (cone.t1 - cone.t0));
+      else q = cone.has0 ? cone.q0 : cone.q1;
+      return look_rotation(view, q * glm::dvec3(0.0, 1.0, 0.0));
+    }
+  }
+  return look_rotation(view, hint);
+}
+
+void CameraRig::find_cones() {
+  const double T = duration();
+  if (!(T > 0.0)) return;
+  const int n = std::clamp(static_cast<int>(T * 960.0), 4096, 1 << 20);
+  auto degenerate = [&](double t) {
+    const double s = motion_.distance(t), u = motion_.param_at(s);
+    const glm::dvec3 p = motion_.arc_length().curve().position(u);
+    glm::dvec3 view, hint;
+    view_and_hint(t, s, u, p, view, hint);
+    return sin_between(view, hint) < kConeSin;
+  };
+  auto plain_frame = [&](double t) {
+    const double s = motion_.distance(t), u = motion_.param_at(s);
+    const glm::dvec3 p = motion_.arc_length().curve().position(u);
+    glm::dvec3 view, hint;
+    view_and_hint(t, s, u, p, view, hint);
+    return look_rotation(view, hint);
+  };
+  // Boundary between a and b (degenerate(a) != degenerate(b)) by bisection.
+  auto boundary = [&](double a, double b) {
+    const bool da = degenerate(a);
+    for (int i = 0; i < 50; ++i) {
+      const double m = 0.5 * (a + b);
+      if (degenerate(m) == da) a = m;
+      else b = m;
+    }
+    return da ? b : a;  // the non-degenerate side
+  };
+  bool inside = degenerate(0.0);
+  Cone cur{0.0, T, false, false, {}, {}};
+  double prev = 0.0;
+  for (int i = 1; i <= n; ++i) {
+    const double t = T * i / n;
+    const bool d = degenerate(t);
+    if (d != inside) {
+      const double b = boundary(prev, t);
+      if (d) {
+        cur = Cone{b, T, true, false, plain_frame(b), {}};
+      } else {
+        cur.t1 = b;
+        cur.has1 = true;
+        cur.q1 = plain_frame(b);
+        cones_.push_back(cur);
+      }
+      inside = d;
+    }
+    prev = t;
+  }
+  if (inside) {
+    cur.t1 = T + 1e9;  // holds to the end (and beyond)
+    if (cur.t0 == 0.0 && !cur.has0) {
+      // Degenerate for the whole shot: use the rotation-minimising frame's up as the hint.
+      cones_.clear();
+      return;
+    }
+    cones_.push_back(cur);
+  }
+  for (Cone& c : cones_) {
+    if (!c.has0 && c.t0 == 0.0) c.t0 = -1e9;  // holds from the start (and before)
+  }
+}
+
 Pose CameraRig::pose(double t) const {
   Pose p;
   p.time = t;
-  p.distance = timing_.distance(t);
-  const double u = param_at(p.distance);
-  const Curve& c = arc_.curve();
-  p.position = c.position(u);
-  p.fov_y_rad = spec_.fov_y_rad;
-
-  glm::dvec3 view = c.tangent(u);
-  if (spec_.look.mode == LookSpec::Mode::kFocus) {
-    const glm::dvec3 to_target = spec_.look.target - p.position;
-    const double scale = std::max({1.0, glm::length(spec_.look.target), glm::length(p.position)});
-    if (glm::length(to_target) > 1e-12 * scale) view = to_target;
+  p.distance = motion_.distance(t);
+  const double u = motion_.param_at(p.distance);
+  p.position = motion_.arc_length().curve().position(u);
+  p.fov_y_rad = std::clamp(fov_.value(t), 1e-6, 3.14159);
+  glm::dquat q = spec_.look.mode == LookSpec::Mode::kKeys ? keys_.value(t) : frame(t, p.distance, u, p.position);
+  if (!roll_.empty()) {
+    const double roll = roll_.value(t);
+    // Positive roll banks right: about the view direction, the up turns towards the right.
+    q = safe_normalize(quat_from_axis_angle(q * glm::dvec3(0.0, 0.0, -1.0), roll) * q);
   }
-  p.orientation = look_rotation(view, spec_.up.vector);
+  p.orientation = safe_normalize(q);
   return p;
 }
 

@@ -1,20 +1,43 @@
 // animation/camera_rig.h: a camera rig = path + timing + framing; pose(t) for any time.
 //
 //   animation::RigSpec spec;              // filled by scenes::load_shot or by hand
-//   animation::CameraRig rig(spec);       // builds curve, arc-length table, timing
+//   animation::CameraRig rig(spec);       // builds curves, arc-length tables, frames
 //   animation::Pose p = rig.pose(1.5);    // pure and const: safe from any thread
 //
-// Position: C(u(s(t))) with s(t) from the timing in metres of true arc length. Orientation: the
-// view direction from the look mode, the up from the up mode, combined by look_rotation().
+// Position: C(u(s(t))) with s(t) from the timing in metres of true arc length.
+// Orientation = look_rotation(view l, up hint o), then roll about l:
+//   view  kFocus   l = F - C, F fixed or moving on target_path (with the camera's timing spec)
+//         kSecant  l = C(s + ahead) - C(s); past the end of an open path the point continues
+//                  along the end tangent, on a closed path it wraps around
+//         kTangent l = C'(u) (direction of travel)
+//         kKeys    the orientation comes from keyed quaternions / Euler angles (up ignored)
+//   up    kWorld   o = the world vector (zero roll about it)
+//         kCurve   o = U(t) - C: the up point U on a second path with the camera's timing spec,
+//                  i.e. w = l x (U - C), o = w x l
+//         kFrenet  o = the Frenet normal N(u) (towards the centre of curvature; see frames.h)
+//         kRmf     o = the rotation-minimising frame's up, started from the world vector
+//   roll  roll keys (radians) rotate about l; positive banks right (up turns towards right)
+// Degenerate cases, never NaN: a view of zero length (target at the camera, a zero secant)
+// falls back to the direction of travel; where the view comes within 2 degrees of the up hint,
+// the up of the frame is interpolated (slerp, the minimal rotation) between the frames at the
+// times the view enters and leaves that cone, found when the rig is built, so the camera turns
+// smoothly through the vertical instead of flipping (a cone at the start or end of the shot
+// holds the frame at its one boundary). Details per step are in the cpp.
 #pragma once
 
 #include "animation/arc_length.h"
 #include "animation/curve.h"
+#include "animation/frames.h"
+#include "animation/orientation_track.h"
+#include "animation/scalar_track.h"
 #include "animation/timing.h"
 
 #include <glm/gtc/quaternion.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include <memory>
+#include <optional>
 #include <vector>
 
 namespace animation {
@@ -40,17 +63,24 @@ bool passes_through_points(const PathSpec& spec);
 // the return to the start (closed); bezier counts its on-curve points 0, 3, 6, ... only.
 std::size_t key_count(const PathSpec& spec);
 
-// View direction. kFocus looks from the camera at `target`; where the target coincides with
-// the camera it falls back to the path's direction of travel (and to -z on a still path).
 struct LookSpec {
-  enum class Mode { kFocus, kTangent } mode = Mode::kTangent;
-  glm::dvec3 target{0.0};
+  enum class Mode { kFocus, kSecant, kTangent, kKeys } mode = Mode::kTangent;
+  glm::dvec3 target{0.0};               // kFocus, when no target_path
+  std::optional<PathSpec> target_path;  // kFocus: a moving target
+  double ahead = 1.0;                   // kSecant: metres of arc length, > 0
+  // kKeys: times (s, strictly increasing) with camera-to-world quaternions, or Euler angles
+  // (radians, in `order`) when quaternions is empty.
+  std::vector<double> key_times;
+  std::vector<glm::dquat> quaternions;
+  std::vector<glm::dvec3> euler;
+  EulerOrder order = EulerOrder::kXYZ;
+  Interpolation interpolation = Interpolation::kSlerp;
 };
 
-// Up direction: a fixed world vector (camera roll is zero relative to it). When the view
-// direction is parallel to it, look_rotation()'s documented fallback applies.
 struct UpSpec {
-  glm::dvec3 vector{0.0, 1.0, 0.0};
+  enum class Mode { kWorld, kCurve, kFrenet, kRmf } mode = Mode::kWorld;
+  glm::dvec3 vector{0.0, 1.0, 0.0};  // kWorld; also the start of kRmf and Frenet's last resort
+  std::optional<PathSpec> path;      // kCurve
 };
 
 struct RigSpec {
@@ -58,7 +88,9 @@ struct RigSpec {
   TimingSpec timing;
   LookSpec look;
   UpSpec up;
-  double fov_y_rad = 0.872664625997164788;  // 50 degrees
+  double fov_y_rad = 0.872664625997164788;  // 50 degrees; used when fov_keys is empty
+  std::vector<glm::dvec2> fov_keys;         // (t, radians) keys, Catmull-Rom in time
+  std::vector<glm::dvec2> roll_keys;        // (t, radians) keys, Catmull-Rom in time
 };
 
 // Camera state at one instant. orientation is camera-to-world; the camera looks down its -z.
@@ -71,6 +103,27 @@ struct Pose {
 
   glm::dvec3 forward() const { return orientation * glm::dvec3(0.0, 0.0, -1.0); }
   glm::dvec3 up() const { return orientation * glm::dvec3(0.0, 1.0, 0.0); }
+  glm::dvec3 right() const { return orientation * glm::dvec3(1.0, 0.0, 0.0); }
+};
+
+// A point moving along a path by arc length with a timing: the camera's path, a focus target's
+// or an up curve's.
+class PathMotion {
+ public:
+  PathMotion(const PathSpec& path, const TimingSpec& timing);
+  double duration() const { return timing_.duration(); }
+  // Distance at t and the curve parameter there (exact at keys of a key_times timing).
+  double distance(double t) const { return timing_.distance(t); }
+  double param_at(double distance) const;
+  glm::dvec3 position(double t) const { return arc_.curve().position(param_at(distance(t))); }
+  const ArcLength& arc_length() const { return arc_; }
+  const Timing& timing() const { return timing_; }
+
+ private:
+  static Timing make_timing(const TimingSpec& spec, const ArcLength& arc, std::vector<double>& key_distances);
+  ArcLength arc_;
+  std::vector<double> key_s_;  // arc length of each key (non-decreasing), parallel to key_params()
+  Timing timing_;
 };
 
 class CameraRig {
@@ -78,19 +131,31 @@ class CameraRig {
   explicit CameraRig(const RigSpec& spec);
 
   Pose pose(double t) const;
-  double duration() const { return timing_.duration(); }
-  double path_length() const { return arc_.length(); }
-  const ArcLength& arc_length() const { return arc_; }
-  const Timing& timing() const { return timing_; }
+  double duration() const { return motion_.duration(); }
+  double path_length() const { return motion_.arc_length().length(); }
+  const ArcLength& arc_length() const { return motion_.arc_length(); }
+  const Timing& timing() const { return motion_.timing(); }
+  const RigSpec& spec() const { return spec_; }
 
  private:
-  static Timing make_timing(const RigSpec& spec, const ArcLength& arc, std::vector<double>& key_distances);
-  double param_at(double distance) const;
+  struct Cone {  // a time interval in which the view is within the degenerate cone of the up hint
+    double t0, t1;
+    bool has0, has1;
+    glm::dquat q0, q1;
+  };
+  // View direction and up hint at t (before the degenerate-cone handling and roll).
+  void view_and_hint(double t, double s, double u, const glm::dvec3& position, glm::dvec3& view, glm::dvec3& hint) const;
+  glm::dquat frame(double t, double s, double u, const glm::dvec3& position) const;
+  void find_cones();
 
   RigSpec spec_;
-  ArcLength arc_;
-  std::vector<double> key_s_;  // arc length of each key (non-decreasing), parallel to key_params()
-  Timing timing_;
+  PathMotion motion_;
+  std::optional<PathMotion> target_, up_curve_;
+  std::optional<FrenetFrames> frenet_;
+  std::optional<RotationMinimizingFrames> rmf_;
+  OrientationTrack keys_;
+  ScalarTrack roll_, fov_;
+  std::vector<Cone> cones_;
 };
 
 }  // namespace animation

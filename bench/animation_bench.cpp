@@ -62,7 +62,8 @@ void BM_Pose(benchmark::State& state) {
   animation::RigSpec spec;
   spec.path.points = path_points(100);
   spec.timing = animation::TimingSpec::eased(60.0, animation::Ease::kSine, 5.0, 5.0);
-  spec.look = {.mode = animation::LookSpec::Mode::kFocus, .target = {10, 0, 10}};
+  spec.look.mode = animation::LookSpec::Mode::kFocus;
+  spec.look.target = {10, 0, 10};
   const animation::CameraRig rig(spec);
   std::vector<double> t = query_fractions();
   for (double& x : t) x *= 60.0;

@@ -328,8 +328,9 @@ Shot default_shot() {
   c.path.points = {{62.0, 80.0, 112.0}, {18.0, 54.0, 52.0}, {18.0, 14.0, 20.0},
                    {-6.0, 10.0, 18.0},  {-18.0, 11.0, 4.0},  {-22.0, 26.0, -22.0}};
   c.timing = animation::TimingSpec::eased(4.0, animation::Ease::kSine, 1.0, 1.0);
-  c.look = {.mode = animation::LookSpec::Mode::kFocus, .target = {0.0, kCityDomeY, 0.0}};
-  c.up = {.vector = {0.0, 1.0, 0.0}};
+  c.look.mode = animation::LookSpec::Mode::kFocus;
+  c.look.target = {0.0, kCityDomeY, 0.0};
+  c.up.vector = {0.0, 1.0, 0.0};
   c.fov_y_rad = 55.0 * kDegToRad;
   s.output = OutputSpec{};
   s.duration = animation::CameraRig(s.camera).duration();

@@ -13,8 +13,9 @@ RigSpec focus_rig() {
   s.path.type = PathType::kCatmullRom;
   s.path.points = {{20, 5, 30}, {10, 8, 5}, {-5, 3, -10}, {-20, 12, -2}};
   s.timing = TimingSpec::eased(3.0, Ease::kSine, 1.0, 1.0);
-  s.look = {.mode = LookSpec::Mode::kFocus, .target = {0, 1, 0}};
-  s.up = {.vector = {0, 1, 0}};
+  s.look.mode = LookSpec::Mode::kFocus;
+  s.look.target = {0, 1, 0};
+  s.up.vector = {0, 1, 0};
   return s;
 }
 
@@ -63,7 +64,8 @@ TEST(CameraRig, TangentModeLooksAlongTravelAndTargetAtCameraFallsBack) {
   const glm::dvec3 ahead = tangent.pose(1.3 + 1e-6).position - p.position;
   EXPECT_GT(glm::dot(p.forward(), glm::normalize(ahead)), 1.0 - 1e-6);
 
-  s.look = {.mode = LookSpec::Mode::kFocus, .target = s.path.points[0]};
+  s.look.mode = LookSpec::Mode::kFocus;
+  s.look.target = s.path.points[0];
   const CameraRig at_target(s);
   const Pose q = at_target.pose(0.0);  // camera sits on the target
   EXPECT_TRUE(std::isfinite(q.orientation.w));
