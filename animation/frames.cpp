@@ -83,6 +83,13 @@ FrenetFrames::FrenetFrames(Curve curve, const glm::dvec3& fallback_up) : curve_(
     r.has_b = defined[static_cast<std::size_t>(e)];
     r.na = normals[sj];
     r.nb = normals[static_cast<std::size_t>(e)];
+    if (r.has_a && r.has_b) {
+      // The angle is fixed here, at the region's middle tangent: near 180 degrees (an
+      // inflection) its sign would otherwise flip with rounding from one query to the next.
+      const glm::dvec3 t = curve_.tangent(0.5 * (r.a + r.b));
+      const glm::dvec3 na = perpendicular_to(t, r.na, fallback_up_), nb = perpendicular_to(t, r.nb, fallback_up_);
+      r.phi = std::atan2(glm::dot(t, glm::cross(na, nb)), glm::dot(na, nb));
+    }
     regions_.push_back(r);
     for (int k = j; k < e; ++k) interval_region_[static_cast<std::size_t>(k)] = static_cast<int>(regions_.size()) - 1;
     j = e;
@@ -122,10 +129,9 @@ glm::dvec3 FrenetFrames::normal(double u) const {
   }
   const Region& r = regions_[static_cast<std::size_t>(ri)];
   if (r.has_a && r.has_b) {
-    const glm::dvec3 na = perpendicular_to(t, r.na, fallback_up_), nb = perpendicular_to(t, r.nb, fallback_up_);
-    const double phi = std::atan2(glm::dot(t, glm::cross(na, nb)), glm::dot(na, nb));
+    const glm::dvec3 na = perpendicular_to(t, r.na, fallback_up_);
     const double w = std::clamp((u - r.a) / (r.b - r.a), 0.0, 1.0);
-    return perpendicular_to(t, rotate(na, t, w * phi), fallback_up_);
+    return perpendicular_to(t, rotate(na, t, w * r.phi), fallback_up_);
   }
   return perpendicular_to(t, r.has_a ? r.na : r.nb, fallback_up_);
 }

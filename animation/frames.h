@@ -35,6 +35,7 @@ class FrenetFrames {
     double a = 0.0, b = 0.0;
     bool has_a = false, has_b = false;
     glm::dvec3 na{0.0}, nb{0.0};
+    double phi = 0.0;  // signed rotation from na to nb about the tangent, fixed once per region
   };
   bool exact_normal(double u, glm::dvec3& n) const;
 

@@ -1,12 +1,14 @@
 #include "scenes/shot.h"
 
 #include "scenes/builtin_scenes.h"
+#include "animation/rotation.h"
 #include "scenes/json_reader.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -106,6 +108,28 @@ animation::PathSpec parse_path(const JsonObject& o) {
   return p;
 }
 
+// [[t, value], ...] keys: t finite, >= 0 and strictly increasing; values finite and accepted by
+// `check` (which returns an expectation message, or "" when fine). Values are scaled by `scale`.
+std::vector<glm::dvec2> parse_time_keys(const JsonObject& o, const std::string& key, const std::string& unit,
+                                        const std::function<std::string(double)>& check, double scale = 1.0) {
+  const nlohmann::json& v = o.raw(key);
+  if (!v.is_array() || v.empty()) o.fail(key, "expected a non-empty array of [t, " + unit + "] keys");
+  std::vector<glm::dvec2> keys;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string at = json_pointer(o.at(key), i);
+    if (!v[i].is_array() || v[i].size() != 2 || !v[i][0].is_number() || !v[i][1].is_number()) {
+      throw InputError(o.file(), at, "expected [t, " + unit + "]");
+    }
+    const double t = v[i][0].get<double>(), x = v[i][1].get<double>();
+    if (!std::isfinite(t) || t < 0.0) throw InputError(o.file(), json_pointer(at, 0), "expected a finite time >= 0");
+    if (!keys.empty() && !(t > keys.back().x)) throw InputError(o.file(), json_pointer(at, 0), "expected key times to increase strictly");
+    if (!std::isfinite(x)) throw InputError(o.file(), json_pointer(at, 1), "expected a finite number");
+    if (const std::string why = check(x); !why.empty()) throw InputError(o.file(), json_pointer(at, 1), why);
+    keys.push_back({t, x * scale});
+  }
+  return keys;
+}
+
 animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpec& path) {
   animation::TimingSpec t;
   const bool keys = o.has("key_times"), speed = o.has("speed");
@@ -140,18 +164,10 @@ animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpe
     t.mode = animation::TimingSpec::Mode::kSpeed;
     t.duration = o.number("duration", 0.0);
     if (o.has("duration") && !(t.duration > 0.0)) o.fail("duration", "expected a duration in seconds > 0");
-    const nlohmann::json& v = o.raw("speed");
-    if (!v.is_array() || v.empty()) o.fail("speed", "expected a non-empty array of [t, metres per second] keys");
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const std::string at = json_pointer(o.at("speed"), i);
-      if (!v[i].is_array() || v[i].size() != 2 || !v[i][0].is_number() || !v[i][1].is_number()) {
-        throw InputError(o.file(), at, "expected [t, metres per second]");
-      }
-      const double kt = v[i][0].get<double>(), kv = v[i][1].get<double>();
-      if (!std::isfinite(kt) || kt < 0.0) throw InputError(o.file(), json_pointer(at, 0), "expected a finite time >= 0");
-      if (!std::isfinite(kv) || kv < 0.0) throw InputError(o.file(), json_pointer(at, 1), "expected a finite speed >= 0 (the camera never moves backwards)");
-      if (!t.speed.empty() && !(kt > t.speed.back().x)) throw InputError(o.file(), json_pointer(at, 0), "expected speed key times to increase strictly");
-      t.speed.push_back({kt, kv});
+    for (const glm::dvec2& k : parse_time_keys(o, "speed", "metres per second", [](double v) {
+           return v >= 0.0 ? std::string() : std::string("expected a speed >= 0 (the camera never moves backwards)");
+         })) {
+      t.speed.push_back(k);
     }
   } else {
     t.duration = o.number("duration");
@@ -168,29 +184,98 @@ animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpe
   return t;
 }
 
-animation::LookSpec parse_look(const JsonObject& o) {
+// A second path (focus target or up curve) moves with the camera's timing; key_times need the
+// same number of keys on it.
+animation::PathSpec parse_companion_path(const JsonObject& o, const std::string& key, const animation::TimingSpec& timing,
+                                         const animation::PathSpec& camera_path) {
+  animation::PathSpec p = parse_path(o.object(key));
+  if (timing.mode == animation::TimingSpec::Mode::kKeyTimes) {
+    if (!animation::passes_through_points(p)) o.fail(key, "with key_times this path must pass through its points");
+    if (animation::key_count(p) != animation::key_count(camera_path)) {
+      throw InputError(o.file(), json_pointer(o.at(key), "points"),
+                       "with key_times this path moves key by key with the camera: expected " +
+                           std::to_string(animation::key_count(camera_path)) + " keys like the camera path, got " +
+                           std::to_string(animation::key_count(p)));
+    }
+  }
+  return p;
+}
+
+animation::LookSpec parse_look(const JsonObject& o, const animation::TimingSpec& timing, const animation::PathSpec& path) {
   animation::LookSpec l;
-  const std::string mode = o.string("mode");
+  const std::string mode = o.choice("mode", {"focus", "secant", "tangent", "keys"}, "tangent");
   if (mode == "focus") {
-    reject_unsupported(o, {"target_path"});
     l.mode = animation::LookSpec::Mode::kFocus;
-    l.target = o.vec3("target");
+    if (o.has("target") == o.has("target_path")) o.fail("target", "focus needs exactly one of 'target' [x, y, z] or 'target_path'");
+    if (o.has("target")) l.target = o.vec3("target");
+    else l.target_path = parse_companion_path(o, "target_path", timing, path);
+  } else if (mode == "secant") {
+    l.mode = animation::LookSpec::Mode::kSecant;
+    l.ahead = o.number("ahead");
+    if (!(l.ahead > 0.0)) o.fail("ahead", "expected metres of arc length > 0");
   } else if (mode == "tangent") {
     l.mode = animation::LookSpec::Mode::kTangent;
-  } else if (mode == "secant" || mode == "keys") {
-    unsupported_value(o, "mode", mode, "\"focus\", \"tangent\"");
   } else {
-    o.fail("mode", "expected one of \"focus\", \"secant\", \"tangent\", \"keys\", got \"" + mode + "\"");
+    l.mode = animation::LookSpec::Mode::kKeys;
+    const nlohmann::json& kt = o.raw("key_times");
+    if (!kt.is_array() || kt.empty()) o.fail("key_times", "expected a non-empty array of times in seconds");
+    for (std::size_t i = 0; i < kt.size(); ++i) {
+      const std::string at = json_pointer(o.at("key_times"), i);
+      if (!kt[i].is_number() || !std::isfinite(kt[i].get<double>())) throw InputError(o.file(), at, "expected a finite number of seconds");
+      if (!l.key_times.empty() && !(kt[i].get<double>() > l.key_times.back())) {
+        throw InputError(o.file(), at, "expected key_times to increase strictly");
+      }
+      l.key_times.push_back(kt[i].get<double>());
+    }
+    const std::string order = o.string("order", "xyz");
+    if (!animation::parse_euler_order(order, l.order)) {
+      o.fail("order", "expected one of \"xyz\", \"xzy\", \"yxz\", \"yzx\", \"zxy\", \"zyx\", got \"" + order + "\"");
+    }
+    const std::string interp = o.choice("interpolation", {"slerp", "squad", "spherical-catmull-rom", "euler"}, "slerp");
+    l.interpolation = interp == "squad"                   ? animation::Interpolation::kSquad
+                      : interp == "spherical-catmull-rom" ? animation::Interpolation::kSphericalCatmullRom
+                      : interp == "euler"                 ? animation::Interpolation::kEuler
+                                                          : animation::Interpolation::kSlerp;
+    if (o.has("quaternions") == o.has("euler_deg")) o.fail("quaternions", "keys need exactly one of 'quaternions' or 'euler_deg'");
+    const std::string key = o.has("quaternions") ? "quaternions" : "euler_deg";
+    const nlohmann::json& v = o.raw(key);
+    if (!v.is_array() || v.size() != l.key_times.size()) {
+      o.fail(key, "expected one entry per key time (" + std::to_string(l.key_times.size()) + ")");
+    }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string at = json_pointer(o.at(key), i);
+      const std::size_t want = key == "quaternions" ? 4 : 3;
+      if (!v[i].is_array() || v[i].size() != want) {
+        throw InputError(o.file(), at, key == "quaternions" ? "expected [w, x, y, z]" : "expected [a, b, c] in degrees");
+      }
+      double c[4] = {0, 0, 0, 0};
+      for (std::size_t k = 0; k < want; ++k) {
+        if (!v[i][k].is_number() || !std::isfinite(v[i][k].get<double>())) {
+          throw InputError(o.file(), json_pointer(at, k), "expected a finite number");
+        }
+        c[k] = v[i][k].get<double>();
+      }
+      if (key == "quaternions") {
+        const double n = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]);
+        if (!(n > 1e-12)) throw InputError(o.file(), at, "a zero quaternion is no rotation; expected a unit quaternion [w, x, y, z]");
+        l.quaternions.push_back(glm::dquat(c[0] / n, c[1] / n, c[2] / n, c[3] / n));  // normalised
+      } else {
+        l.euler.push_back(glm::dvec3(c[0], c[1], c[2]) * kDegToRad);
+      }
+    }
   }
   o.finish();
   return l;
 }
 
-animation::UpSpec parse_up(const JsonObject& o) {
+animation::UpSpec parse_up(const JsonObject& o, const animation::TimingSpec& timing, const animation::PathSpec& path) {
   animation::UpSpec u;
-  const std::string mode = o.string("mode", "world");
-  if (mode == "curve" || mode == "frenet" || mode == "rmf") unsupported_value(o, "mode", mode, "\"world\"");
-  if (mode != "world") o.fail("mode", "expected one of \"world\", \"curve\", \"frenet\", \"rmf\", got \"" + mode + "\"");
+  const std::string mode = o.choice("mode", {"world", "curve", "frenet", "rmf"}, "world");
+  u.mode = mode == "curve" ? animation::UpSpec::Mode::kCurve
+           : mode == "frenet" ? animation::UpSpec::Mode::kFrenet
+           : mode == "rmf"    ? animation::UpSpec::Mode::kRmf
+                              : animation::UpSpec::Mode::kWorld;
+  if (mode == "curve") u.path = parse_companion_path(o, "path", timing, path);
   u.vector = o.vec3("vector", {0.0, 1.0, 0.0});
   if (!(glm::length(u.vector) > 0.0)) o.fail("vector", "expected a non-zero vector");
   u.vector = glm::normalize(u.vector);
@@ -199,15 +284,20 @@ animation::UpSpec parse_up(const JsonObject& o) {
 }
 
 animation::RigSpec parse_camera(const JsonObject& o) {
-  reject_unsupported(o, {"roll_deg"});
   animation::RigSpec r;
   r.path = parse_path(o.object("path"));
   r.timing = parse_timing(o.object("timing"), r.path);
-  if (auto look = o.optional_object("look")) r.look = parse_look(*look);
-  if (auto up = o.optional_object("up")) r.up = parse_up(*up);
-  const double fov = o.number("fov_y", 50.0);
-  if (!(fov > 0.0 && fov < 180.0)) o.fail("fov_y", "expected a vertical field of view in degrees in (0, 180)");
-  r.fov_y_rad = fov * kDegToRad;
+  if (auto look = o.optional_object("look")) r.look = parse_look(*look, r.timing, r.path);
+  if (auto up = o.optional_object("up")) r.up = parse_up(*up, r.timing, r.path);
+  const auto fov_ok = [](double deg) { return deg > 0.0 && deg < 180.0 ? std::string() : std::string("expected degrees in (0, 180)"); };
+  if (o.has("fov_y") && o.raw("fov_y").is_array()) {
+    r.fov_keys = parse_time_keys(o, "fov_y", "degrees", fov_ok, kDegToRad);
+  } else {
+    const double fov = o.number("fov_y", 50.0);
+    if (!fov_ok(fov).empty()) o.fail("fov_y", "expected a vertical field of view in degrees in (0, 180), or [[t, degrees], ...] keys");
+    r.fov_y_rad = fov * kDegToRad;
+  }
+  if (o.has("roll_deg")) r.roll_keys = parse_time_keys(o, "roll_deg", "degrees", [](double) { return std::string(); }, kDegToRad);
   o.finish();
   return r;
 }

@@ -1,9 +1,12 @@
 #include "animation/camera_rig.h"
 
+#include "animation/rotation.h"
+
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace animation {
 namespace {
@@ -128,6 +131,167 @@ TEST(CameraRig, SpeedTimingMovesAtTheGivenSpeed) {
   EXPECT_NEAR(rig.duration(), 5.0, 1e-12);
   EXPECT_NEAR(rig.pose(2.0).position.x, 40.0, 1e-9);
   EXPECT_NEAR(rig.pose(2.0).distance, 40.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace animation
+
+namespace animation {
+namespace {
+
+RigSpec base_rig() {
+  RigSpec s;
+  s.path.type = PathType::kCatmullRom;
+  s.path.points = {{0, 2, 0}, {20, 4, 10}, {35, 3, -5}, {50, 10, 5}, {60, 6, 30}};
+  s.timing = TimingSpec::eased(4.0, Ease::kSine, 1.0, 1.0);
+  return s;
+}
+
+void expect_orthonormal(const Pose& p) {
+  const glm::dvec3 x = p.right(), y = p.up(), z = -p.forward();
+  EXPECT_NEAR(glm::length(x), 1.0, 1e-12);
+  EXPECT_NEAR(glm::length(y), 1.0, 1e-12);
+  EXPECT_NEAR(glm::length(z), 1.0, 1e-12);
+  EXPECT_NEAR(glm::dot(x, y), 0.0, 1e-12);
+  EXPECT_NEAR(glm::dot(y, z), 0.0, 1e-12);
+  EXPECT_NEAR(glm::dot(x, z), 0.0, 1e-12);
+  EXPECT_LT(glm::length(glm::cross(x, y) - z), 1e-12);
+}
+
+TEST(CameraRig, EveryViewAndUpModeGivesAnOrthonormalBasis) {
+  for (auto look : {LookSpec::Mode::kFocus, LookSpec::Mode::kSecant, LookSpec::Mode::kTangent}) {
+    for (auto up : {UpSpec::Mode::kWorld, UpSpec::Mode::kCurve, UpSpec::Mode::kFrenet, UpSpec::Mode::kRmf}) {
+      RigSpec s = base_rig();
+      s.look.mode = look;
+      s.look.target = {30, 0, 0};
+      s.look.ahead = 3.0;
+      s.up.mode = up;
+      PathSpec up_path;
+      up_path.type = PathType::kLinear;
+      up_path.points = {{0, 50, 0}, {60, 50, 30}};
+      s.up.path = up_path;
+      s.roll_keys = {{0.0, 0.0}, {4.0, 0.5}};
+      const CameraRig rig(s);
+      for (double t = 0.0; t <= 4.0; t += 0.01) {
+        const Pose p = rig.pose(t);
+        ASSERT_TRUE(std::isfinite(p.orientation.w + p.orientation.x + p.orientation.y + p.orientation.z));
+        expect_orthonormal(p);
+      }
+    }
+  }
+}
+
+TEST(CameraRig, SecantLooksAtThePointAheadByArcLength) {
+  RigSpec s = base_rig();
+  s.look.mode = LookSpec::Mode::kSecant;
+  s.look.ahead = 7.5;
+  const CameraRig rig(s);
+  const ArcLength& al = rig.arc_length();
+  for (double t = 0.0; t <= 4.0; t += 0.1) {
+    const Pose p = rig.pose(t);
+    const double s2 = p.distance + 7.5;
+    glm::dvec3 ahead;
+    if (s2 <= al.length()) {
+      ahead = al.curve().position(al.param_at_distance(s2));
+    } else {  // past the end: along the end tangent
+      ahead = al.curve().position(al.curve().u_max()) + (s2 - al.length()) * al.curve().tangent(al.curve().u_max());
+    }
+    EXPECT_LT(glm::length(p.forward() - glm::normalize(ahead - p.position)), 1e-12) << t;
+  }
+}
+
+TEST(CameraRig, MovingFocusTargetAndUpCurveFollowTheirPaths) {
+  RigSpec s = base_rig();
+  s.look.mode = LookSpec::Mode::kFocus;
+  PathSpec target;
+  target.type = PathType::kLinear;
+  target.points = {{10, 0, 40}, {50, 0, 40}};
+  s.look.target_path = target;
+  s.up.mode = UpSpec::Mode::kCurve;
+  PathSpec up;
+  up.type = PathType::kLinear;
+  up.points = {{0, 30, 0}, {60, 35, 30}};
+  s.up.path = up;
+  const CameraRig rig(s);
+  const PathMotion t_motion(target, s.timing), u_motion(up, s.timing);
+  for (double t = 0.0; t <= 4.0; t += 0.1) {
+    const Pose p = rig.pose(t);
+    const glm::dvec3 f = t_motion.position(t);
+    const glm::dvec3 want = glm::normalize(f - p.position);
+    EXPECT_LT(std::atan2(glm::length(glm::cross(p.forward(), want)), glm::dot(p.forward(), want)), 1e-9);
+    // w = l x (U - C), o = w x l.
+    const glm::dvec3 l = p.forward(), w = glm::normalize(glm::cross(l, u_motion.position(t) - p.position));
+    EXPECT_LT(glm::length(p.up() - glm::cross(w, l)), 1e-9) << t;
+  }
+  EXPECT_LT(glm::length(t_motion.position(4.0) - glm::dvec3(50, 0, 40)), 1e-9);
+}
+
+TEST(CameraRig, FrenetAndRmfUpsAreTheirFramesWithTangentView) {
+  RigSpec s = base_rig();
+  s.up.mode = UpSpec::Mode::kFrenet;
+  const CameraRig frenet(s);
+  const FrenetFrames ff(make_curve(s.path));
+  s.up.mode = UpSpec::Mode::kRmf;
+  const CameraRig rmf(s);
+  const RotationMinimizingFrames rf(make_curve(s.path), s.up.vector);
+  for (double t = 0.05; t < 4.0; t += 0.1) {
+    const Pose a = frenet.pose(t), b = rmf.pose(t);
+    const double u = frenet.arc_length().param_at_distance(a.distance);
+    EXPECT_LT(glm::length(a.up() - ff.normal(u)), 1e-9) << t;
+    EXPECT_LT(glm::length(b.up() - rf.up(u)), 1e-9) << t;
+  }
+}
+
+TEST(CameraRig, ViewThroughTheVerticalTurnsSmoothlyWithoutFlipping) {
+  // A climb straight up and over: the tangent view passes through world up.
+  RigSpec s;
+  s.path.type = PathType::kCatmullRom;
+  s.path.points = {{0, 0, 0}, {0, 10, 0}, {0, 20, 0}, {0, 25, 5}, {0, 20, 10}};
+  s.timing = TimingSpec::eased(4.0, Ease::kLinear);
+  s.look.mode = LookSpec::Mode::kTangent;
+  const CameraRig rig(s);
+  glm::dquat prev = rig.pose(0.0).orientation;
+  double worst = 0.0;
+  for (int i = 1; i <= 4000; ++i) {
+    const Pose p = rig.pose(4.0 * i / 4000);
+    ASSERT_TRUE(std::isfinite(p.orientation.w));
+    expect_orthonormal(p);
+    worst = std::max(worst, rotation_distance(prev, p.orientation));
+    prev = p.orientation;
+  }
+  EXPECT_LT(worst, 0.05);  // no flip: at most ~3 degrees per millisecond-scale step
+}
+
+TEST(CameraRig, RollBanksRightAndFovFollowsItsKeys) {
+  RigSpec s = base_rig();
+  s.look.mode = LookSpec::Mode::kFocus;
+  s.look.target = {30, 0, 0};
+  const CameraRig level(s);
+  s.roll_keys = {{0.0, std::numbers::pi / 2}};
+  s.fov_keys = {{0.0, 0.5}, {4.0, 1.0}};
+  const CameraRig rolled(s);
+  for (double t = 0.0; t <= 4.0; t += 0.5) {
+    const Pose a = level.pose(t), b = rolled.pose(t);
+    EXPECT_LT(glm::length(a.forward() - b.forward()), 1e-12);
+    EXPECT_LT(glm::length(b.up() - a.right()), 1e-12);  // 90 degrees: up turned to the right
+  }
+  EXPECT_NEAR(rolled.pose(0.0).fov_y_rad, 0.5, 1e-15);
+  EXPECT_NEAR(rolled.pose(4.0).fov_y_rad, 1.0, 1e-15);
+  EXPECT_NEAR(rolled.pose(2.0).fov_y_rad, 0.75, 1e-12);
+}
+
+TEST(CameraRig, OrientationKeysDriveTheCameraOnTheirTimes) {
+  RigSpec s = base_rig();
+  s.look.mode = LookSpec::Mode::kKeys;
+  s.look.key_times = {0.0, 2.0, 4.0};
+  s.look.quaternions = {glm::dquat(1, 0, 0, 0), quat_from_axis_angle({0, 1, 0}, 1.0), quat_from_axis_angle({1, 0, 0}, 0.5)};
+  for (Interpolation m : {Interpolation::kSlerp, Interpolation::kSquad, Interpolation::kSphericalCatmullRom, Interpolation::kEuler}) {
+    s.look.interpolation = m;
+    const CameraRig rig(s);
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_LT(rotation_distance(rig.pose(s.look.key_times[i]).orientation, s.look.quaternions[i]), 1e-9);
+    }
+  }
 }
 
 }  // namespace

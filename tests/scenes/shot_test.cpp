@@ -93,11 +93,62 @@ TEST(Shot, WrongTypesAndRangesNameTheValue) {
 }
 
 TEST(Shot, FeaturesOfLaterVersionsAreRejectedExplicitly) {
-  const InputError e = error_of(with("\"mode\": \"focus\"", "\"mode\": \"secant\""));
-  EXPECT_EQ(e.where(), "/camera/look/mode");
+  const InputError e = error_of(with("\"direct\"", "\"path\""));
+  EXPECT_EQ(e.where(), "/output/integrator");
   EXPECT_NE(std::string(e.what()).find("not supported by this version"), std::string::npos);
-  EXPECT_EQ(error_of(with("\"direct\"", "\"path\"")).where(), "/output/integrator");
-  EXPECT_EQ(error_of(with("\"fov_y\":  50", "\"fov_y\": 50, \"roll_deg\": [[0, 1]]")).where(), "/camera/roll_deg");
+  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"gltf\": \"a.glb\" }")).where(), "/scene/gltf");
+}
+
+TEST(Shot, FramingBlocksParseAndValidate) {
+  const Shot secant = parse_shot(with("{ \"mode\": \"focus\", \"target\": [0, 1, 0] }", "{\"mode\": \"secant\", \"ahead\": 2.5}"),
+                                 "shot.json", "/");
+  EXPECT_EQ(secant.camera.look.mode, animation::LookSpec::Mode::kSecant);
+  EXPECT_EQ(secant.camera.look.ahead, 2.5);
+  EXPECT_EQ(error_of(with("{ \"mode\": \"focus\", \"target\": [0, 1, 0] }", "{\"mode\": \"secant\", \"ahead\": 0}")).where(),
+            "/camera/look/ahead");
+  EXPECT_EQ(error_of(with("\"vector\": [0, 1, 0]", "\"vector\": [0, 0, 0]")).where(), "/camera/up/vector");
+  for (const char* mode : {"frenet", "rmf"}) {
+    const Shot s = parse_shot(with("\"mode\": \"world\", \"vector\": [0, 1, 0]", std::string("\"mode\": \"") + mode + "\""),
+                              "shot.json", "/");
+    EXPECT_NE(s.camera.up.mode, animation::UpSpec::Mode::kWorld);
+  }
+  const Shot curve = parse_shot(with("\"mode\": \"world\", \"vector\": [0, 1, 0]",
+                                     "\"mode\": \"curve\", \"path\": {\"type\": \"linear\", \"points\": [[0, 9, 0], [1, 9, 0]]}"),
+                                "shot.json", "/");
+  ASSERT_TRUE(curve.camera.up.path.has_value());
+  EXPECT_EQ(curve.camera.up.path->points.size(), 2u);
+  const Shot moving = parse_shot(with("\"target\": [0, 1, 0]", "\"target_path\": {\"type\": \"linear\", \"points\": [[0, 1, 0], [5, 1, 0]]}"),
+                                 "shot.json", "/");
+  EXPECT_TRUE(moving.camera.look.target_path.has_value());
+  EXPECT_EQ(error_of(with("\"target\": [0, 1, 0]", "\"target\": [0, 1, 0], \"target_path\": {}")).where(), "/camera/look/target");
+  // Roll and fov keys are degrees over time.
+  const Shot keyed = parse_shot(with("\"fov_y\":  50", "\"fov_y\": [[0, 40], [6, 60]], \"roll_deg\": [[0, 0], [3, 90]]"), "shot.json", "/");
+  ASSERT_EQ(keyed.camera.roll_keys.size(), 2u);
+  EXPECT_NEAR(keyed.camera.roll_keys[1].y, std::numbers::pi / 2, 1e-15);
+  EXPECT_NEAR(keyed.camera.fov_keys[1].y, std::numbers::pi / 3, 1e-15);
+  EXPECT_EQ(error_of(with("\"fov_y\":  50", "\"fov_y\": [[0, 40], [6, 190]]")).where(), "/camera/fov_y/1/1");
+  EXPECT_EQ(error_of(with("\"fov_y\":  50", "\"roll_deg\": [[1, 0], [0, 5]]")).where(), "/camera/roll_deg/1/0");
+}
+
+TEST(Shot, OrientationKeysParseAndRejectZeroQuaternions) {
+  const std::string look = "{ \"mode\": \"focus\", \"target\": [0, 1, 0] }";
+  const Shot q = parse_shot(with(look, R"({"mode": "keys", "key_times": [0, 2, 4], "interpolation": "squad",
+      "quaternions": [[1, 0, 0, 0], [0, 0, 2, 0], [0.5, 0.5, 0.5, 0.5]]})"), "shot.json", "/");
+  ASSERT_EQ(q.camera.look.quaternions.size(), 3u);
+  EXPECT_NEAR(q.camera.look.quaternions[1].y, 1.0, 1e-15);  // non-unit keys are normalised
+  EXPECT_EQ(q.camera.look.interpolation, animation::Interpolation::kSquad);
+  const Shot e = parse_shot(with(look, R"({"mode": "keys", "key_times": [0, 2], "order": "zyx", "interpolation": "euler",
+      "euler_deg": [[0, 0, 0], [90, 10, 0]]})"), "shot.json", "/");
+  EXPECT_EQ(e.camera.look.order, animation::EulerOrder::kZYX);
+  EXPECT_NEAR(e.camera.look.euler[1].x, std::numbers::pi / 2, 1e-15);
+  EXPECT_EQ(error_of(with(look, R"({"mode": "keys", "key_times": [0, 2], "quaternions": [[1, 0, 0, 0], [0, 0, 0, 0]]})")).where(),
+            "/camera/look/quaternions/1");
+  EXPECT_EQ(error_of(with(look, R"({"mode": "keys", "key_times": [0, 2], "quaternions": [[1, 0, 0, 0]]})")).where(),
+            "/camera/look/quaternions");
+  EXPECT_EQ(error_of(with(look, R"({"mode": "keys", "key_times": [0, 2], "order": "xyx", "euler_deg": [[0, 0, 0], [1, 1, 1]]})")).where(),
+            "/camera/look/order");
+  EXPECT_EQ(error_of(with(look, R"({"mode": "keys", "key_times": [2, 0], "euler_deg": [[0, 0, 0], [1, 1, 1]]})")).where(),
+            "/camera/look/key_times/1");
 }
 
 // A shot whose camera.path and camera.timing are replaced.
