@@ -4,7 +4,8 @@ add_library(flythrough_scenes
   json_reader.cpp
   shot.cpp
   builtin_scenes.cpp
-  mesh_builder.cpp)
+  mesh_builder.cpp
+  gltf_loader.cpp)
 add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes

@@ -21,7 +21,7 @@ flythrough_test(renderer_tests
   LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO TBB::tbb)
 
 flythrough_test(scenes_tests
-  SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp
+  SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
   LIBS flythrough::scenes)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

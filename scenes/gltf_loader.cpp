@@ -1,0 +1,362 @@
+#include "scenes/gltf_loader.h"
+
+#include "scenes/error.h"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+
+namespace scenes {
+namespace {
+
+// Extensions whose absence from this loader would make a file render wrongly if required.
+const std::set<std::string> kUnderstood = {"KHR_materials_emissive_strength", "KHR_lights_punctual",
+                                           "KHR_texture_transform", "KHR_materials_ior", "KHR_materials_specular"};
+
+class Reader {
+ public:
+  Reader(const tinygltf::Model& m, std::string file) : m_(m), file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const { throw InputError(file_, where, what); }
+
+  // Reads accessor `index` as `components` floats per element (normalised integers mapped to
+  // [0, 1] / [-1, 1] as the spec says), sparse substitution included.
+  std::vector<float> floats(int index, int components) const {
+    const tinygltf::Accessor& a = accessor(index);
+    const std::string where = "accessors[" + std::to_string(index) + "]";
+    if (tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type)) != components) {
+      fail(where, "expected " + std::to_string(components) + " components per element");
+    }
+    std::vector<float> out(a.count * static_cast<std::size_t>(components), 0.0f);
+    if (a.bufferView >= 0) {
+      const auto [data, stride] = view(a, where);
+      for (std::size_t i = 0; i < a.count; ++i)
+        for (int c = 0; c < components; ++c)
+          out[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =
+              component(data + i * stride, a.componentType, c, a.normalized, where);
+    }
+    if (a.sparse.isSparse) {
+      const std::vector<std::uint32_t> idx = sparse_indices(a, where);
+      const tinygltf::BufferView& bv = buffer_view(a.sparse.values.bufferView, where + ".sparse.values");
+      const std::size_t csize = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType)));
+      const std::size_t esize = csize * static_cast<std::size_t>(components);
+      const unsigned char* base = buffer_bytes(bv, static_cast<std::size_t>(a.sparse.values.byteOffset), esize * idx.size(), where + ".sparse.values");
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        if (idx[k] >= a.count) fail(where + ".sparse.indices", "index " + std::to_string(idx[k]) + " past the accessor's count");
+        for (int c = 0; c < components; ++c)
+          out[idx[k] * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =
+              component(base + k * esize, a.componentType, c, a.normalized, where);
+      }
+    }
+    for (float v : out) {
+      if (!std::isfinite(v)) fail(where, "contains a non-finite value");
+    }
+    return out;
+  }
+
+  std::vector<std::uint32_t> indices(int index) const {
+    const tinygltf::Accessor& a = accessor(index);
+    const std::string where = "accessors[" + std::to_string(index) + "]";
+    if (a.type != TINYGLTF_TYPE_SCALAR) fail(where, "expected SCALAR indices");
+    std::vector<std::uint32_t> out(a.count, 0);
+    if (a.bufferView >= 0) {
+      const auto [data, stride] = view(a, where);
+      for (std::size_t i = 0; i < a.count; ++i) out[i] = uint_component(data + i * stride, a.componentType, where);
+    }
+    if (a.sparse.isSparse) {
+      const std::vector<std::uint32_t> idx = sparse_indices(a, where);
+      const tinygltf::BufferView& bv = buffer_view(a.sparse.values.bufferView, where + ".sparse.values");
+      const std::size_t csize = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType)));
+      const unsigned char* base = buffer_bytes(bv, static_cast<std::size_t>(a.sparse.values.byteOffset), csize * idx.size(), where + ".sparse.values");
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        if (idx[k] >= a.count) fail(where + ".sparse.indices", "index past the accessor's count");
+        out[idx[k]] = uint_component(base + k * csize, a.componentType, where);
+      }
+    }
+    return out;
+  }
+
+  std::size_t count(int index) const { return accessor(index).count; }
+
+ private:
+  const tinygltf::Accessor& accessor(int index) const {
+    if (index < 0 || static_cast<std::size_t>(index) >= m_.accessors.size()) {
+      fail("accessors[" + std::to_string(index) + "]", "no such accessor");
+    }
+    return m_.accessors[static_cast<std::size_t>(index)];
+  }
+  const tinygltf::BufferView& buffer_view(int index, const std::string& where) const {
+    if (index < 0 || static_cast<std::size_t>(index) >= m_.bufferViews.size()) fail(where, "refers to a missing bufferView");
+    return m_.bufferViews[static_cast<std::size_t>(index)];
+  }
+  // Pointer to `length` bytes at `offset` inside a buffer view, range-checked.
+  const unsigned char* buffer_bytes(const tinygltf::BufferView& bv, std::size_t offset, std::size_t length,
+                                    const std::string& where) const {
+    if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= m_.buffers.size()) fail(where, "refers to a missing buffer");
+    const tinygltf::Buffer& b = m_.buffers[static_cast<std::size_t>(bv.buffer)];
+    if (offset + length > bv.byteLength || bv.byteOffset + bv.byteLength > b.data.size()) {
+      fail(where, "runs past the end of its bufferView or buffer");
+    }
+    return b.data.data() + bv.byteOffset + offset;
+  }
+  std::pair<const unsigned char*, std::size_t> view(const tinygltf::Accessor& a, const std::string& where) const {
+    const tinygltf::BufferView& bv = buffer_view(a.bufferView, where);
+    const int stride = a.ByteStride(bv);
+    if (stride <= 0) fail(where, "has an invalid byte stride");
+    const std::size_t esize = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType))) *
+                              static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type)));
+    const std::size_t span = a.count == 0 ? 0 : (a.count - 1) * static_cast<std::size_t>(stride) + esize;
+    return {buffer_bytes(bv, a.byteOffset, span, where), static_cast<std::size_t>(stride)};
+  }
+  std::vector<std::uint32_t> sparse_indices(const tinygltf::Accessor& a, const std::string& where) const {
+    const tinygltf::BufferView& bv = buffer_view(a.sparse.indices.bufferView, where + ".sparse.indices");
+    const std::size_t n = static_cast<std::size_t>(std::max(a.sparse.count, 0));
+    const std::size_t csize = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.sparse.indices.componentType)));
+    const unsigned char* base = buffer_bytes(bv, static_cast<std::size_t>(a.sparse.indices.byteOffset), csize * n, where + ".sparse.indices");
+    std::vector<std::uint32_t> idx(n);
+    for (std::size_t k = 0; k < n; ++k) idx[k] = uint_component(base + k * csize, a.sparse.indices.componentType, where);
+    return idx;
+  }
+  template <typename T>
+  static T load(const unsigned char* p) {
+    T v;
+    std::memcpy(&v, p, sizeof(T));
+    return v;
+  }
+  float component(const unsigned char* p, int type, int c, bool normalized, const std::string& where) const {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(p + 4 * c);
+      case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const float v = load<std::int8_t>(p + c);
+        return normalized ? std::max(v / 127.0f, -1.0f) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
+        const float v = load<std::uint8_t>(p + c);
+        return normalized ? v / 255.0f : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        const float v = load<std::int16_t>(p + 2 * c);
+        return normalized ? std::max(v / 32767.0f, -1.0f) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        const float v = load<std::uint16_t>(p + 2 * c);
+        return normalized ? v / 65535.0f : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return static_cast<float>(load<std::uint32_t>(p + 4 * c));
+      default: fail(where, "has an unsupported componentType " + std::to_string(type));
+    }
+  }
+  std::uint32_t uint_component(const unsigned char* p, int type, const std::string& where) const {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return load<std::uint8_t>(p);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return load<std::uint16_t>(p);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load<std::uint32_t>(p);
+      default: fail(where, "indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+    }
+  }
+
+  const tinygltf::Model& m_;
+  std::string file_;
+};
+
+glm::dmat4 local_matrix(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) return glm::make_mat4(n.matrix.data());  // column-major, as glTF
+  glm::dmat4 t(1.0);
+  if (n.translation.size() == 3) t = glm::translate(t, glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4) {
+    const glm::dquat q = glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
+    t = t * glm::mat4_cast(q);
+  }
+  if (n.scale.size() == 3) t = glm::scale(t, glm::dvec3(n.scale[0], n.scale[1], n.scale[2]));
+  return t;
+}
+
+}  // namespace
+
+void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
+  const auto base = static_cast<std::uint32_t>(desc.materials.size());
+  desc.materials.insert(desc.materials.end(), g.materials.begin(), g.materials.end());
+  for (renderer::Mesh m : g.meshes) {
+    m.material += base;
+    desc.meshes.push_back(std::move(m));
+  }
+}
+
+GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options) {
+  const std::string name = file.string();
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (!std::filesystem::exists(file)) throw InputError(name, "", "no such file");
+  if (ext != ".gltf" && ext != ".glb") throw InputError(name, "", "expected a .gltf or .glb file");
+  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, name) : loader.LoadASCIIFromFile(&model, &err, &warn, name);
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw InputError(name, "", "cannot load glTF: " + (err.empty() ? std::string("unknown error") : err));
+  }
+  for (const std::string& req : model.extensionsRequired) {
+    if (!kUnderstood.count(req)) throw InputError(name, "extensionsRequired", "unsupported required extension " + req);
+  }
+  const Reader r(model, name);
+
+  GltfScene out;
+  // Materials: one per glTF material, plus the default at the end.
+  for (const tinygltf::Material& m : model.materials) {
+    renderer::Material mat;
+    const auto& f = m.pbrMetallicRoughness.baseColorFactor;
+    if (f.size() >= 3) mat.base_color = glm::clamp(glm::vec3(static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2])), 0.0f, 1.0f);
+    out.desc.materials.push_back(mat);
+  }
+  const auto default_material = static_cast<std::uint32_t>(out.desc.materials.size());
+  out.desc.materials.push_back(renderer::Material{.base_color = glm::vec3(1.0f)});
+
+  // Which scene.
+  int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
+  if (options.scene) {
+    scene_index = -1;
+    for (std::size_t i = 0; i < model.scenes.size(); ++i) {
+      if (model.scenes[i].name == *options.scene || std::to_string(i) == *options.scene) scene_index = static_cast<int>(i);
+    }
+    if (scene_index < 0) throw InputError(name, "scenes", "no scene named or numbered \"" + *options.scene + "\"");
+  }
+  std::vector<int> roots;
+  if (!model.scenes.empty()) {
+    if (static_cast<std::size_t>(scene_index) >= model.scenes.size()) throw InputError(name, "scene", "refers to a missing scene");
+    roots = model.scenes[static_cast<std::size_t>(scene_index)].nodes;
+  } else {
+    for (std::size_t i = 0; i < model.nodes.size(); ++i) roots.push_back(static_cast<int>(i));  // no scenes: every node
+  }
+
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  // Depth-first walk with an explicit stack (cycles are rejected).
+  struct Item {
+    int node;
+    glm::dmat4 parent;
+    int depth;
+  };
+  std::vector<Item> stack;
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, options.transform, 0});
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    const std::string nwhere = "nodes[" + std::to_string(item.node) + "]";
+    if (item.node < 0 || static_cast<std::size_t>(item.node) >= model.nodes.size()) throw InputError(name, nwhere, "no such node");
+    if (item.depth > 1000) throw InputError(name, nwhere, "node hierarchy too deep (a cycle?)");
+    const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(item.node)];
+    const glm::dmat4 world = item.parent * local_matrix(node);
+    for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back({*it, world, item.depth + 1});
+
+    if (node.camera >= 0 && static_cast<std::size_t>(node.camera) < model.cameras.size()) {
+      const tinygltf::Camera& cam = model.cameras[static_cast<std::size_t>(node.camera)];
+      GltfCamera c;
+      c.name = node.name.empty() ? "camera" + std::to_string(node.camera) : node.name;
+      c.position = glm::dvec3(world[3]);
+      const glm::dmat3 rot(glm::normalize(glm::dvec3(world[0])), glm::normalize(glm::dvec3(world[1])), glm::normalize(glm::dvec3(world[2])));
+      c.orientation = glm::normalize(glm::quat_cast(rot));
+      c.perspective = cam.type != "orthographic";
+      c.yfov_rad = cam.perspective.yfov > 0 ? cam.perspective.yfov : 0.8;
+      c.ymag = cam.orthographic.ymag > 0 ? cam.orthographic.ymag : 1.0;
+      out.cameras.push_back(c);
+    }
+    if (node.mesh < 0) continue;
+    if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) throw InputError(name, nwhere + ".mesh", "refers to a missing mesh");
+    const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
+    const std::vector<double>& weights = !node.weights.empty() ? node.weights : mesh.weights;
+    const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(world));
+    const bool flip = glm::determinant(glm::dmat3(world)) < 0.0;
+
+    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+      const tinygltf::Primitive& prim = mesh.primitives[pi];
+      const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
+      const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        ++out.skipped_primitives;
+        continue;
+      }
+      const auto pos_it = prim.attributes.find("POSITION");
+      if (pos_it == prim.attributes.end()) throw InputError(name, pwhere + ".attributes", "missing POSITION");
+      std::vector<float> pos = r.floats(pos_it->second, 3);
+      const std::size_t nv = pos.size() / 3;
+      std::vector<float> nrm;
+      if (const auto n_it = prim.attributes.find("NORMAL"); n_it != prim.attributes.end()) {
+        if (r.count(n_it->second) != nv) throw InputError(name, pwhere + ".attributes.NORMAL", "count differs from POSITION's");
+        nrm = r.floats(n_it->second, 3);
+      }
+      // Default morph weights.
+      for (std::size_t ti = 0; ti < prim.targets.size() && ti < weights.size(); ++ti) {
+        const double w = weights[ti];
+        if (w == 0.0) continue;
+        for (const char* attr : {"POSITION", "NORMAL"}) {
+          const auto t_it = prim.targets[ti].find(attr);
+          if (t_it == prim.targets[ti].end()) continue;
+          std::vector<float>& dst = std::string(attr) == "POSITION" ? pos : nrm;
+          if (dst.empty()) continue;
+          const std::vector<float> d = r.floats(t_it->second, 3);
+          if (d.size() != dst.size()) throw InputError(name, pwhere + ".targets[" + std::to_string(ti) + "]." + attr, "count differs from the base's");
+          for (std::size_t k = 0; k < d.size(); ++k) dst[k] += static_cast<float>(w) * d[k];
+        }
+      }
+      std::vector<std::uint32_t> idx;
+      if (prim.indices >= 0) {
+        idx = r.indices(prim.indices);
+      } else {
+        idx.resize(nv);
+        for (std::size_t k = 0; k < nv; ++k) idx[k] = static_cast<std::uint32_t>(k);
+      }
+      for (std::uint32_t v : idx) {
+        if (v >= nv) throw InputError(name, "accessors[" + std::to_string(prim.indices) + "]", "index " + std::to_string(v) + " past the vertex count " + std::to_string(nv));
+      }
+      renderer::Mesh m;
+      m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
+      m.material = prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size()
+                       ? static_cast<std::uint32_t>(prim.material)
+                       : default_material;
+      m.positions.resize(nv);
+      for (std::size_t k = 0; k < nv; ++k) {
+        const glm::dvec4 p = world * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0);
+        m.positions[k] = glm::vec3(p);
+        lo = glm::min(lo, glm::dvec3(p));
+        hi = glm::max(hi, glm::dvec3(p));
+      }
+      if (!nrm.empty()) {
+        m.normals.resize(nv);
+        for (std::size_t k = 0; k < nv; ++k) {
+          const glm::dvec3 n = normal_matrix * glm::dvec3(nrm[3 * k], nrm[3 * k + 1], nrm[3 * k + 2]);
+          const double l = glm::length(n);
+          m.normals[k] = l > 0.0 ? glm::vec3(n / l) : glm::vec3(0.0f);
+        }
+      }
+      auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        m.triangles.push_back(flip ? glm::uvec3(a, c, b) : glm::uvec3(a, b, c));
+      };
+      if (mode == TINYGLTF_MODE_TRIANGLES) {
+        for (std::size_t k = 0; k + 2 < idx.size(); k += 3) tri(idx[k], idx[k + 1], idx[k + 2]);
+      } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (std::size_t k = 0; k + 2 < idx.size(); ++k) {
+          if (k % 2 == 0) tri(idx[k], idx[k + 1], idx[k + 2]);
+          else tri(idx[k + 1], idx[k], idx[k + 2]);
+        }
+      } else {
+        for (std::size_t k = 1; k + 1 < idx.size(); ++k) tri(idx[0], idx[k], idx[k + 1]);
+      }
+      out.desc.meshes.push_back(std::move(m));
+    }
+  }
+  if (lo.x <= hi.x) {
+    out.bounds_min = lo;
+    out.bounds_max = hi;
+  }
+  return out;
+}
+
+}  // namespace scenes

@@ -1,0 +1,63 @@
+// scenes/gltf_loader.h: glTF 2.0 (.gltf and .glb) scenes into renderer::SceneDesc, via tinygltf.
+//
+//   scenes::GltfOptions opt;                      // default scene, no extra transform
+//   scenes::GltfScene g = scenes::load_gltf("DamagedHelmet.glb", opt);   // throws InputError
+//   desc.meshes.insert(..., g.desc.meshes ...);   // or use append_gltf()
+//
+// Geometry: every mesh primitive of mode TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN, indexed or
+// not (any index component type), attributes of any component type (normalised integers
+// included) and sparse accessors; POINTS and LINES primitives are skipped (counted in
+// `skipped_primitives`). Nodes of the chosen scene are walked with their TRS or matrix
+// transforms; a node with a negative determinant flips the triangles' winding. Each use of a
+// mesh becomes its own world-space mesh (instances are flattened: this version does not build
+// Embree instances). The mesh's default morph weights (or the node's) are applied to POSITION and
+// NORMAL. Normals are transformed by the inverse transpose; primitives without NORMAL are shaded
+// flat.
+// Materials: baseColorFactor (linear RGB; textures are not sampled in this version) per
+// primitive; a primitive without material gets glTF's default (white).
+// Cameras: perspective and orthographic camera nodes are listed with their world transforms.
+// Errors (InputError naming the file and the glTF element, e.g. "accessors[3]"): missing or
+// unreadable files, JSON or binary chunk errors, unsupported required extensions, accessors
+// or buffer views out of range, indices past the vertex count, an unknown scene name/index.
+#pragma once
+
+#include "renderer/scene_desc.h"
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace scenes {
+
+struct GltfOptions {
+  std::optional<std::string> scene;  // a scene name or index ("0"); default: the file's default scene (or 0)
+  glm::dmat4 transform{1.0};         // applied on top of the file's root nodes
+};
+
+struct GltfCamera {
+  std::string name;            // the node's name (or "camera<i>")
+  glm::dvec3 position{0.0};    // world space
+  glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // camera-to-world (looks down -z)
+  bool perspective = true;
+  double yfov_rad = 0.8;       // perspective
+  double ymag = 1.0;           // orthographic half height
+};
+
+struct GltfScene {
+  renderer::SceneDesc desc;    // meshes and materials; the sun and sky are left at their defaults
+  std::vector<GltfCamera> cameras;
+  std::size_t skipped_primitives = 0;
+  glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // world-space bounds of all positions
+};
+
+GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options = {});
+
+// Adds `g`'s meshes and materials to `desc` (material indices shifted).
+void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g);
+
+}  // namespace scenes

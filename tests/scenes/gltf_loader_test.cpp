@@ -1,0 +1,130 @@
+#include "scenes/gltf_loader.h"
+
+#include "scenes/error.h"
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace scenes {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ../shared/gltf beside the project (see its README).
+fs::path sample(const std::string& rel) { return fs::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / rel; }
+
+// Triangles reachable from the default scene with instancing counted, and the world bounding
+// box diagonal, as listed in ../shared/gltf/README.md (computed there independently).
+struct Expected {
+  const char* file;
+  std::size_t triangles;
+  double diagonal;
+};
+const Expected kModels[] = {
+    {"DamagedHelmet/DamagedHelmet.glb", 15452, 3.29},
+    {"ToyCar/ToyCar.gltf", 108936, 0.108},
+    {"MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.glb", 1040409, 0.011},
+    {"CesiumMilkTruck/CesiumMilkTruck.glb", 3624, 6.21},
+    {"InterpolationTest/InterpolationTest.glb", 110, 13.5},
+    {"BoxAnimated/BoxAnimated.glb", 254, 1.73},
+    {"AnimatedTriangle/AnimatedTriangle.gltf", 1, 1.41},
+    {"AnimatedCube/AnimatedCube.gltf", 12, 3.46},
+    {"SimpleMorph/SimpleMorph.gltf", 1, 1.8028},  // README: 1.12 without morphs; default weights apply
+    {"AnimatedMorphCube/AnimatedMorphCube.glb", 12, 3.46},
+    {"MorphPrimitivesTest/MorphPrimitivesTest.glb", 32, 1.41},
+    {"MorphStressTest/MorphStressTest.glb", 2412, 4.17},
+    {"Cameras/Cameras.gltf", 2, 1.41},
+    {"LightsPunctualLamp/LightsPunctualLamp.gltf", 6000, 2.29},
+    {"SimpleDolly/simple-dolly.gltf", 1154, 56.6},
+    {"ShadowsSpot/shadows-spot.gltf", 1108, 15.0},
+    {"Box/Box.glb", 12, 1.73},
+    {"Duck/Duck.glb", 4212, 2.54},
+    {"BoxTextured/BoxTextured.glb", 12, 1.73},
+};
+
+TEST(GltfLoader, EverySampleModelLoadsWithTheDocumentedTriangleCountAndSize) {
+  for (const Expected& e : kModels) {
+    SCOPED_TRACE(e.file);
+    GltfScene g;
+    ASSERT_NO_THROW(g = load_gltf(sample(e.file)));
+    EXPECT_EQ(g.desc.triangle_count(), e.triangles);
+    const double diag = glm::length(g.bounds_max - g.bounds_min);
+    EXPECT_NEAR(diag, e.diagonal, 0.006 * e.diagonal + 0.005);
+    for (const auto& m : g.desc.meshes) {
+      ASSERT_LT(m.material, g.desc.materials.size());
+      EXPECT_TRUE(m.normals.empty() || m.normals.size() == m.positions.size());
+      for (const auto& t : m.triangles) ASSERT_LT(std::max({t.x, t.y, t.z}), m.positions.size());
+      for (const auto& n : m.normals) ASSERT_TRUE(std::isfinite(n.x + n.y + n.z));
+    }
+  }
+}
+
+TEST(GltfLoader, BoxHasUnitExtentAndOutwardNormals) {
+  const GltfScene g = load_gltf(sample("Box/Box.glb"));
+  EXPECT_NEAR(g.bounds_max.x - g.bounds_min.x, 1.0, 1e-6);
+  EXPECT_NEAR(g.bounds_max.y - g.bounds_min.y, 1.0, 1e-6);
+  const glm::dvec3 centre = 0.5 * (g.bounds_min + g.bounds_max);
+  for (const auto& m : g.desc.meshes) {
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+      EXPECT_GT(glm::dot(glm::dvec3(m.normals[i]), glm::dvec3(m.positions[i]) - centre), 0.0);
+    }
+  }
+}
+
+TEST(GltfLoader, CamerasAreListedWithTheirTransforms) {
+  const GltfScene g = load_gltf(sample("Cameras/Cameras.gltf"));
+  ASSERT_EQ(g.cameras.size(), 2u);
+  int ortho = 0;
+  for (const auto& c : g.cameras) {
+    EXPECT_NEAR(glm::length(c.orientation), 1.0, 1e-9);
+    ortho += !c.perspective;
+  }
+  EXPECT_EQ(ortho, 1);
+}
+
+TEST(GltfLoader, DefaultMorphWeightsAreApplied) {
+  // SimpleMorph: base apex (0.5, 0.5, 0), targets move it by (-1, 1, 0) and (1, 1, 0); the
+  // default weights [0.5, 0.5] put it at (0.5, 1.5, 0).
+  const GltfScene g = load_gltf(sample("SimpleMorph/SimpleMorph.gltf"));
+  ASSERT_EQ(g.desc.meshes.size(), 1u);
+  EXPECT_EQ(g.desc.meshes[0].positions[2], glm::vec3(0.5f, 1.5f, 0.0f));
+  EXPECT_EQ(g.desc.meshes[0].positions[1], glm::vec3(1.0f, 0.0f, 0.0f));
+}
+
+TEST(GltfLoader, BadFilesAreClearErrors) {
+  EXPECT_THROW(load_gltf(sample("Box/NoSuchFile.glb")), InputError);
+  const fs::path dir = fs::temp_directory_path() / ("flythrough_gltf_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "broken.gltf") << "{ \"asset\": {\"version\": \"2.0\"}, \"accessors\": [ ";
+  EXPECT_THROW(load_gltf(dir / "broken.gltf"), InputError);
+  std::ofstream(dir / "ext.gltf") << R"({"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_draco_mesh_compression"],
+                                          "extensionsUsed": ["KHR_draco_mesh_compression"]})";
+  try {
+    load_gltf(dir / "ext.gltf");
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression"), std::string::npos) << e.what();
+  }
+  // An accessor running past its buffer.
+  std::ofstream(dir / "range.gltf") << R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 12, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 12}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  try {
+    load_gltf(dir / "range.gltf");
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "accessors[0]") << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace scenes
