@@ -15,13 +15,22 @@ inline constexpr int kExitRuntime = 1;  // rendering or file-system failure
 inline constexpr int kExitInput = 2;    // bad command line, shot file or scene
 
 struct RenderOptions {
-  std::optional<std::filesystem::path> shot;     // empty: the built-in default shot
+  // A shot file (.json), or a .gltf / .glb model to fly around; empty: the built-in default shot.
+  std::optional<std::filesystem::path> shot;
   std::optional<std::pair<int, int>> frames;     // inclusive range; overrides output.frames
   int threads = 0;                               // 0: all hardware threads
   std::optional<std::filesystem::path> out_dir;  // overrides output.dir
   bool quiet = false;
   bool contact_sheet = true;
+  // Overrides of the shot's output block (validated like the shot's own values).
+  std::optional<std::pair<int, int>> resolution;
+  std::optional<int> spp;
+  std::optional<std::string> integrator;
+  std::optional<double> fps;
 };
+
+// Parses "WxH" (each 1..16384); nullopt when malformed.
+std::optional<std::pair<int, int>> parse_resolution(const std::string& text);
 
 struct PosesOptions {
   std::optional<std::filesystem::path> shot;

@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
   app::RenderOptions render;
   std::string frames, shot_path, out_dir;
   CLI::App* r = cli.add_subcommand("render", "Render a shot's frames to EXR files (and a PNG contact sheet).");
-  r->add_option("shot", shot_path, "Shot file (JSON, see docs/shot-format.md); omitted: the built-in default fly-through")
+  r->add_option("shot", shot_path,
+                "Shot file (JSON, see the README), or a .gltf/.glb model to fly once around (framed from its bounds); "
+                "omitted: the built-in default fly-through")
       ->check(CLI::ExistingFile);
   r->add_option("--frames", frames, "Frame range A-B (inclusive) or a single frame A; default: the shot's frames");
   r->add_option("--threads", render.threads, "Worker threads; 0 (default) uses every hardware thread")
@@ -28,6 +30,13 @@ int main(int argc, char** argv) {
   r->add_flag("--quiet,-q", render.quiet, "No progress or summary on stderr");
   r->add_flag("!--no-contact-sheet", render.contact_sheet,
               "Do not write contact_sheet.png (by default up to 12 evenly spaced frames of the range)");
+  std::string resolution, integrator;
+  int spp = 0;
+  double fps = 0.0;
+  r->add_option("--resolution", resolution, "Override output.resolution: WxH, e.g. 1280x720");
+  r->add_option("--spp", spp, "Override output.spp: camera samples per pixel")->check(CLI::Range(1, 65536));
+  r->add_option("--integrator", integrator, "Override output.integrator (this version: direct)");
+  r->add_option("--fps", fps, "Override output.fps: frames per second")->check(CLI::Range(0.001, 1000.0));
 
   app::PosesOptions poses;
   std::string poses_shot;
@@ -47,6 +56,16 @@ int main(int argc, char** argv) {
     if (r->parsed()) {
       if (!shot_path.empty()) render.shot = shot_path;
       if (!out_dir.empty()) render.out_dir = out_dir;
+      if (!resolution.empty()) {
+        render.resolution = app::parse_resolution(resolution);
+        if (!render.resolution) {
+          std::fprintf(stderr, "flythrough: --resolution: expected WxH with 1 <= W, H <= 16384, got \"%s\"\n", resolution.c_str());
+          return app::kExitInput;
+        }
+      }
+      if (spp > 0) render.spp = spp;
+      if (fps > 0.0) render.fps = fps;
+      if (!integrator.empty()) render.integrator = integrator;
       if (!frames.empty()) {
         render.frames = app::parse_frame_range(frames);
         if (!render.frames) {

@@ -9,6 +9,8 @@
 #include "renderer/integrator.h"
 #include "renderer/ray_scene.h"
 #include "scenes/builtin_scenes.h"
+#include "scenes/error.h"
+#include "scenes/gltf_loader.h"
 #include "scenes/shot.h"
 
 #include <tbb/global_control.h>
@@ -17,6 +19,7 @@
 #include <chrono>
 #include <cstdio>
 #include <set>
+#include <tuple>
 
 namespace app {
 namespace {
@@ -48,10 +51,45 @@ std::optional<std::pair<int, int>> parse_frame_range(const std::string& text) {
   return std::make_pair(a, b);
 }
 
+std::optional<std::pair<int, int>> parse_resolution(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X')) return std::nullopt;
+  if (w < 1 || h < 1 || w > 16384 || h > 16384) return std::nullopt;
+  return std::make_pair(w, h);
+}
+
+namespace {
+
+bool is_model(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".gltf" || ext == ".glb";
+}
+
+}  // namespace
+
 int run_render(const RenderOptions& opt) {
-  scenes::Shot shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
+  const auto t0 = std::chrono::steady_clock::now();
+  scenes::Shot shot;
+  renderer::SceneDesc desc;
+  if (opt.shot && is_model(*opt.shot)) {
+    // Just show me my model: load it once, frame it from its bounds.
+    scenes::GltfScene g = scenes::load_gltf(*opt.shot);
+    shot = scenes::model_shot(*opt.shot, g.bounds_min, g.bounds_max);
+    desc = std::move(g.desc);
+  } else {
+    shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
+    desc = scenes::load_scene(shot.scene);
+  }
   if (opt.out_dir) shot.output.dir = *opt.out_dir;
   if (opt.frames) shot.output.frames = opt.frames;
+  if (opt.resolution) std::tie(shot.output.width, shot.output.height) = *opt.resolution;
+  if (opt.spp) shot.output.spp = *opt.spp;
+  if (opt.fps) shot.output.fps = *opt.fps;
+  if (opt.integrator && *opt.integrator != "direct") {
+    throw scenes::InputError("--integrator", "", "\"" + *opt.integrator + "\" is not available in this version; expected \"direct\"");
+  }
   const scenes::OutputSpec& out = shot.output;
 
   std::optional<tbb::global_control> thread_limit;
@@ -63,15 +101,13 @@ int run_render(const RenderOptions& opt) {
   std::filesystem::create_directories(out.dir, ec);
   if (ec) throw renderer::Error(out.dir.string() + ": cannot create output directory: " + ec.message());
 
-  const auto t0 = std::chrono::steady_clock::now();
-  const renderer::SceneDesc desc = scenes::builtin_scene(shot.scene.builtin);
   const renderer::RayScene scene(desc, opt.threads > 0 ? "threads=" + std::to_string(opt.threads) : "");
   const animation::CameraRig rig(shot.camera);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!opt.quiet) {
-    std::fprintf(stderr, "flythrough: %s, scene \"%s\" (%zu triangles) built in %.2f s; path %.2f m over %.2f s\n",
-                 shot.source.c_str(), shot.scene.builtin.c_str(), desc.triangle_count(), build_s, rig.path_length(),
-                 rig.duration());
+    const std::string scene_name = shot.scene.files.empty() ? shot.scene.builtin : shot.scene.files.front().path.filename().string();
+    std::fprintf(stderr, "flythrough: %s, scene \"%s\" (%zu triangles) loaded and built in %.2f s; path %.2f m over %.2f s\n",
+                 shot.source.c_str(), scene_name.c_str(), desc.triangle_count(), build_s, rig.path_length(), rig.duration());
   }
 
   const int first = shot.first_frame(), last = shot.last_frame();

@@ -1,9 +1,11 @@
 #include "scenes/shot.h"
 
 #include "scenes/builtin_scenes.h"
+#include "scenes/gltf_loader.h"
 #include "animation/rotation.h"
 #include "scenes/json_reader.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -32,15 +34,51 @@ void reject_unsupported(const JsonObject& o, std::initializer_list<const char*> 
               "supported: " + supported);
 }
 
-SceneRef parse_scene(const JsonObject& o) {
-  reject_unsupported(o, {"gltf", "files", "animation", "use_camera"});
+GltfFile parse_gltf_file(const JsonObject& o, const std::string& key, const std::filesystem::path& base_dir) {
+  GltfFile f;
+  const std::filesystem::path p = o.string(key);
+  f.path = p.is_absolute() ? p : base_dir / p;
+  std::string ext = f.path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".gltf" && ext != ".glb") o.fail(key, "expected a .gltf or .glb file");
+  if (!std::filesystem::exists(f.path)) o.fail(key, "no such file: " + f.path.string());
+  if (o.has("gltf_scene")) {
+    const nlohmann::json& v = o.raw("gltf_scene");
+    if (v.is_string()) f.scene = v.get<std::string>();
+    else if (v.is_number_unsigned()) f.scene = std::to_string(v.get<unsigned>());
+    else o.fail("gltf_scene", "expected a scene name or index");
+  }
+  return f;
+}
+
+SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir) {
+  reject_unsupported(o, {"animation", "use_camera"});
   SceneRef s;
-  s.builtin = o.string("builtin");
-  const auto names = builtin_scene_names();
-  if (std::find(names.begin(), names.end(), s.builtin) == names.end()) {
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "\"" : ", \"") + n + "\"";
-    o.fail("builtin", "unknown built-in scene \"" + s.builtin + "\"; expected one of " + list);
+  const int ways = o.has("builtin") + o.has("gltf") + o.has("files");
+  if (ways != 1) o.fail(o.has("builtin") ? "builtin" : "gltf", "expected exactly one of 'builtin', 'gltf' or 'files'");
+  if (o.has("gltf")) {
+    s.files.push_back(parse_gltf_file(o, "gltf", base_dir));
+  } else if (o.has("files")) {
+    const nlohmann::json& list = o.raw("files");
+    if (!list.is_array() || list.empty()) o.fail("files", "expected a non-empty array of {\"gltf\": PATH, ...}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const JsonObject f(list[i], json_pointer(o.at("files"), i), o.file());
+      GltfFile g = parse_gltf_file(f, "gltf", base_dir);
+      g.translate = f.vec3("translate", g.translate);
+      g.rotate_deg = f.vec3("rotate_deg", g.rotate_deg);
+      g.scale = f.number("scale", 1.0);
+      if (!(g.scale > 0.0)) f.fail("scale", "expected a uniform scale > 0");
+      f.finish();
+      s.files.push_back(std::move(g));
+    }
+  } else {
+    s.builtin = o.string("builtin");
+    const auto names = builtin_scene_names();
+    if (std::find(names.begin(), names.end(), s.builtin) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "\"" : ", \"") + n + "\"";
+      o.fail("builtin", "unknown built-in scene \"" + s.builtin + "\"; expected one of " + list);
+    }
   }
   o.finish();
   return s;
@@ -389,7 +427,7 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
   const JsonObject root(doc, "", file);
   Shot shot;
   shot.source = file;
-  shot.scene = parse_scene(root.object("scene"));
+  shot.scene = parse_scene(root.object("scene"), base_dir);
   shot.camera = parse_camera(root.object("camera"));
   if (auto out = root.optional_object("output")) shot.output = parse_output(*out, base_dir);
   else shot.output.dir = base_dir / shot.output.dir;
@@ -436,6 +474,50 @@ std::string frame_file_name(const std::string& pattern, int frame) {
   const std::size_t width = last - first;
   if (num.size() < width) num.insert(0, width - num.size(), '0');
   return pattern.substr(0, first) + num + pattern.substr(last);
+}
+
+renderer::SceneDesc load_scene(const SceneRef& ref) {
+  if (ref.files.empty()) return builtin_scene(ref.builtin);
+  renderer::SceneDesc desc;
+  for (const GltfFile& f : ref.files) {
+    GltfOptions opt;
+    opt.scene = f.scene;
+    const glm::dvec3 r = glm::radians(f.rotate_deg);
+    opt.transform = glm::translate(glm::dmat4(1.0), f.translate) * glm::rotate(glm::dmat4(1.0), r.z, glm::dvec3(0, 0, 1)) *
+                    glm::rotate(glm::dmat4(1.0), r.y, glm::dvec3(0, 1, 0)) * glm::rotate(glm::dmat4(1.0), r.x, glm::dvec3(1, 0, 0)) *
+                    glm::scale(glm::dmat4(1.0), glm::dvec3(f.scale));
+    append_scene(desc, load_gltf(f.path, opt).desc);
+  }
+  return desc;
+}
+
+Shot model_shot(const std::filesystem::path& model, const glm::dvec3& lo, const glm::dvec3& hi) {
+  Shot s;
+  s.source = model.string();
+  GltfFile file;
+  file.path = model;
+  s.scene.files.push_back(file);
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double radius = std::max(0.5 * glm::length(hi - lo), 1e-6);
+  const double fov = 40.0 * kDegToRad;
+  // Fit the bounding sphere in the smaller (vertical) field of view, with a margin.
+  const double distance = 1.15 * radius / std::sin(0.5 * fov);
+  const double elevation = 20.0 * kDegToRad;
+  animation::RigSpec& c = s.camera;
+  c.path.type = animation::PathType::kCatmullRom;
+  c.path.closed = true;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 12.0;
+    c.path.points.push_back(centre + distance * glm::dvec3(std::cos(elevation) * std::sin(a), std::sin(elevation),
+                                                           std::cos(elevation) * std::cos(a)));
+  }
+  c.timing = animation::TimingSpec::eased(6.0, animation::Ease::kLinear);
+  c.look.mode = animation::LookSpec::Mode::kFocus;
+  c.look.target = centre;
+  c.fov_y_rad = fov;
+  s.output.dir = std::filesystem::path("out") / model.stem();
+  s.duration = animation::CameraRig(s.camera).duration();
+  return s;
 }
 
 }  // namespace scenes

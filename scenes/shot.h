@@ -5,7 +5,8 @@
 //   for (int f = shot.first_frame(); f <= shot.last_frame(); ++f) rig.pose(shot.frame_time(f));
 //
 // The keys and their meaning are fixed by docs/shot-format.md. This version accepts:
-//   scene.builtin;
+//   scene.builtin | scene.gltf (+ gltf_scene) | scene.files [{gltf, gltf_scene, translate,
+//     rotate_deg, scale}];
 //   camera.path {type linear | catmull-rom | kochanek-bartels | bspline | bezier, points, alpha,
 //     tcb, interpolate, closed, arc_length {method newton | table-u | table-s | polyline,
 //     tolerance, table_size}};
@@ -28,10 +29,11 @@
 //   - output: fps in (0, 1000]; resolution [w, h] each in [1, 16384]; spp in [1, 65536];
 //     name contains one run of '#' and ends in ".exr"; frames [first, last] with first <= last;
 //     integrator "direct"; aovs empty.
-// Relative paths (output.dir) are relative to the shot file's folder.
+// Relative paths (scene files, output.dir) are relative to the shot file's folder.
 #pragma once
 
 #include "animation/camera_rig.h"
+#include "renderer/scene_desc.h"
 
 #include <filesystem>
 #include <optional>
@@ -40,9 +42,25 @@
 
 namespace scenes {
 
-struct SceneRef {
-  std::string builtin = "city";  // name of a built-in scene (see builtin_scenes.h)
+// One glTF file placed in the world: scale, then rotate (degrees about x, y, z in that order,
+// R = Rz Ry Rx), then translate.
+struct GltfFile {
+  std::filesystem::path path;        // absolute, or relative to the working directory
+  std::optional<std::string> scene;  // the file's scene by name or index; default: its default scene
+  glm::dvec3 translate{0.0};
+  glm::dvec3 rotate_deg{0.0};
+  double scale = 1.0;
 };
+
+// What to render: a built-in scene, or glTF files (one for "gltf", several for "files").
+struct SceneRef {
+  std::string builtin = "city";  // name of a built-in scene (see builtin_scenes.h), when files is empty
+  std::vector<GltfFile> files;
+};
+
+// The renderer's scene for a SceneRef: the built-in scene, or the glTF files composed (each
+// with its placement) under the default sun and sky. Throws InputError.
+renderer::SceneDesc load_scene(const SceneRef& ref);
 
 struct OutputSpec {
   std::filesystem::path dir = "out/default";
@@ -80,6 +98,12 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
 // The built-in default shot: a 4 s, 24 fps, 640x360 flight through the built-in "city" scene on
 // a centripetal Catmull-Rom path with sine ease-in/ease-out, keeping the central dome framed.
 Shot default_shot();
+
+// "Just show me my model": a shot that flies once around an already loaded glTF scene in 6 s
+// at constant speed, on a circle at 20 degrees elevation around the centre of its bounds, far
+// enough that the bounding sphere fits the frame (any scale), looking at that centre with world
+// up. Output to out/<file stem>/.
+Shot model_shot(const std::filesystem::path& model, const glm::dvec3& bounds_min, const glm::dvec3& bounds_max);
 
 // Replaces the run of '#' in `pattern` by the zero-padded frame number ("frame.####.exr", 7 ->
 // "frame.0007.exr"); numbers wider than the run are written in full.

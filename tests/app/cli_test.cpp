@@ -165,6 +165,25 @@ TEST_F(Cli, UnwritableOutputDirectoryIsAClearErrorWithCode1) {
   EXPECT_NE(r.err.find("cannot create output directory"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, AModelFileIsFlownAroundWithOverrides) {
+  const std::string box = std::string(FLYTHROUGH_SOURCE_DIR) + "/../shared/gltf/Box/Box.glb";
+  const Result r = run("render '" + box + "' --frames 0-1 --resolution 48x32 --spp 2 --fps 12 -q --out '" + (dir_ / "box").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(files_in(dir_ / "box"), (std::set<std::string>{"frame.0000.exr", "frame.0001.exr", "contact_sheet.png"}));
+  OIIO::ImageSpec spec;
+  const std::vector<float> px = read_pixels(dir_ / "box" / "frame.0000.exr", &spec);
+  EXPECT_EQ(spec.width, 48);
+  EXPECT_EQ(spec.height, 32);
+  EXPECT_EQ(static_cast<const int*>(spec.find_attribute("framesPerSecond")->data())[0], 12);
+  // The box is in the middle of the frame: the centre pixel sees it (alpha 1), a corner does not.
+  EXPECT_EQ(px[(16 * 48 + 24) * 4 + 3], 1.0f);
+  EXPECT_EQ(px[3], 0.0f);
+  EXPECT_EQ(run("render '" + box + "' --resolution 10by10").code, 2);
+  const Result bad = run("render '" + box + "' --integrator magic");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("magic"), std::string::npos);
+}
+
 TEST_F(Cli, BadCommandLinesExitWithCode2) {
   EXPECT_EQ(run("render --frames 5-2").code, 2);
   EXPECT_EQ(run("render --frames abc").code, 2);

@@ -216,6 +216,42 @@ TEST(Shot, PathAndTimingRulesNameTheOffendingValue) {
             "/camera/path/arc_length/method");
 }
 
+TEST(Shot, GltfScenesAndComposedFilesLoad) {
+  const std::filesystem::path box = std::filesystem::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / "Box" / "Box.glb";
+  const std::string one = with("{ \"builtin\": \"city\" }", "{ \"gltf\": \"" + box.string() + "\" }");
+  const Shot s = parse_shot(one, "shot.json", "/");
+  ASSERT_EQ(s.scene.files.size(), 1u);
+  EXPECT_EQ(load_scene(s.scene).triangle_count(), 12u);
+  const std::string two = with("{ \"builtin\": \"city\" }", "{ \"files\": [{\"gltf\": \"" + box.string() +
+                                                                "\"}, {\"gltf\": \"" + box.string() +
+                                                                "\", \"translate\": [5, 0, 0], \"rotate_deg\": [0, 45, 0], \"scale\": 2}] }");
+  const renderer::SceneDesc d = load_scene(parse_shot(two, "shot.json", "/").scene);
+  EXPECT_EQ(d.triangle_count(), 24u);
+  glm::vec3 lo(1e9f), hi(-1e9f);
+  for (const auto& p : d.meshes.back().positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  EXPECT_NEAR(hi.y - lo.y, 2.0, 1e-5);                 // scaled by 2
+  EXPECT_NEAR(0.5 * (hi.x + lo.x), 5.0, 1e-5);         // moved to x = 5
+  EXPECT_NEAR(hi.x - lo.x, 2.0 * std::sqrt(2.0), 1e-5);  // turned 45 degrees about y
+  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"gltf\": \"missing.glb\" }")).where(), "/scene/gltf");
+  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"gltf\": \"x.obj\" }")).where(), "/scene/gltf");
+  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"gltf_scene\": 1 }")).where(), "/scene/gltf_scene");
+}
+
+TEST(Shot, ModelShotFramesAnyScale) {
+  for (double size : {0.01, 1.0, 50.0}) {
+    const Shot s = model_shot("m.glb", glm::dvec3(-size), glm::dvec3(size));
+    const animation::CameraRig rig(s.camera);
+    for (double t = 0.0; t <= s.duration; t += 0.5) {
+      const animation::Pose p = rig.pose(t);
+      // The bounding sphere (radius size * sqrt 3) fits the vertical field of view.
+      const double distance = glm::length(p.position);
+      EXPECT_GT(std::asin(size * std::sqrt(3.0) / distance), 0.0);
+      EXPECT_LT(std::asin(size * std::sqrt(3.0) / distance), 0.5 * p.fov_y_rad);
+      EXPECT_LT(glm::length(p.forward() + p.position / distance), 1e-9);  // looks at the centre
+    }
+  }
+}
+
 TEST(Shot, MalformedJsonReportsLineAndColumn) {
   const InputError e = error_of("{\n  \"scene\": {\"builtin\": \"city\"},\n  \"camera\": [1,,2]\n}");
   EXPECT_EQ(e.where().rfind("line 3", 0), 0u) << e.where();
