@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace app {
 
@@ -27,6 +28,7 @@ struct RenderOptions {
   std::optional<int> spp;
   std::optional<std::string> integrator;
   std::optional<double> fps;
+  std::optional<std::vector<std::string>> aovs;
 };
 
 // Parses "WxH" (each 1..16384); nullopt when malformed.

@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
   r->add_option("--spp", spp, "Override output.spp: camera samples per pixel")->check(CLI::Range(1, 65536));
   r->add_option("--integrator", integrator, "Override output.integrator (this version: direct)");
   r->add_option("--fps", fps, "Override output.fps: frames per second")->check(CLI::Range(0.001, 1000.0));
+  std::vector<std::string> aovs;
+  r->add_option("--aovs", aovs, "Override output.aovs: comma-separated subset of depth,normal,albedo,id (channels Z, "
+                                "N.X/Y/Z, albedo.R/G/B, id.object/id.material in the same EXR)")
+      ->delimiter(',');
 
   app::PosesOptions poses;
   std::string poses_shot;
@@ -66,6 +70,7 @@ int main(int argc, char** argv) {
       if (spp > 0) render.spp = spp;
       if (fps > 0.0) render.fps = fps;
       if (!integrator.empty()) render.integrator = integrator;
+      if (!aovs.empty()) render.aovs = aovs;
       if (!frames.empty()) {
         render.frames = app::parse_frame_range(frames);
         if (!render.frames) {

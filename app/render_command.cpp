@@ -87,6 +87,10 @@ int run_render(const RenderOptions& opt) {
   if (opt.resolution) std::tie(shot.output.width, shot.output.height) = *opt.resolution;
   if (opt.spp) shot.output.spp = *opt.spp;
   if (opt.fps) shot.output.fps = *opt.fps;
+  if (opt.aovs) {
+    std::string error;
+    if (!scenes::parse_aov_names(*opt.aovs, shot.output.aovs, error)) throw scenes::InputError("--aovs", "", error);
+  }
   if (opt.integrator && *opt.integrator != "direct") {
     throw scenes::InputError("--integrator", "", "\"" + *opt.integrator + "\" is not available in this version; expected \"direct\"");
   }
@@ -110,6 +114,13 @@ int run_render(const RenderOptions& opt) {
                  shot.source.c_str(), scene_name.c_str(), desc.triangle_count(), build_s, rig.path_length(), rig.duration());
   }
 
+  renderer::AovSet aovs;
+  for (const std::string& a : out.aovs) {
+    aovs.depth |= a == "depth";
+    aovs.normal |= a == "normal";
+    aovs.albedo |= a == "albedo";
+    aovs.id |= a == "id";
+  }
   const int first = shot.first_frame(), last = shot.last_frame();
   const std::set<int> on_sheet = opt.contact_sheet ? sheet_frames(first, last) : std::set<int>{};
   renderer::ContactSheet sheet(kSheetColumns, kSheetCellWidth);
@@ -120,7 +131,7 @@ int run_render(const RenderOptions& opt) {
     const animation::Pose pose = rig.pose(t);
     const renderer::Camera camera(pose.position, pose.orientation, pose.fov_y_rad, out.width, out.height);
     const renderer::Image image =
-        renderer::render_frame(scene, camera, {.spp = out.spp, .frame = static_cast<std::uint32_t>(f)});
+        renderer::render_frame(scene, camera, {.spp = out.spp, .frame = static_cast<std::uint32_t>(f), .aovs = aovs});
     renderer::write_exr(out.dir / scenes::frame_file_name(out.name, f), image,
                         {.world_to_camera = camera.camera_from_world(),
                          .world_to_ndc = camera.ndc_from_world(),

@@ -28,6 +28,8 @@ class Camera {
   int width() const { return width_; }
   int height() const { return height_; }
   glm::vec3 position() const { return glm::vec3(position_); }
+  // Unit view direction (the camera's -z axis in world space).
+  glm::vec3 forward() const { return glm::vec3(orientation_ * glm::dvec3(0.0, 0.0, -1.0)); }
 
   // Unit direction through image point (x, y) in pixels.
   glm::vec3 direction(float x, float y) const;

@@ -6,7 +6,9 @@
 #include <Imath/half.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfIntAttribute.h>
-#include <OpenEXR/ImfRgbaFile.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 
 #include <cmath>
@@ -46,11 +48,17 @@ void exr_world_to_ndc(const glm::dmat4& world_to_ndc, RowMatrix out) { to_rows(w
 
 void write_exr(const std::filesystem::path& path, const Image& image, const ExrMetadata& meta) {
   if (image.width <= 0 || image.height <= 0) throw Error(path.string() + ": cannot write an empty image");
-  std::vector<Imf::Rgba> pixels(image.pixels.size());
-  for (std::size_t i = 0; i < pixels.size(); ++i) {
-    const glm::vec4& p = image.pixels[i];
-    pixels[i] = Imf::Rgba(to_half(p.r), to_half(p.g), to_half(p.b), to_half(p.a));
-  }
+  const std::size_t n = image.pixels.size();
+  const auto w = static_cast<std::size_t>(image.width);
+  auto check = [&](std::size_t size, const char* what) {
+    if (size != 0 && size != n) throw Error(path.string() + std::string(": AOV '") + what + "' has the wrong size");
+  };
+  check(image.depth.size(), "depth");
+  check(image.normal.size(), "normal");
+  check(image.albedo.size(), "albedo");
+  check(image.object_id.size(), "id");
+  check(image.material_id.size(), "id");
+
   Imf::Header header(image.width, image.height);
   header.compression() = Imf::ZIP_COMPRESSION;
   header.zipCompressionLevel() = 4;
@@ -67,10 +75,44 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrM
   Imf::addFramesPerSecond(header, rate);
   header.insert("flythrough:frame", Imf::IntAttribute(meta.frame));
 
+  // Channel data, converted once: colour-like channels as half, depth and ids as float.
+  Imf::FrameBuffer fb;
+  std::vector<half> rgba(4 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 4; ++c) rgba[4 * i + static_cast<std::size_t>(c)] = to_half(image.pixels[i][c]);
+  const char* rgba_names[] = {"R", "G", "B", "A"};
+  for (int c = 0; c < 4; ++c) {
+    header.channels().insert(rgba_names[c], Imf::Channel(Imf::HALF));
+    fb.insert(rgba_names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgba.data() + c), 4 * sizeof(half), 4 * sizeof(half) * w));
+  }
+  auto add_vec3 = [&](const std::vector<glm::vec3>& src, std::vector<half>& dst, const char* const names[3]) {
+    if (src.empty()) return;
+    dst.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) dst[3 * i + static_cast<std::size_t>(c)] = to_half(src[i][c]);
+    for (int c = 0; c < 3; ++c) {
+      header.channels().insert(names[c], Imf::Channel(Imf::HALF));
+      fb.insert(names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(dst.data() + c), 3 * sizeof(half), 3 * sizeof(half) * w));
+    }
+  };
+  auto add_float = [&](const std::vector<float>& src, const char* name) {
+    if (src.empty()) return;
+    header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+    fb.insert(name, Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(src.data())), sizeof(float), sizeof(float) * w));
+  };
+  std::vector<half> normal, albedo;
+  static const char* const kNormal[3] = {"N.X", "N.Y", "N.Z"};
+  static const char* const kAlbedo[3] = {"albedo.R", "albedo.G", "albedo.B"};
+  add_float(image.depth, "Z");
+  add_vec3(image.normal, normal, kNormal);
+  add_vec3(image.albedo, albedo, kAlbedo);
+  add_float(image.object_id, "id.object");
+  add_float(image.material_id, "id.material");
+
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     try {
-      Imf::RgbaOutputFile file(tmp.c_str(), header, Imf::WRITE_RGBA);
-      file.setFrameBuffer(pixels.data(), 1, static_cast<std::size_t>(image.width));
+      Imf::OutputFile file(tmp.c_str(), header);
+      file.setFrameBuffer(fb);
       file.writePixels(image.height);
     } catch (const std::exception& e) {
       throw Error(path.string() + ": cannot write EXR: " + e.what());

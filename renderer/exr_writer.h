@@ -4,8 +4,10 @@
 //                              .world_to_ndc = cam.ndc_from_world(), .fps = 24.0};
 //   renderer::write_exr("out/frame.0001.exr", image, meta);   // throws renderer::Error
 //
-// Format: scanline RGBA, HALF, ZIP compression (level 4), display window = data window = the
-// image. Standard attributes: worldToCamera (converted to OpenEXR's left-handed, +z forward
+// Format: scanline, ZIP compression (level 4), display window = data window = the image.
+// Channels: R G B A (HALF) and, for the AOVs the image carries, Z (FLOAT; +inf where nothing
+// was hit), N.X N.Y N.Z (HALF, world space), albedo.R albedo.G albedo.B (HALF), id.object and
+// id.material (FLOAT; 0 = background) — the names Nuke, Blender and OpenImageIO tools expect. Standard attributes: worldToCamera (converted to OpenEXR's left-handed, +z forward
 // camera space by negating camera z), worldToNDC, framesPerSecond (as a rational). Pixel values
 // that are NaN or infinite are written as 0 / the largest half; none occur in our renders.
 // The file is written atomically (see atomic_file.h).

@@ -58,6 +58,7 @@ float fract(float x) { return x - std::floor(x); }
 // What the shading pass keeps per camera sample that hit something.
 struct Shade {
   int pixel = 0;        // index within the tile
+  glm::vec3 normal{0};  // shading normal (for the normal AOV)
   glm::vec3 albedo{0};
   float sun_cos = 0.0f;  // n . l for the sampled sun direction (0: below the horizon)
 };
@@ -70,6 +71,10 @@ struct Scratch {
   std::vector<Ray> sky;
   std::vector<glm::vec3> sum;
   std::vector<float> coverage;
+  // AOV accumulators (per tile pixel).
+  std::vector<float> depth;
+  std::vector<glm::vec3> normal, albedo;
+  std::vector<float> object_id, material_id;
 };
 
 }  // namespace
@@ -115,6 +120,16 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const Material fallback_material;
 
   Image image(width, height);
+  const AovSet& aovs = settings.aovs;
+  const glm::vec3 forward = camera.forward();
+  const std::size_t pixel_count = image.pixels.size();
+  if (aovs.depth) image.depth.assign(pixel_count, kInf);
+  if (aovs.normal) image.normal.assign(pixel_count, glm::vec3(0.0f));
+  if (aovs.albedo) image.albedo.assign(pixel_count, glm::vec3(0.0f));
+  if (aovs.id) {
+    image.object_id.assign(pixel_count, 0.0f);
+    image.material_id.assign(pixel_count, 0.0f);
+  }
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;
 
@@ -132,6 +147,13 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
       const int n = static_cast<int>(s.pixels.size());
       s.sum.assign(static_cast<std::size_t>(n), glm::vec3(0.0f));
       s.coverage.assign(static_cast<std::size_t>(n), 0.0f);
+      if (aovs.any()) {
+        s.depth.assign(static_cast<std::size_t>(n), kInf);
+        s.normal.assign(static_cast<std::size_t>(n), glm::vec3(0.0f));
+        s.albedo.assign(static_cast<std::size_t>(n), glm::vec3(0.0f));
+        s.object_id.assign(static_cast<std::size_t>(n), 0.0f);
+        s.material_id.assign(static_cast<std::size_t>(n), 0.0f);
+      }
 
       for (int sample = 0; sample < spp; ++sample) {
         const auto si = static_cast<std::uint32_t>(sample);
@@ -188,6 +210,16 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           Shade sh;
           sh.pixel = k;
           sh.albedo = surface_albedo(mat, p, ns);
+          sh.normal = ns;
+          if (aovs.any()) {
+            const auto pk = static_cast<std::size_t>(k);
+            const float z = r.ray.tfar * glm::dot(dir, forward);
+            if (z < s.depth[pk]) {
+              s.depth[pk] = z;
+              s.object_id[pk] = static_cast<float>(r.hit.geom_id + 1);
+              s.material_id[pk] = static_cast<float>(mesh.material + 1);
+            }
+          }
           const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
                                              sample_value(settings.frame, upx, upy, si, kDimSun + 1));
           sh.sun_cos = std::max(glm::dot(ns, l), 0.0f);
@@ -233,6 +265,10 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           }
           if (sky_n > 0) l += sky_sum / static_cast<float>(sky_n);
           s.sum[static_cast<std::size_t>(sh.pixel)] += sh.albedo * l;
+          if (aovs.any()) {
+            s.normal[static_cast<std::size_t>(sh.pixel)] += sh.normal;
+            s.albedo[static_cast<std::size_t>(sh.pixel)] += sh.albedo;
+          }
         }
       }
 
@@ -241,6 +277,18 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         const glm::vec3 c = s.sum[static_cast<std::size_t>(k)] * inv;
         const int px = s.pixels[static_cast<std::size_t>(k)].x, py = s.pixels[static_cast<std::size_t>(k)].y;
         image.at(px, py) = glm::vec4(c, s.coverage[static_cast<std::size_t>(k)] * inv);
+        const std::size_t at = static_cast<std::size_t>(py) * static_cast<std::size_t>(width) + static_cast<std::size_t>(px);
+        const auto pk = static_cast<std::size_t>(k);
+        if (aovs.depth) image.depth[at] = s.depth[pk];
+        if (aovs.normal) {
+          const float len = glm::length(s.normal[pk]);
+          image.normal[at] = len > 0.0f ? s.normal[pk] / len : glm::vec3(0.0f);
+        }
+        if (aovs.albedo) image.albedo[at] = s.albedo[pk] * inv;
+        if (aovs.id) {
+          image.object_id[at] = s.object_id[pk];
+          image.material_id[at] = s.material_id[pk];
+        }
       }
     }
   });

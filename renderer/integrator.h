@@ -30,10 +30,17 @@ inline constexpr int kTileSize = 16;
 constexpr int tile_pixel_x(int k) { return (k & 3) | (((k >> 4) & 3) << 2); }
 constexpr int tile_pixel_y(int k) { return ((k >> 2) & 3) | ((k >> 6) << 2); }
 
+// Which AOVs to fill (see image.h for their definitions).
+struct AovSet {
+  bool depth = false, normal = false, albedo = false, id = false;
+  bool any() const { return depth || normal || albedo || id; }
+};
+
 struct RenderSettings {
   int spp = 4;                // camera samples per pixel, >= 1
   int sky_samples = 4;        // sky-light rays per camera sample, >= 0
   std::uint32_t frame = 0;    // frame number: seeds the sampler
+  AovSet aovs{};
 };
 
 struct FrameStats {

@@ -375,11 +375,14 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
   if (out.frames && out.frames->first > out.frames->second) o.fail("frames", "expected [first, last] with first <= last");
   if (o.has("aovs")) {
     const nlohmann::json& a = o.raw("aovs");
-    if (!a.is_array()) o.fail("aovs", "expected an array of AOV names");
-    if (!a.empty()) {
-      o.fail("aovs", "AOVs (depth, normal, albedo, id) are defined by the shot format but not supported by this "
-                     "version of flythrough; expected []");
+    if (!a.is_array()) o.fail("aovs", "expected an array of AOV names (depth, normal, albedo, id)");
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (!a[i].is_string()) throw InputError(o.file(), json_pointer(o.at("aovs"), i), "expected an AOV name");
+      names.push_back(a[i].get<std::string>());
     }
+    std::string error;
+    if (!parse_aov_names(names, out.aovs, error)) o.fail("aovs", error);
   }
   o.finish();
   return out;
@@ -489,6 +492,23 @@ renderer::SceneDesc load_scene(const SceneRef& ref) {
     append_scene(desc, load_gltf(f.path, opt).desc);
   }
   return desc;
+}
+
+bool parse_aov_names(const std::vector<std::string>& names, std::vector<std::string>& out, std::string& error) {
+  static const std::vector<std::string> kNames = {"depth", "normal", "albedo", "id"};
+  out.clear();
+  for (const std::string& n : names) {
+    if (std::find(kNames.begin(), kNames.end(), n) == kNames.end()) {
+      error = "unknown AOV \"" + n + "\"; expected some of depth, normal, albedo, id";
+      return false;
+    }
+    if (std::find(out.begin(), out.end(), n) != out.end()) {
+      error = "AOV \"" + n + "\" given twice";
+      return false;
+    }
+    out.push_back(n);
+  }
+  return true;
 }
 
 Shot model_shot(const std::filesystem::path& model, const glm::dvec3& lo, const glm::dvec3& hi) {

@@ -28,7 +28,7 @@
 //   - fov_y in (0, 180) degrees; up vector non-zero;
 //   - output: fps in (0, 1000]; resolution [w, h] each in [1, 16384]; spp in [1, 65536];
 //     name contains one run of '#' and ends in ".exr"; frames [first, last] with first <= last;
-//     integrator "direct"; aovs empty.
+//     integrator "direct"; aovs: distinct names among depth, normal, albedo, id.
 // Relative paths (scene files, output.dir) are relative to the shot file's folder.
 #pragma once
 
@@ -71,7 +71,12 @@ struct OutputSpec {
   int spp = 4;
   std::string integrator = "direct";
   std::optional<std::pair<int, int>> frames;  // inclusive; default: every frame of the duration
+  std::vector<std::string> aovs;              // subset of depth, normal, albedo, id (in the EXR)
 };
+
+// Parses an AOV list ("depth,normal" on the command line); false and a message when a name is
+// unknown or repeated.
+bool parse_aov_names(const std::vector<std::string>& names, std::vector<std::string>& out, std::string& error);
 
 struct Shot {
   std::string source;  // file the shot came from, or "<builtin:default>"

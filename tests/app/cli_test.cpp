@@ -179,6 +179,15 @@ TEST_F(Cli, AModelFileIsFlownAroundWithOverrides) {
   EXPECT_EQ(px[(16 * 48 + 24) * 4 + 3], 1.0f);
   EXPECT_EQ(px[3], 0.0f);
   EXPECT_EQ(run("render '" + box + "' --resolution 10by10").code, 2);
+  // AOVs from the command line land in the same EXR.
+  ASSERT_EQ(run("render '" + box + "' --frames 0 --resolution 16x16 --aovs depth,id -q --no-contact-sheet --out '" +
+                (dir_ / "aov").string() + "'").code, 0);
+  OIIO::ImageSpec aov_spec;
+  read_pixels(dir_ / "aov" / "frame.0000.exr", &aov_spec);
+  EXPECT_GE(aov_spec.channelindex("Z"), 0);
+  EXPECT_GE(aov_spec.channelindex("id.object"), 0);
+  EXPECT_LT(aov_spec.channelindex("N.X"), 0);
+  EXPECT_EQ(run("render '" + box + "' --aovs depth,colour").code, 2);
   const Result bad = run("render '" + box + "' --integrator magic");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("magic"), std::string::npos);

@@ -7,7 +7,10 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <fstream>
 #include <unistd.h>
 
@@ -63,6 +66,35 @@ TEST(ExrWriter, WritesRgbaHalfZipWithStandardAttributes) {
   ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, px.data()));
   EXPECT_NEAR(px[(3 * 13 + 5) * 4 + 0], 0.5f, 1e-3f);
   EXPECT_NEAR(px[(3 * 13 + 5) * 4 + 1], 0.6f, 1e-3f);
+  fs::remove_all(dir);
+}
+
+TEST(ExrWriter, AovsGoIntoTheSameFileWithCompositorNames) {
+  const fs::path dir = fresh_dir("exr_aov");
+  Image img(5, 3);
+  img.depth.assign(15, 2.5f);
+  img.depth[0] = std::numeric_limits<float>::infinity();
+  img.normal.assign(15, glm::vec3(0, 1, 0));
+  img.albedo.assign(15, glm::vec3(0.25f, 0.5f, 0.75f));
+  img.object_id.assign(15, 7.0f);
+  img.material_id.assign(15, 3.0f);
+  write_exr(dir / "a.exr", img, {});
+  auto in = OIIO::ImageInput::open((dir / "a.exr").string());
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  std::map<std::string, OIIO::TypeDesc> channels;
+  for (int c = 0; c < spec.nchannels; ++c) channels[spec.channelnames[static_cast<std::size_t>(c)]] = spec.channelformat(c);
+  for (const char* n : {"R", "G", "B", "A", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B"}) {
+    EXPECT_EQ(channels[n], OIIO::TypeDesc::HALF) << n;
+  }
+  for (const char* n : {"Z", "id.object", "id.material"}) EXPECT_EQ(channels[n], OIIO::TypeDesc::FLOAT) << n;
+  std::vector<float> px(static_cast<std::size_t>(15 * spec.nchannels));
+  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
+  const int z = spec.channelindex("Z"), id = spec.channelindex("id.object"), ny = spec.channelindex("N.Y");
+  EXPECT_TRUE(std::isinf(px[static_cast<std::size_t>(z)]));
+  EXPECT_EQ(px[static_cast<std::size_t>(spec.nchannels + z)], 2.5f);
+  EXPECT_EQ(px[static_cast<std::size_t>(spec.nchannels + id)], 7.0f);
+  EXPECT_EQ(px[static_cast<std::size_t>(ny)], 1.0f);
   fs::remove_all(dir);
 }
 

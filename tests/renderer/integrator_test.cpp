@@ -118,6 +118,33 @@ TEST(Integrator, FramesAreBitIdenticalForAnyThreadCount) {
   EXPECT_NE(one.pixels.front(), one.pixels[one.pixels.size() / 2]);
 }
 
+TEST(Integrator, AovsOfAFloorAtAKnownDistance) {
+  const SceneDesc d = floor_scene(glm::vec3(0.25f, 0.5f, 0.75f));
+  const RayScene scene(d);
+  // 2 m above the floor looking straight down: depth along the view axis is 2 everywhere.
+  RenderSettings s{.spp = 3};
+  s.aovs = {.depth = true, .normal = true, .albedo = true, .id = true};
+  const Image img = render_frame(scene, down_camera(24, 16), s);
+  ASSERT_EQ(img.depth.size(), img.pixels.size());
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    EXPECT_NEAR(img.depth[i], 2.0f, 2e-6f);  // float ray arithmetic: within a few ulps
+    EXPECT_EQ(img.normal[i], glm::vec3(0, 1, 0));
+    EXPECT_NEAR(img.albedo[i].g, 0.5f, 1e-6f);
+    EXPECT_EQ(img.object_id[i], 1.0f);
+    EXPECT_EQ(img.material_id[i], 1.0f);
+  }
+  // Looking at the sky: no hit anywhere.
+  const Camera up({0, 1, 0}, glm::angleAxis(std::numbers::pi / 2, glm::dvec3(1, 0, 0)), 0.5, 8, 8);
+  const Image sky = render_frame(scene, up, s);
+  for (std::size_t i = 0; i < sky.pixels.size(); ++i) {
+    EXPECT_TRUE(std::isinf(sky.depth[i]));
+    EXPECT_EQ(sky.object_id[i], 0.0f);
+    EXPECT_EQ(sky.normal[i], glm::vec3(0.0f));
+  }
+  // Without AOVs nothing extra is allocated.
+  EXPECT_TRUE(render_frame(scene, up, {.spp = 1}).depth.empty());
+}
+
 TEST(Integrator, StatsCountEveryRay) {
   const SceneDesc d = floor_scene(glm::vec3(0.5f));
   const RayScene scene(d);

@@ -86,6 +86,9 @@ TEST(Shot, WrongTypesAndRangesNameTheValue) {
   EXPECT_EQ(error_of(with("\"ease\": \"sine\"", "\"ease\": \"cubic\"")).where(), "/camera/timing/ease");
   EXPECT_EQ(error_of(with("[640, 360]", "[640]")).where(), "/output/resolution");
   EXPECT_EQ(error_of(with("\"spp\": 4", "\"spp\": 0")).where(), "/output/spp");
+  EXPECT_EQ(error_of(with("\"spp\": 4", "\"spp\": 4, \"aovs\": [\"depth\", \"motion\"]")).where(), "/output/aovs");
+  EXPECT_EQ(error_of(with("\"spp\": 4", "\"spp\": 4, \"aovs\": [\"id\", \"id\"]")).where(), "/output/aovs");
+  EXPECT_EQ(parse_shot(with("\"spp\": 4", "\"spp\": 4, \"aovs\": [\"normal\", \"depth\"]"), "s.json", "/").output.aovs.size(), 2u);
   EXPECT_EQ(error_of(with("\"spp\": 4", "\"spp\": 2.5")).where(), "/output/spp");
   EXPECT_EQ(error_of(with("frame.####.exr", "frame.exr")).where(), "/output/name");
   EXPECT_EQ(error_of(with("frame.####.exr", "frame.####.png")).where(), "/output/name");
