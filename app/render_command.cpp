@@ -91,8 +91,11 @@ int run_render(const RenderOptions& opt) {
     std::string error;
     if (!scenes::parse_aov_names(*opt.aovs, shot.output.aovs, error)) throw scenes::InputError("--aovs", "", error);
   }
-  if (opt.integrator && *opt.integrator != "direct") {
-    throw scenes::InputError("--integrator", "", "\"" + *opt.integrator + "\" is not available in this version; expected \"direct\"");
+  if (opt.integrator) {
+    if (*opt.integrator != "direct" && *opt.integrator != "preview") {
+      throw scenes::InputError("--integrator", "", "\"" + *opt.integrator + "\" is not available in this version; expected \"preview\" or \"direct\"");
+    }
+    shot.output.integrator = *opt.integrator;
   }
   const scenes::OutputSpec& out = shot.output;
 
@@ -114,6 +117,7 @@ int run_render(const RenderOptions& opt) {
                  shot.source.c_str(), scene_name.c_str(), desc.triangle_count(), build_s, rig.path_length(), rig.duration());
   }
 
+  const renderer::Integrator integrator = out.integrator == "preview" ? renderer::Integrator::kPreview : renderer::Integrator::kDirect;
   renderer::AovSet aovs;
   for (const std::string& a : out.aovs) {
     aovs.depth |= a == "depth";
@@ -131,7 +135,7 @@ int run_render(const RenderOptions& opt) {
     const animation::Pose pose = rig.pose(t);
     const renderer::Camera camera(pose.position, pose.orientation, pose.fov_y_rad, out.width, out.height);
     const renderer::Image image =
-        renderer::render_frame(scene, camera, {.spp = out.spp, .frame = static_cast<std::uint32_t>(f), .aovs = aovs});
+        renderer::render_frame(scene, camera, {.integrator = integrator, .spp = out.spp, .frame = static_cast<std::uint32_t>(f), .aovs = aovs});
     renderer::write_exr(out.dir / scenes::frame_file_name(out.name, f), image,
                         {.world_to_camera = camera.camera_from_world(),
                          .world_to_ndc = camera.ndc_from_world(),

@@ -220,6 +220,16 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
               s.material_id[pk] = static_cast<float>(mesh.material + 1);
             }
           }
+          if (settings.integrator == Integrator::kPreview) {
+            // Headlight: no secondary rays; enough to check framing.
+            const auto pk = static_cast<std::size_t>(k);
+            s.sum[pk] += sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir)));
+            if (aovs.any()) {
+              s.normal[pk] += ns;
+              s.albedo[pk] += sh.albedo;
+            }
+            continue;
+          }
           const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
                                              sample_value(settings.frame, upx, upy, si, kDimSun + 1));
           sh.sun_cos = std::max(glm::dot(ns, l), 0.0f);

@@ -4,7 +4,8 @@
 //   renderer::FrameStats stats;
 //   renderer::Image img = renderer::render_frame(scene, camera, s, &stats);
 //
-// Integrator `direct` (the only one in this version): base colour lit by the sun (one shadow
+// Integrator `preview`: base colour x (0.15 + 0.85 |n . view|), a headlight, no secondary rays.
+// Integrator `direct`: base colour lit by the sun (one shadow
 // ray per sample towards a point on the sun's disc) plus sky light (sky_samples cosine-weighted
 // occlusion rays per sample that take the sky's radiance where they escape). Escaping camera
 // rays see the sky and sun; alpha is the fraction of a pixel's samples that hit geometry.
@@ -36,7 +37,13 @@ struct AovSet {
   bool any() const { return depth || normal || albedo || id; }
 };
 
+enum class Integrator {
+  kPreview,  // headlight shading of the base colour, no secondary rays: checks framing, fast
+  kDirect,   // sun with shadow rays + sky light by occlusion rays (see the top of this file)
+};
+
 struct RenderSettings {
+  Integrator integrator = Integrator::kDirect;
   int spp = 4;                // camera samples per pixel, >= 1
   int sky_samples = 4;        // sky-light rays per camera sample, >= 0
   std::uint32_t frame = 0;    // frame number: seeds the sampler

@@ -366,9 +366,9 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
   out.spp = o.integer("spp", out.spp);
   if (out.spp < 1 || out.spp > 65536) o.fail("spp", "expected samples per pixel in [1, 65536]");
   out.integrator = o.string("integrator", out.integrator);
-  if (out.integrator == "preview" || out.integrator == "path") {
-    unsupported_value(o, "integrator", out.integrator, "\"direct\"");
-  } else if (out.integrator != "direct") {
+  if (out.integrator == "path") {
+    unsupported_value(o, "integrator", out.integrator, "\"preview\", \"direct\"");
+  } else if (out.integrator != "direct" && out.integrator != "preview") {
     o.fail("integrator", "expected one of \"preview\", \"direct\", \"path\", got \"" + out.integrator + "\"");
   }
   out.frames = o.int_pair("frames");

@@ -145,6 +145,17 @@ TEST(Integrator, AovsOfAFloorAtAKnownDistance) {
   EXPECT_TRUE(render_frame(scene, up, {.spp = 1}).depth.empty());
 }
 
+TEST(Integrator, PreviewIsAHeadlightWithoutSecondaryRays) {
+  const SceneDesc d = floor_scene(glm::vec3(0.5f));
+  const RayScene scene(d);
+  FrameStats stats;
+  const Image img = render_frame(scene, down_camera(9, 9), {.integrator = Integrator::kPreview, .spp = 2}, &stats);
+  EXPECT_EQ(stats.shadow_rays + stats.sky_rays, 0u);
+  // Centre pixel: the view is along the normal, shade = albedo x (0.15 + 0.85).
+  EXPECT_NEAR(img.at(4, 4).r, 0.5f, 2e-3f);
+  EXPECT_LT(img.at(0, 0).r, img.at(4, 4).r);  // grazing towards the corners
+}
+
 TEST(Integrator, StatsCountEveryRay) {
   const SceneDesc d = floor_scene(glm::vec3(0.5f));
   const RayScene scene(d);
