@@ -7,6 +7,7 @@ add_library(flythrough_renderer
   integrator.cpp
   exr_writer.cpp
   contact_sheet.cpp
+  texture.cpp
   atomic_file.cpp)
 add_library(flythrough::renderer ALIAS flythrough_renderer)
 target_include_directories(flythrough_renderer PUBLIC ${PROJECT_SOURCE_DIR})

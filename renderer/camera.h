@@ -28,6 +28,8 @@ class Camera {
   int width() const { return width_; }
   int height() const { return height_; }
   glm::vec3 position() const { return glm::vec3(position_); }
+  // Angle one pixel spans at the image centre, radians (for texture filtering footprints).
+  float pixel_angle() const { return static_cast<float>(2.0 * tan_half_y_ / height_); }
   // Unit view direction (the camera's -z axis in world space).
   glm::vec3 forward() const { return glm::vec3(orientation_ * glm::dvec3(0.0, 0.0, -1.0)); }
 

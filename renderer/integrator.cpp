@@ -122,6 +122,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   Image image(width, height);
   const AovSet& aovs = settings.aovs;
   const glm::vec3 forward = camera.forward();
+  const float pixel_angle = camera.pixel_angle();
   const std::size_t pixel_count = image.pixels.size();
   if (aovs.depth) image.depth.assign(pixel_count, kInf);
   if (aovs.normal) image.normal.assign(pixel_count, glm::vec3(0.0f));
@@ -210,6 +211,27 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           Shade sh;
           sh.pixel = k;
           sh.albedo = surface_albedo(mat, p, ns);
+          if (mat.base_color_texture >= 0 && static_cast<std::size_t>(mat.base_color_texture) < desc.textures.size()) {
+            const std::vector<glm::vec2>& uvs = mat.base_color_uv == 1 ? mesh.uv1 : mesh.uv0;
+            if (!uvs.empty()) {
+              const Texture& tex = desc.textures[static_cast<std::size_t>(mat.base_color_texture)];
+              const glm::uvec3 tri = mesh.triangles[r.hit.prim_id];
+              const float b1 = r.hit.uv.x, b2 = r.hit.uv.y, b0 = 1.0f - b1 - b2;
+              const glm::vec2 uv = b0 * uvs[tri.x] + b1 * uvs[tri.y] + b2 * uvs[tri.z];
+              // MIP level from the pixel's footprint on the surface against the triangle's texel
+              // density (texels per metre).
+              const glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
+              const glm::vec2 size(static_cast<float>(tex.width()), static_cast<float>(tex.height()));
+              const glm::vec2 d1 = (uvs[tri.y] - uvs[tri.x]) * size, d2 = (uvs[tri.z] - uvs[tri.x]) * size;
+              const float world_area = glm::length(glm::cross(e1, e2));
+              const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x);
+              const float cos_view = std::max(std::abs(glm::dot(ng, dir)), 0.05f);
+              const float footprint = r.ray.tfar * pixel_angle / std::sqrt(cos_view);
+              const float density = world_area > 0.0f ? std::sqrt(texel_area / world_area) : 0.0f;
+              const float lod = std::log2(std::max(footprint * density, 1e-8f));
+              sh.albedo *= glm::vec3(tex.sample(uv, lod));
+            }
+          }
           sh.normal = ns;
           if (aovs.any()) {
             const auto pk = static_cast<std::size_t>(k);

@@ -8,6 +8,9 @@
 // consistent units (a sky of radiance 1 lights a white floor to 1).
 #pragma once
 
+#include "renderer/texture.h"
+
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstdint>
@@ -31,6 +34,10 @@ struct Material {
   float scale_y = 1.0f;     // metres (kWindows storey height)
   float line_width = 0.1f;  // metres (kGrid), or window fraction of a cell (kWindows)
   float offset = 0.0f;      // metres: kGrid lines sit at x, z = offset + k * scale
+  // Base colour texture (index into SceneDesc::textures, -1 for none), multiplied with
+  // base_color, looked up with the mesh's uv set `base_color_uv` (0 or 1).
+  int base_color_texture = -1;
+  int base_color_uv = 0;
 };
 
 // A triangle mesh in world space. normals are optional (empty: flat shading from the geometric
@@ -40,6 +47,7 @@ struct Mesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<glm::uvec3> triangles;
+  std::vector<glm::vec2> uv0, uv1;  // texture coordinates per position (optional)
   std::uint32_t material = 0;  // index into SceneDesc::materials
 };
 
@@ -63,6 +71,7 @@ struct Sky {
 struct SceneDesc {
   std::vector<Mesh> meshes;
   std::vector<Material> materials;  // at least one when meshes reference index 0
+  std::vector<Texture> textures;
   Sun sun;
   Sky sky;
 

@@ -210,11 +210,63 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   const Reader r(model, name);
 
   GltfScene out;
+  // Textures are built on first use (as base colour: sRGB) and shared between materials.
+  std::vector<int> texture_slot(model.textures.size(), -2);  // -2 not built yet, -1 unusable
+  auto base_color_texture = [&](int index) -> int {
+    if (index < 0 || static_cast<std::size_t>(index) >= model.textures.size()) return -1;
+    int& slot = texture_slot[static_cast<std::size_t>(index)];
+    if (slot != -2) return slot;
+    slot = -1;
+    const tinygltf::Texture& t = model.textures[static_cast<std::size_t>(index)];
+    const std::string where = "textures[" + std::to_string(index) + "]";
+    if (t.source < 0 || static_cast<std::size_t>(t.source) >= model.images.size()) {
+      out.warnings.push_back(where + ": no image source; using the material's factor alone");
+      return slot;
+    }
+    const tinygltf::Image& img = model.images[static_cast<std::size_t>(t.source)];
+    if (img.image.empty() || img.width < 1 || img.height < 1 || img.bits != 8 || img.component < 1 || img.component > 4) {
+      out.warnings.push_back("images[" + std::to_string(t.source) + "] (" + (img.uri.empty() ? img.name : img.uri) +
+                             "): missing or undecodable; using the material's factor alone");
+      return slot;
+    }
+    auto wrap = [](int mode) {
+      return mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? renderer::Wrap::kClamp
+             : mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? renderer::Wrap::kMirror
+                                                             : renderer::Wrap::kRepeat;
+    };
+    renderer::Wrap ws = renderer::Wrap::kRepeat, wt = renderer::Wrap::kRepeat;
+    if (t.sampler >= 0 && static_cast<std::size_t>(t.sampler) < model.samplers.size()) {
+      ws = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapS);
+      wt = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapT);
+    }
+    out.desc.textures.push_back(renderer::Texture::from_8bit(img.width, img.height, img.component, img.image, true, ws, wt));
+    slot = static_cast<int>(out.desc.textures.size()) - 1;
+    return slot;
+  };
   // Materials: one per glTF material, plus the default at the end.
-  for (const tinygltf::Material& m : model.materials) {
+  std::vector<glm::dmat3> uv_transform(model.materials.size(), glm::dmat3(1.0));
+  for (std::size_t mi = 0; mi < model.materials.size(); ++mi) {
+    const tinygltf::Material& m = model.materials[mi];
     renderer::Material mat;
     const auto& f = m.pbrMetallicRoughness.baseColorFactor;
     if (f.size() >= 3) mat.base_color = glm::clamp(glm::vec3(static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2])), 0.0f, 1.0f);
+    const tinygltf::TextureInfo& info = m.pbrMetallicRoughness.baseColorTexture;
+    mat.base_color_texture = base_color_texture(info.index);
+    mat.base_color_uv = info.texCoord == 1 ? 1 : 0;
+    // KHR_texture_transform: uv' = T(offset) R(rotation) S(scale) uv, baked into the uvs below.
+    if (const auto tt = info.extensions.find("KHR_texture_transform"); tt != info.extensions.end() && tt->second.IsObject()) {
+      const tinygltf::Value& v = tt->second;
+      auto num = [](const tinygltf::Value& x, double d) { return x.IsNumber() ? x.GetNumberAsDouble() : d; };
+      const double rot = v.Has("rotation") ? num(v.Get("rotation"), 0.0) : 0.0;
+      glm::dvec2 off(0.0), sc(1.0);
+      if (v.Has("offset") && v.Get("offset").IsArray() && v.Get("offset").ArrayLen() == 2) off = {num(v.Get("offset").Get(0), 0), num(v.Get("offset").Get(1), 0)};
+      if (v.Has("scale") && v.Get("scale").IsArray() && v.Get("scale").ArrayLen() == 2) sc = {num(v.Get("scale").Get(0), 1), num(v.Get("scale").Get(1), 1)};
+      if (v.Has("texCoord") && v.Get("texCoord").IsInt()) mat.base_color_uv = v.Get("texCoord").GetNumberAsInt() == 1 ? 1 : 0;
+      const glm::dmat3 T(1, 0, 0, 0, 1, 0, off.x, off.y, 1);
+      const glm::dmat3 R(std::cos(rot), -std::sin(rot), 0, std::sin(rot), std::cos(rot), 0, 0, 0, 1);
+      const glm::dmat3 S(sc.x, 0, 0, 0, sc.y, 0, 0, 0, 1);
+      uv_transform[mi] = T * R * S;
+    }
     out.desc.materials.push_back(mat);
   }
   const auto default_material = static_cast<std::uint32_t>(out.desc.materials.size());
@@ -292,6 +344,13 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
         if (r.count(n_it->second) != nv) throw InputError(name, pwhere + ".attributes.NORMAL", "count differs from POSITION's");
         nrm = r.floats(n_it->second, 3);
       }
+      std::vector<float> uv[2];
+      for (int set = 0; set < 2; ++set) {
+        const auto t_it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
+        if (t_it == prim.attributes.end()) continue;
+        if (r.count(t_it->second) != nv) throw InputError(name, pwhere + ".attributes.TEXCOORD_" + std::to_string(set), "count differs from POSITION's");
+        uv[set] = r.floats(t_it->second, 2);
+      }
       // Default morph weights.
       for (std::size_t ti = 0; ti < prim.targets.size() && ti < weights.size(); ++ti) {
         const double w = weights[ti];
@@ -327,6 +386,13 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
         m.positions[k] = glm::vec3(p);
         lo = glm::min(lo, glm::dvec3(p));
         hi = glm::max(hi, glm::dvec3(p));
+      }
+      const glm::dmat3 uvt = m.material < uv_transform.size() ? uv_transform[m.material] : glm::dmat3(1.0);
+      for (int set = 0; set < 2; ++set) {
+        if (uv[set].empty()) continue;
+        std::vector<glm::vec2>& dst = set == 0 ? m.uv0 : m.uv1;
+        dst.resize(nv);
+        for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec2(uvt * glm::dvec3(uv[set][2 * k], uv[set][2 * k + 1], 1.0));
       }
       if (!nrm.empty()) {
         m.normals.resize(nv);

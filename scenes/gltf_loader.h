@@ -13,8 +13,11 @@
 // Embree instances). The mesh's default morph weights (or the node's) are applied to POSITION and
 // NORMAL. Normals are transformed by the inverse transpose; primitives without NORMAL are shaded
 // flat.
-// Materials: baseColorFactor (linear RGB; textures are not sampled in this version) per
-// primitive; a primitive without material gets glTF's default (white).
+// Materials: baseColorFactor times the baseColorTexture (decoded from sRGB, MIP-mapped, the
+// sampler's wrap modes, TEXCOORD_0 or _1, KHR_texture_transform baked into the uvs); other
+// maps (metallic-roughness, normal, occlusion, emissive) are not used by this version. A
+// primitive without material gets glTF's default (white). A texture whose image is missing or
+// cannot be decoded adds a warning and falls back to the factor alone.
 // Cameras: perspective and orthographic camera nodes are listed with their world transforms.
 // Errors (InputError naming the file and the glTF element, e.g. "accessors[3]"): missing or
 // unreadable files, JSON or binary chunk errors, unsupported required extensions, accessors
@@ -52,6 +55,7 @@ struct GltfScene {
   renderer::SceneDesc desc;    // meshes and materials; the sun and sky are left at their defaults
   std::vector<GltfCamera> cameras;
   std::size_t skipped_primitives = 0;
+  std::vector<std::string> warnings;  // e.g. a missing texture image (the factor alone is used)
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // world-space bounds of all positions
 };
 

@@ -193,6 +193,24 @@ TEST_F(Cli, AModelFileIsFlownAroundWithOverrides) {
   EXPECT_NE(bad.err.find("magic"), std::string::npos);
 }
 
+TEST_F(Cli, ATexturedModelShowsItsTextureColours) {
+  const std::string box = std::string(FLYTHROUGH_SOURCE_DIR) + "/../shared/gltf/BoxTextured/BoxTextured.glb";
+  ASSERT_EQ(run("render '" + box + "' --frames 20 --resolution 96x72 --integrator preview --aovs albedo -q --no-contact-sheet --out '" +
+                (dir_ / "tex").string() + "'").code, 0);
+  OIIO::ImageSpec spec;
+  const std::vector<float> px = read_pixels(dir_ / "tex" / "frame.0020.exr", &spec);
+  const int r = spec.channelindex("albedo.R"), g = spec.channelindex("albedo.G"), b = spec.channelindex("albedo.B");
+  ASSERT_GE(r, 0);
+  int green = 0, blue = 0;
+  for (std::size_t i = 0; i + static_cast<std::size_t>(spec.nchannels) <= px.size(); i += static_cast<std::size_t>(spec.nchannels)) {
+    const float cr = px[i + static_cast<std::size_t>(r)], cg = px[i + static_cast<std::size_t>(g)], cb = px[i + static_cast<std::size_t>(b)];
+    green += cg > cr + 0.1f && cg > cb;
+    blue += cb > cr + 0.2f;
+  }
+  EXPECT_GT(green, 10);
+  EXPECT_GT(blue, 10);
+}
+
 TEST_F(Cli, BadCommandLinesExitWithCode2) {
   EXPECT_EQ(run("render --frames 5-2").code, 2);
   EXPECT_EQ(run("render --frames abc").code, 2);

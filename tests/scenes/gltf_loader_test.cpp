@@ -96,6 +96,26 @@ TEST(GltfLoader, DefaultMorphWeightsAreApplied) {
   EXPECT_EQ(g.desc.meshes[0].positions[1], glm::vec3(1.0f, 0.0f, 0.0f));
 }
 
+TEST(GltfLoader, TexturedModelsCarryTheirBaseColourTextures) {
+  const GltfScene g = load_gltf(sample("BoxTextured/BoxTextured.glb"));
+  ASSERT_EQ(g.desc.textures.size(), 1u);
+  EXPECT_GT(g.desc.textures[0].width(), 1);
+  ASSERT_FALSE(g.desc.meshes.empty());
+  EXPECT_EQ(g.desc.meshes[0].uv0.size(), g.desc.meshes[0].positions.size());
+  EXPECT_EQ(g.desc.materials[g.desc.meshes[0].material].base_color_texture, 0);
+  // The texture has the Cesium logo's green and blue, not just grey.
+  bool green = false, blue = false;
+  for (float u = 0.0f; u < 1.0f; u += 0.02f)
+    for (float v = 0.0f; v < 1.0f; v += 0.02f) {
+      const glm::vec4 c = g.desc.textures[0].sample({u, v}, 0.0f);
+      green |= c.g > c.r + 0.1f && c.g > c.b;
+      blue |= c.b > c.r + 0.2f;
+    }
+  EXPECT_TRUE(green);
+  EXPECT_TRUE(blue);
+  EXPECT_TRUE(g.warnings.empty());
+}
+
 TEST(GltfLoader, BadFilesAreClearErrors) {
   EXPECT_THROW(load_gltf(sample("Box/NoSuchFile.glb")), InputError);
   const fs::path dir = fs::temp_directory_path() / ("flythrough_gltf_" + std::to_string(::getpid()));
