@@ -58,6 +58,7 @@ float fract(float x) { return x - std::floor(x); }
 // What the shading pass keeps per camera sample that hit something.
 struct Shade {
   int pixel = 0;        // index within the tile
+  std::uint32_t lights = 0;  // light rays traced for this sample (their contributions in light_value)
   glm::vec3 normal{0};  // shading normal (for the normal AOV)
   glm::vec3 albedo{0};
   float sun_cos = 0.0f;  // n . l for the sampled sun direction (0: below the horizon)
@@ -69,6 +70,8 @@ struct Scratch {
   std::vector<Shade> shade;
   std::vector<Ray> shadow;
   std::vector<Ray> sky;
+  std::vector<Ray> light;             // shadow rays towards punctual lights
+  std::vector<glm::vec3> light_value;  // what each light ray brings if unoccluded
   std::vector<glm::vec3> sum;
   std::vector<float> coverage;
   // AOV accumulators (per tile pixel).
@@ -123,6 +126,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const AovSet& aovs = settings.aovs;
   const glm::vec3 forward = camera.forward();
   const float pixel_angle = camera.pixel_angle();
+  const bool sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
   const std::size_t pixel_count = image.pixels.size();
   if (aovs.depth) image.depth.assign(pixel_count, kInf);
   if (aovs.normal) image.normal.assign(pixel_count, glm::vec3(0.0f));
@@ -179,6 +183,8 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         s.shade.clear();
         s.shadow.clear();
         s.sky.clear();
+        s.light.clear();
+        s.light_value.clear();
         for (int k = 0; k < n; ++k) {
           const RayHit& r = s.camera[static_cast<std::size_t>(k)];
           const glm::vec3 dir = r.ray.direction;
@@ -254,7 +260,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           }
           const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
                                              sample_value(settings.frame, upx, upy, si, kDimSun + 1));
-          sh.sun_cos = std::max(glm::dot(ns, l), 0.0f);
+          sh.sun_cos = sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
           if (glm::dot(ng, l) <= 0.0f) sh.sun_cos = 0.0f;
           Ray shadow;
           shadow.origin = o;
@@ -262,6 +268,40 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           shadow.tnear = 0.0f;
           shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
           if (sh.sun_cos > 0.0f) s.shadow.push_back(shadow);
+          for (const Light& light : desc.lights) {
+            glm::vec3 to_light;
+            float dist = kInf;
+            glm::vec3 e = light.intensity;  // irradiance at normal incidence
+            if (light.type == Light::Type::kDirectional) {
+              to_light = -glm::normalize(light.direction);
+            } else {
+              const glm::vec3 d = light.position - o;
+              dist = glm::length(d);
+              if (!(dist > 0.0f)) continue;
+              to_light = d / dist;
+              float window = 1.0f;
+              if (light.range > 0.0f) {
+                const float q = dist / light.range;
+                window = std::clamp(1.0f - q * q * q * q, 0.0f, 1.0f);
+              }
+              e *= window / (dist * dist);
+              if (light.type == Light::Type::kSpot) {
+                const float c = glm::dot(-to_light, glm::normalize(light.direction));
+                const float ci = std::cos(light.inner_cone), co = std::cos(light.outer_cone);
+                const float x = ci > co ? std::clamp((c - co) / (ci - co), 0.0f, 1.0f) : (c >= co ? 1.0f : 0.0f);
+                e *= x * x * (3.0f - 2.0f * x);
+              }
+            }
+            const float cos_l = glm::dot(ns, to_light);
+            if (!(cos_l > 0.0f) || glm::dot(ng, to_light) <= 0.0f || !(e.x + e.y + e.z > 0.0f)) continue;
+            Ray ray;
+            ray.origin = o;
+            ray.direction = to_light;
+            ray.tfar = std::isinf(dist) ? kInf : dist * (1.0f - 1e-4f);
+            s.light.push_back(ray);
+            s.light_value.push_back(e * (cos_l / kPi));
+            ++sh.lights;
+          }
           for (int j = 0; j < sky_n; ++j) {
             // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
             const auto index = si * static_cast<std::uint32_t>(sky_n) + static_cast<std::uint32_t>(j);
@@ -279,11 +319,12 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         // 3. Shadow rays (coherent: all towards the sun) and sky rays (incoherent).
         scene.occluded(s.shadow, /*coherent=*/true);
         scene.occluded(s.sky, /*coherent=*/false);
-        count.shadow_rays += s.shadow.size();
+        scene.occluded(s.light, /*coherent=*/true);
+        count.shadow_rays += s.shadow.size() + s.light.size();
         count.sky_rays += s.sky.size();
 
         // 4. Accumulate in a fixed order.
-        std::size_t shadow_i = 0, sky_i = 0;
+        std::size_t shadow_i = 0, sky_i = 0, light_i = 0;
         for (const Shade& sh : s.shade) {
           glm::vec3 l(0.0f);
           if (sh.sun_cos > 0.0f) {
@@ -296,6 +337,9 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
             if (r.tfar >= 0.0f) sky_sum += sky_radiance(desc.sky, desc.sun, r.direction);
           }
           if (sky_n > 0) l += sky_sum / static_cast<float>(sky_n);
+          for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
+            if (s.light[light_i].tfar >= 0.0f) l += s.light_value[light_i];
+          }
           s.sum[static_cast<std::size_t>(sh.pixel)] += sh.albedo * l;
           if (aovs.any()) {
             s.normal[static_cast<std::size_t>(sh.pixel)] += sh.normal;

@@ -5,7 +5,8 @@
 //   renderer::Image img = renderer::render_frame(scene, camera, s, &stats);
 //
 // Integrator `preview`: base colour x (0.15 + 0.85 |n . view|), a headlight, no secondary rays.
-// Integrator `direct`: base colour lit by the sun (one shadow
+// Integrator `direct`: base colour lit by the punctual lights (one shadow ray each per sample)
+// and by the sun (one shadow
 // ray per sample towards a point on the sun's disc) plus sky light (sky_samples cosine-weighted
 // occlusion rays per sample that take the sky's radiance where they escape). Escaping camera
 // rays see the sky and sun; alpha is the fraction of a pixel's samples that hit geometry.

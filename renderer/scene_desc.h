@@ -68,8 +68,23 @@ struct Sky {
   glm::vec3 ground{0.35f, 0.33f, 0.30f};
 };
 
+// A punctual light (glTF KHR_lights_punctual). Point and spot: `intensity` in candela (per
+// colour channel), falling off with 1 / d^2 and, with range > 0, the glTF window
+// clamp(1 - (d / range)^4, 0, 1); spots also fade from full inside `inner_cone` to zero at
+// `outer_cone` (half-angles, radians, smoothstep in cos). Directional: `intensity` in lux,
+// arriving along `direction`. `direction` is where the light points (spot and directional).
+struct Light {
+  enum class Type : std::uint8_t { kPoint, kSpot, kDirectional } type = Type::kPoint;
+  glm::vec3 position{0.0f};
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};
+  glm::vec3 intensity{1.0f};
+  float range = 0.0f;  // 0: infinite
+  float inner_cone = 0.0f, outer_cone = 0.785398f;
+};
+
 struct SceneDesc {
   std::vector<Mesh> meshes;
+  std::vector<Light> lights;  // lit in addition to the sun (whose irradiance may be zero)
   std::vector<Material> materials;  // at least one when meshes reference index 0
   std::vector<Texture> textures;
   Sun sun;

@@ -183,7 +183,13 @@ glm::dmat4 local_matrix(const tinygltf::Node& n) {
 
 void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
   const auto base = static_cast<std::uint32_t>(desc.materials.size());
-  desc.materials.insert(desc.materials.end(), g.materials.begin(), g.materials.end());
+  const auto tex_base = static_cast<int>(desc.textures.size());
+  desc.textures.insert(desc.textures.end(), g.textures.begin(), g.textures.end());
+  desc.lights.insert(desc.lights.end(), g.lights.begin(), g.lights.end());
+  for (renderer::Material m : g.materials) {
+    if (m.base_color_texture >= 0) m.base_color_texture += tex_base;
+    desc.materials.push_back(m);
+  }
   for (renderer::Mesh m : g.meshes) {
     m.material += base;
     desc.meshes.push_back(std::move(m));
@@ -320,6 +326,26 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       c.ymag = cam.orthographic.ymag > 0 ? cam.orthographic.ymag : 1.0;
       out.cameras.push_back(c);
     }
+    if (const auto le = node.extensions.find("KHR_lights_punctual"); le != node.extensions.end() && le->second.Has("light")) {
+      const int li = le->second.Get("light").GetNumberAsInt();
+      if (li < 0 || static_cast<std::size_t>(li) >= model.lights.size()) {
+        throw InputError(name, nwhere + ".extensions.KHR_lights_punctual.light", "refers to a missing light");
+      }
+      const tinygltf::Light& src = model.lights[static_cast<std::size_t>(li)];
+      renderer::Light l;
+      l.type = src.type == "directional" ? renderer::Light::Type::kDirectional
+               : src.type == "spot"      ? renderer::Light::Type::kSpot
+                                         : renderer::Light::Type::kPoint;
+      glm::vec3 colour(1.0f);
+      if (src.color.size() == 3) colour = glm::vec3(static_cast<float>(src.color[0]), static_cast<float>(src.color[1]), static_cast<float>(src.color[2]));
+      l.intensity = colour * static_cast<float>(std::max(src.intensity, 0.0));
+      l.range = static_cast<float>(std::max(src.range, 0.0));
+      l.position = glm::vec3(world[3]);
+      l.direction = glm::vec3(glm::normalize(glm::dvec3(world * glm::dvec4(0.0, 0.0, -1.0, 0.0))));
+      l.inner_cone = static_cast<float>(src.spot.innerConeAngle);
+      l.outer_cone = static_cast<float>(src.spot.outerConeAngle);
+      out.desc.lights.push_back(l);
+    }
     if (node.mesh < 0) continue;
     if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) throw InputError(name, nwhere + ".mesh", "refers to a missing mesh");
     const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
@@ -418,6 +444,8 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       out.desc.meshes.push_back(std::move(m));
     }
   }
+  // The file's own lights replace the default sun (the sky stays as ambient light).
+  if (!out.desc.lights.empty()) out.desc.sun.irradiance = glm::vec3(0.0f);
   if (lo.x <= hi.x) {
     out.bounds_min = lo;
     out.bounds_max = hi;

@@ -19,6 +19,9 @@
 // primitive without material gets glTF's default (white). A texture whose image is missing or
 // cannot be decoded adds a warning and falls back to the factor alone.
 // Cameras: perspective and orthographic camera nodes are listed with their world transforms.
+// Lights: KHR_lights_punctual point, spot and directional lights at their nodes' world
+// transforms (intensity in candela / lux as the extension defines); a file with lights turns
+// the default sun off (the sky remains).
 // Errors (InputError naming the file and the glTF element, e.g. "accessors[3]"): missing or
 // unreadable files, JSON or binary chunk errors, unsupported required extensions, accessors
 // or buffer views out of range, indices past the vertex count, an unknown scene name/index.

@@ -491,6 +491,8 @@ renderer::SceneDesc load_scene(const SceneRef& ref) {
                     glm::scale(glm::dmat4(1.0), glm::dvec3(f.scale));
     append_scene(desc, load_gltf(f.path, opt).desc);
   }
+  // Files with their own lights replace the default sun (the sky stays as ambient light).
+  if (!desc.lights.empty()) desc.sun.irradiance = glm::vec3(0.0f);
   return desc;
 }
 

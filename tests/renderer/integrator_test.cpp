@@ -156,6 +156,38 @@ TEST(Integrator, PreviewIsAHeadlightWithoutSecondaryRays) {
   EXPECT_LT(img.at(0, 0).r, img.at(4, 4).r);  // grazing towards the corners
 }
 
+TEST(Integrator, PunctualLightsFollowTheInverseSquareLawAndSpotCones) {
+  SceneDesc d = floor_scene(glm::vec3(0.5f));
+  d.sun.irradiance = glm::vec3(0.0f);
+  d.sky = {.zenith = glm::vec3(0.0f), .horizon = glm::vec3(0.0f), .ground = glm::vec3(0.0f)};
+  Light point;
+  point.position = {0.0f, 4.0f, 0.0f};
+  point.intensity = glm::vec3(8.0f);  // candela
+  d.lights = {point};
+  const glm::dquat down = glm::angleAxis(-std::numbers::pi / 2, glm::dvec3(1, 0, 0));
+  const Camera cam({0, 2, 0}, down, 0.05, 9, 9);  // a narrow view of the spot under the light
+  {
+    const RayScene scene(d);
+    const Image img = render_frame(scene, cam, {.spp = 1});
+    // Radiance = albedo / pi x I / d^2 with d = 4 m, normal incidence.
+    EXPECT_NEAR(img.at(4, 4).r, 0.5 / std::numbers::pi * 8.0 / 16.0, 1e-4);
+  }
+  Light spot = point;
+  spot.type = Light::Type::kSpot;
+  spot.direction = {1.0f, -1.0f, 0.0f};  // points away: the floor below is outside its 45-degree cone
+  spot.outer_cone = 0.3f;
+  spot.inner_cone = 0.2f;
+  d.lights = {spot};
+  {
+    const RayScene scene(d);
+    EXPECT_EQ(render_frame(scene, cam, {.spp = 1}).at(4, 4).r, 0.0f);
+  }
+  spot.direction = {0.0f, -1.0f, 0.0f};  // straight down: full intensity inside the inner cone
+  d.lights = {spot};
+  const RayScene scene(d);
+  EXPECT_NEAR(render_frame(scene, cam, {.spp = 1}).at(4, 4).r, 0.5 / std::numbers::pi * 8.0 / 16.0, 1e-4);
+}
+
 TEST(Integrator, StatsCountEveryRay) {
   const SceneDesc d = floor_scene(glm::vec3(0.5f));
   const RayScene scene(d);

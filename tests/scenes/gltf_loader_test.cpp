@@ -116,6 +116,20 @@ TEST(GltfLoader, TexturedModelsCarryTheirBaseColourTextures) {
   EXPECT_TRUE(g.warnings.empty());
 }
 
+TEST(GltfLoader, PunctualLightsAreLoadedAndReplaceTheSun) {
+  const GltfScene lamp = load_gltf(sample("LightsPunctualLamp/LightsPunctualLamp.gltf"));
+  EXPECT_EQ(lamp.desc.lights.size(), 5u);  // 5 coloured point lights
+  for (const auto& l : lamp.desc.lights) EXPECT_EQ(l.type, renderer::Light::Type::kPoint);
+  EXPECT_EQ(lamp.desc.sun.irradiance, glm::vec3(0.0f));
+  const GltfScene spot = load_gltf(sample("ShadowsSpot/shadows-spot.gltf"));
+  ASSERT_EQ(spot.desc.lights.size(), 1u);
+  EXPECT_EQ(spot.desc.lights[0].type, renderer::Light::Type::kSpot);
+  EXPECT_NEAR(spot.desc.lights[0].inner_cone, 0.353f, 1e-3f);
+  EXPECT_NEAR(spot.desc.lights[0].outer_cone, 0.393f, 1e-3f);
+  EXPECT_NEAR(spot.desc.lights[0].range, 25.0f, 1e-4f);
+  EXPECT_NEAR(glm::length(spot.desc.lights[0].direction), 1.0f, 1e-6f);
+}
+
 TEST(GltfLoader, BadFilesAreClearErrors) {
   EXPECT_THROW(load_gltf(sample("Box/NoSuchFile.glb")), InputError);
   const fs::path dir = fs::temp_directory_path() / ("flythrough_gltf_" + std::to_string(::getpid()));
