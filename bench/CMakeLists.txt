@@ -2,6 +2,7 @@
 add_executable(flythrough_bench render_bench.cpp)
 target_link_libraries(flythrough_bench PRIVATE flythrough::renderer flythrough::scenes flythrough::animation
   TBB::tbb flythrough_warnings)
+target_compile_definitions(flythrough_bench PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 find_package(benchmark CONFIG REQUIRED)
 add_executable(flythrough_animation_bench animation_bench.cpp)

@@ -8,12 +8,15 @@
 //   2. the same camera rays as coherent rtcIntersect1M batches per tile (what render_frame does)
 //   3. shadow rays to the sun from the hits, rtcOccluded1 vs coherent rtcOccluded1M batches
 //   4. a whole frame of the `direct` integrator (4 spp, 4 sky rays per sample)
+//   5. samples per second of each integrator on a real model (--model, default DamagedHelmet
+//      from ../shared/gltf), framed as `flythrough render MODEL` frames it
 // and prints Mrays/s and the ratios, all from this one run on this machine.
 #include "animation/camera_rig.h"
 #include "renderer/integrator.h"
 #include "renderer/ray_scene.h"
 #include "renderer/sampler.h"
 #include "scenes/builtin_scenes.h"
+#include "scenes/gltf_loader.h"
 #include "scenes/shot.h"
 
 #include <glm/geometric.hpp>
@@ -23,6 +26,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <string>
@@ -46,6 +50,7 @@ double best_seconds(int repeats, const std::function<void()>& fn, const std::fun
 
 int main(int argc, char** argv) {
   int frame = 40, width = 1280, height = 720, repeats = 5;
+  std::filesystem::path model = std::filesystem::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / "DamagedHelmet" / "DamagedHelmet.glb";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     const int v = std::atoi(argv[i + 1]);
@@ -53,8 +58,9 @@ int main(int argc, char** argv) {
     else if (a == "--width") width = v;
     else if (a == "--height") height = v;
     else if (a == "--repeats") repeats = std::max(v, 1);
+    else if (a == "--model") model = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: flythrough_bench [--frame F] [--width W] [--height H] [--repeats N]\n");
+      std::fprintf(stderr, "usage: flythrough_bench [--frame F] [--width W] [--height H] [--repeats N] [--model M.glb]\n");
       return 2;
     }
   }
@@ -160,5 +166,21 @@ int main(int argc, char** argv) {
               static_cast<double>(stats.total()) * 1e-6, static_cast<double>(stats.camera_rays) * 1e-6,
               static_cast<double>(stats.shadow_rays) * 1e-6, static_cast<double>(stats.sky_rays) * 1e-6);
   std::printf("ratio column: throughput relative to one rtcIntersect1/rtcOccluded1 per ray on the same rays\n");
+
+  // Samples per second of each integrator on a real model, framed as `flythrough render MODEL`.
+  if (!model.empty() && std::filesystem::exists(model)) {
+    const scenes::GltfScene g = scenes::load_gltf(model);
+    const scenes::Shot ms = scenes::model_shot(model, g.bounds_min, g.bounds_max);
+    const renderer::RayScene mscene(g.desc);
+    const animation::Pose mp = animation::CameraRig(ms.camera).pose(1.0);
+    const renderer::Camera mcam(mp.position, mp.orientation, mp.fov_y_rad, width, height);
+    std::printf("\n%s (%zu triangles), %dx%d, 4 spp:\n", model.filename().string().c_str(), g.desc.triangle_count(), width, height);
+    for (const auto& [name, integrator] : {std::pair{"preview", renderer::Integrator::kPreview}, std::pair{"direct", renderer::Integrator::kDirect}}) {
+      const double sec = best_seconds(std::max(1, repeats / 2), [&] {
+        renderer::render_frame(mscene, mcam, {.integrator = integrator, .spp = 4, .frame = 1});
+      });
+      std::printf("  %-8s %8.2f Msamples/s  (%.3f s per frame)\n", name, n_rays * 4.0 / sec * 1e-6, sec);
+    }
+  }
   return 0;
 }
