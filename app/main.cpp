@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   double fps = 0.0;
   r->add_option("--resolution", resolution, "Override output.resolution: WxH, e.g. 1280x720");
   r->add_option("--spp", spp, "Override output.spp: camera samples per pixel")->check(CLI::Range(1, 65536));
-  r->add_option("--integrator", integrator, "Override output.integrator: preview (headlight, fast) or direct");
+  r->add_option("--integrator", integrator, "Override output.integrator: preview (headlight, fast), direct, or path (path tracing)");
   r->add_option("--fps", fps, "Override output.fps: frames per second")->check(CLI::Range(0.001, 1000.0));
   std::vector<std::string> aovs;
   r->add_option("--aovs", aovs, "Override output.aovs: comma-separated subset of depth,normal,albedo,id (channels Z, "

@@ -92,8 +92,8 @@ int run_render(const RenderOptions& opt) {
     if (!scenes::parse_aov_names(*opt.aovs, shot.output.aovs, error)) throw scenes::InputError("--aovs", "", error);
   }
   if (opt.integrator) {
-    if (*opt.integrator != "direct" && *opt.integrator != "preview") {
-      throw scenes::InputError("--integrator", "", "\"" + *opt.integrator + "\" is not available in this version; expected \"preview\" or \"direct\"");
+    if (*opt.integrator != "direct" && *opt.integrator != "preview" && *opt.integrator != "path") {
+      throw scenes::InputError("--integrator", "", "unknown integrator \"" + *opt.integrator + "\"; expected \"preview\", \"direct\" or \"path\"");
     }
     shot.output.integrator = *opt.integrator;
   }
@@ -117,7 +117,9 @@ int run_render(const RenderOptions& opt) {
                  shot.source.c_str(), scene_name.c_str(), desc.triangle_count(), build_s, rig.path_length(), rig.duration());
   }
 
-  const renderer::Integrator integrator = out.integrator == "preview" ? renderer::Integrator::kPreview : renderer::Integrator::kDirect;
+  const renderer::Integrator integrator = out.integrator == "preview" ? renderer::Integrator::kPreview
+                                          : out.integrator == "path"  ? renderer::Integrator::kPath
+                                                                      : renderer::Integrator::kDirect;
   renderer::AovSet aovs;
   for (const std::string& a : out.aovs) {
     aovs.depth |= a == "depth";
@@ -135,7 +137,7 @@ int run_render(const RenderOptions& opt) {
     const animation::Pose pose = rig.pose(t);
     const renderer::Camera camera(pose.position, pose.orientation, pose.fov_y_rad, out.width, out.height);
     const renderer::Image image =
-        renderer::render_frame(scene, camera, {.integrator = integrator, .spp = out.spp, .frame = static_cast<std::uint32_t>(f), .aovs = aovs});
+        renderer::render_frame(scene, camera, {.integrator = integrator, .spp = out.spp, .frame = static_cast<std::uint32_t>(f), .max_bounces = out.max_bounces, .aovs = aovs});
     renderer::write_exr(out.dir / scenes::frame_file_name(out.name, f), image,
                         {.world_to_camera = camera.camera_from_world(),
                          .world_to_ndc = camera.ndc_from_world(),

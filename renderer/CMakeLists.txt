@@ -8,6 +8,8 @@ add_library(flythrough_renderer
   exr_writer.cpp
   contact_sheet.cpp
   texture.cpp
+  shading.cpp
+  path_tracer.cpp
   atomic_file.cpp)
 add_library(flythrough::renderer ALIAS flythrough_renderer)
 target_include_directories(flythrough_renderer PUBLIC ${PROJECT_SOURCE_DIR})

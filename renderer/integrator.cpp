@@ -1,5 +1,6 @@
 #include "renderer/integrator.h"
 
+#include "renderer/path_tracer.h"
 #include "renderer/sampler.h"
 #include "renderer/sky.h"
 
@@ -111,6 +112,7 @@ glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm::vec3&
 }
 
 Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
+  if (settings.integrator == Integrator::kPath) return render_path(scene, camera, settings, stats);
   const SceneDesc& desc = scene.desc();
   const int width = camera.width(), height = camera.height();
   const int spp = std::max(settings.spp, 1);

@@ -41,6 +41,7 @@ struct AovSet {
 enum class Integrator {
   kPreview,  // headlight shading of the base colour, no secondary rays: checks framing, fast
   kDirect,   // sun with shadow rays + sky light by occlusion rays (see the top of this file)
+  kPath,     // unidirectional path tracing with NEE and MIS (see path_tracer.h)
 };
 
 struct RenderSettings {
@@ -48,11 +49,12 @@ struct RenderSettings {
   int spp = 4;                // camera samples per pixel, >= 1
   int sky_samples = 4;        // sky-light rays per camera sample, >= 0
   std::uint32_t frame = 0;    // frame number: seeds the sampler
+  int max_bounces = 8;        // kPath: bounces after the camera ray, >= 0
   AovSet aovs{};
 };
 
 struct FrameStats {
-  std::uint64_t camera_rays = 0;
+  std::uint64_t camera_rays = 0;  // kPath: camera and bounce rays
   std::uint64_t shadow_rays = 0;
   std::uint64_t sky_rays = 0;
   std::uint64_t total() const { return camera_rays + shadow_rays + sky_rays; }

@@ -38,6 +38,10 @@ struct Material {
   // base_color, looked up with the mesh's uv set `base_color_uv` (0 or 1).
   int base_color_texture = -1;
   int base_color_uv = 0;
+  // Used by the `path` integrator (see shading.h); the defaults make a pure Lambert surface.
+  float metallic = 0.0f;   // [0, 1]
+  float roughness = 1.0f;  // [0, 1], GGX alpha = roughness^2
+  float specular = 0.0f;   // [0, 1], dielectric reflectance scale (glTF materials: 1)
 };
 
 // A triangle mesh in world space. normals are optional (empty: flat shading from the geometric

@@ -256,6 +256,9 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     renderer::Material mat;
     const auto& f = m.pbrMetallicRoughness.baseColorFactor;
     if (f.size() >= 3) mat.base_color = glm::clamp(glm::vec3(static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2])), 0.0f, 1.0f);
+    mat.metallic = static_cast<float>(std::clamp(m.pbrMetallicRoughness.metallicFactor, 0.0, 1.0));
+    mat.roughness = static_cast<float>(std::clamp(m.pbrMetallicRoughness.roughnessFactor, 0.0, 1.0));
+    mat.specular = 1.0f;  // glTF's dielectric: F0 = 0.04
     const tinygltf::TextureInfo& info = m.pbrMetallicRoughness.baseColorTexture;
     mat.base_color_texture = base_color_texture(info.index);
     mat.base_color_uv = info.texCoord == 1 ? 1 : 0;
@@ -276,7 +279,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     out.desc.materials.push_back(mat);
   }
   const auto default_material = static_cast<std::uint32_t>(out.desc.materials.size());
-  out.desc.materials.push_back(renderer::Material{.base_color = glm::vec3(1.0f)});
+  out.desc.materials.push_back(renderer::Material{.base_color = glm::vec3(1.0f), .metallic = 1.0f, .roughness = 1.0f, .specular = 1.0f});
 
   // Which scene.
   int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;

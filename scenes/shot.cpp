@@ -28,11 +28,6 @@ void reject_unsupported(const JsonObject& o, std::initializer_list<const char*> 
   }
 }
 
-[[noreturn]] void unsupported_value(const JsonObject& o, const std::string& key, const std::string& value,
-                                    const std::string& supported) {
-  o.fail(key, "\"" + value + "\" is defined by the shot format but not supported by this version of flythrough; "
-              "supported: " + supported);
-}
 
 GltfFile parse_gltf_file(const JsonObject& o, const std::string& key, const std::filesystem::path& base_dir) {
   GltfFile f;
@@ -366,11 +361,11 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
   out.spp = o.integer("spp", out.spp);
   if (out.spp < 1 || out.spp > 65536) o.fail("spp", "expected samples per pixel in [1, 65536]");
   out.integrator = o.string("integrator", out.integrator);
-  if (out.integrator == "path") {
-    unsupported_value(o, "integrator", out.integrator, "\"preview\", \"direct\"");
-  } else if (out.integrator != "direct" && out.integrator != "preview") {
+  if (out.integrator != "direct" && out.integrator != "preview" && out.integrator != "path") {
     o.fail("integrator", "expected one of \"preview\", \"direct\", \"path\", got \"" + out.integrator + "\"");
   }
+  out.max_bounces = o.integer("max_bounces", out.max_bounces);
+  if (out.max_bounces < 0 || out.max_bounces > 1024) o.fail("max_bounces", "expected bounces in [0, 1024]");
   out.frames = o.int_pair("frames");
   if (out.frames && out.frames->first > out.frames->second) o.fail("frames", "expected [first, last] with first <= last");
   if (o.has("aovs")) {

@@ -69,7 +69,8 @@ struct OutputSpec {
   int width = 640;
   int height = 360;
   int spp = 4;
-  std::string integrator = "direct";
+  std::string integrator = "direct";          // preview | direct | path
+  int max_bounces = 8;                        // path: bounces after the camera ray
   std::optional<std::pair<int, int>> frames;  // inclusive; default: every frame of the duration
   std::vector<std::string> aovs;              // subset of depth, normal, albedo, id (in the EXR)
 };

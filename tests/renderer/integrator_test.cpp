@@ -188,6 +188,46 @@ TEST(Integrator, PunctualLightsFollowTheInverseSquareLawAndSpotCones) {
   EXPECT_NEAR(render_frame(scene, cam, {.spp = 1}).at(4, 4).r, 0.5 / std::numbers::pi * 8.0 / 16.0, 1e-4);
 }
 
+// White furnace: white Lambert surfaces under a uniform white sky reflect exactly what they
+// receive, so every pixel of a converged path-traced image is 1, whatever the geometry.
+TEST(Integrator, PathTracingPassesTheWhiteFurnace) {
+  SceneDesc d = floor_scene(glm::vec3(1.0f));
+  Mesh box;
+  box.name = "box";
+  const glm::vec3 lo(-0.5f, 0.0f, -2.5f), hi(0.5f, 1.0f, -1.5f);
+  box.positions = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                   {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+  box.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 4, 7}, {0, 7, 3}, {1, 2, 6}, {1, 6, 5}, {3, 7, 6}, {3, 6, 2}};
+  d.meshes.push_back(box);
+  d.sun.irradiance = glm::vec3(0.0f);
+  d.sky = {.zenith = glm::vec3(1.0f), .horizon = glm::vec3(1.0f), .ground = glm::vec3(1.0f)};
+  const RayScene scene(d);
+  // Looking at the box and the floor around it from above and in front.
+  const Camera cam({0.0, 1.2, 1.0}, glm::angleAxis(-0.5, glm::dvec3(1, 0, 0)), 0.9, 48, 32);
+  const Image img = render_frame(scene, cam, {.integrator = Integrator::kPath, .spp = 16, .max_bounces = 64});
+  double mean = 0.0;
+  for (const auto& p : img.pixels) mean += (p.r + p.g + p.b) / 3.0;
+  mean /= static_cast<double>(img.pixels.size());
+  EXPECT_NEAR(mean, 1.0, 0.01);
+}
+
+TEST(Integrator, PathTracedFramesAreBitIdenticalForAnyThreadCount) {
+  const scenes::Shot shot = scenes::default_shot();
+  const SceneDesc desc = scenes::builtin_scene(shot.scene.builtin);
+  const animation::Pose pose = animation::CameraRig(shot.camera).pose(shot.frame_time(60));
+  const Camera cam(pose.position, pose.orientation, pose.fov_y_rad, 96, 54);
+  const RenderSettings settings{.integrator = Integrator::kPath, .spp = 2, .frame = 60, .max_bounces = 4};
+  Image one;
+  tbb::task_arena single(1);
+  single.execute([&] {
+    const RayScene scene(desc, "threads=1");
+    one = render_frame(scene, cam, settings);
+  });
+  const RayScene scene(desc);
+  const Image all = render_frame(scene, cam, settings);
+  EXPECT_EQ(std::memcmp(one.pixels.data(), all.pixels.data(), one.pixels.size() * sizeof(glm::vec4)), 0);
+}
+
 TEST(Integrator, StatsCountEveryRay) {
   const SceneDesc d = floor_scene(glm::vec3(0.5f));
   const RayScene scene(d);

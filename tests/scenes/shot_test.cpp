@@ -96,10 +96,13 @@ TEST(Shot, WrongTypesAndRangesNameTheValue) {
 }
 
 TEST(Shot, FeaturesOfLaterVersionsAreRejectedExplicitly) {
-  const InputError e = error_of(with("\"direct\"", "\"path\""));
-  EXPECT_EQ(e.where(), "/output/integrator");
+  const InputError e = error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"use_camera\": \"cam\" }"));
+  EXPECT_EQ(e.where(), "/scene/use_camera");
   EXPECT_NE(std::string(e.what()).find("not supported by this version"), std::string::npos);
-  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"gltf\": \"a.glb\" }")).where(), "/scene/gltf");
+  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"gltf\": \"a.glb\" }")).where(), "/scene/gltf");  // missing file
+  EXPECT_EQ(error_of(with("\"direct\"", "\"photon\"")).where(), "/output/integrator");
+  EXPECT_EQ(error_of(with("\"direct\"", "\"path\", \"max_bounces\": -1")).where(), "/output/max_bounces");
+  EXPECT_EQ(parse_shot(with("\"direct\"", "\"path\", \"max_bounces\": 3"), "s.json", "/").output.max_bounces, 3);
 }
 
 TEST(Shot, FramingBlocksParseAndValidate) {

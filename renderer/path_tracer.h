@@ -1,0 +1,20 @@
+// renderer/path_tracer.h (internal to renderer/): the `path` integrator behind render_frame.
+//
+// Unidirectional path tracing in wavefronts per tile: all paths of a tile's sample are extended
+// bounce by bounce in one batch (camera rays coherent, later bounces incoherent), so the
+// result does not depend on threads or tile order. At every hit: next-event estimation of the
+// sun (a sample on its disc) and of each punctual light (shadow rays), and of the sky by a
+// cosine-distributed sample combined with BSDF sampling by the power heuristic (MIS); the path
+// continues by sampling the BSDF (shading.h). Escaping camera rays see the sky and the sun's
+// disc; escaping bounce rays see the sky only (the sun is counted by next-event estimation)
+// with their MIS weight. Russian roulette from the fourth bounce (survival = max throughput,
+// at most 0.95); at most `max_bounces` bounces.
+#pragma once
+
+#include "renderer/integrator.h"
+
+namespace renderer {
+
+Image render_path(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats);
+
+}  // namespace renderer

@@ -1,0 +1,163 @@
+#include "renderer/shading.h"
+
+#include "renderer/integrator.h"
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace renderer {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+float luminance(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+
+}  // namespace
+
+void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+  // Duff et al. 2017.
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) {
+  glm::vec3 t, b;
+  basis(n, t, b);
+  const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+  const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
+  return glm::normalize(r * std::cos(phi) * t + r * std::sin(phi) * b + z * n);
+}
+
+glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2) {
+  glm::vec3 t, b;
+  basis(axis, t, b);
+  const float c = 1.0f - u1 * (1.0f - cos_max);
+  const float s = std::sqrt(std::max(0.0f, 1.0f - c * c)), phi = 2.0f * kPi * u2;
+  return glm::normalize(s * std::cos(phi) * t + s * std::sin(phi) * b + c * axis);
+}
+
+SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before) {
+  static const Material kFallback;
+  SurfacePoint sp;
+  const Mesh& mesh = desc.meshes[r.hit.geom_id];
+  sp.mesh = &mesh;
+  const glm::vec3 dir = r.ray.direction;
+  sp.p = r.ray.origin + r.ray.tfar * dir;
+  sp.ng = glm::normalize(r.hit.ng);
+  if (glm::dot(sp.ng, dir) > 0.0f) sp.ng = -sp.ng;  // double-sided: face the incoming ray
+  sp.ns = sp.ng;
+  const glm::uvec3 tri = mesh.triangles[r.hit.prim_id];
+  const float b1 = r.hit.uv.x, b2 = r.hit.uv.y, b0 = 1.0f - b1 - b2;
+  if (!mesh.normals.empty()) {
+    const glm::vec3 interp = b0 * mesh.normals[tri.x] + b1 * mesh.normals[tri.y] + b2 * mesh.normals[tri.z];
+    const float len = glm::length(interp);
+    if (len > 0.0f) {
+      sp.ns = interp / len;
+      if (glm::dot(sp.ns, sp.ng) < 0.0f) sp.ns = -sp.ns;
+    }
+  }
+  const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
+  sp.material = &mat;
+  const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
+  sp.origin = sp.p + sp.ng * (2e-5f * scale);
+  sp.albedo = surface_albedo(mat, sp.p, sp.ns);
+  if (mat.base_color_texture >= 0 && static_cast<std::size_t>(mat.base_color_texture) < desc.textures.size()) {
+    const std::vector<glm::vec2>& uvs = mat.base_color_uv == 1 ? mesh.uv1 : mesh.uv0;
+    if (!uvs.empty()) {
+      const Texture& tex = desc.textures[static_cast<std::size_t>(mat.base_color_texture)];
+      const glm::vec2 uv = b0 * uvs[tri.x] + b1 * uvs[tri.y] + b2 * uvs[tri.z];
+      // MIP level from the pixel's footprint on the surface against the triangle's texel
+      // density (texels per metre).
+      const glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
+      const glm::vec2 size(static_cast<float>(tex.width()), static_cast<float>(tex.height()));
+      const glm::vec2 d1 = (uvs[tri.y] - uvs[tri.x]) * size, d2 = (uvs[tri.z] - uvs[tri.x]) * size;
+      const float world_area = glm::length(glm::cross(e1, e2));
+      const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x);
+      const float cos_view = std::max(std::abs(glm::dot(sp.ng, dir)), 0.05f);
+      const float footprint = (distance_before + r.ray.tfar) * pixel_angle / std::sqrt(cos_view);
+      const float density = world_area > 0.0f ? std::sqrt(texel_area / world_area) : 0.0f;
+      const float lod = std::log2(std::max(footprint * density, 1e-8f));
+      sp.albedo *= glm::vec3(tex.sample(uv, lod));
+    }
+  }
+  return sp;
+}
+
+Bsdf::Bsdf(const SurfacePoint& sp, const glm::vec3& wo) : n_(sp.ns), wo_(wo), base_(sp.albedo) {
+  const Material& m = *sp.material;
+  metallic_ = std::clamp(m.metallic, 0.0f, 1.0f);
+  const float r = std::clamp(m.roughness, 0.03f, 1.0f);
+  alpha_ = r * r;
+  const float s = std::clamp(m.specular, 0.0f, 1.0f);
+  f0_ = glm::mix(glm::vec3(0.04f * s), base_, metallic_);
+  f90_ = glm::vec3(s + (1.0f - s) * metallic_);
+  const float spec = luminance(fresnel(std::max(glm::dot(n_, wo_), 0.0f)));
+  const float diffuse = (1.0f - metallic_) * luminance(base_) * (1.0f - spec);
+  p_spec_ = spec + diffuse > 0.0f ? std::clamp(spec / (spec + diffuse), 0.05f, 0.95f) : 0.5f;
+  if (s == 0.0f && metallic_ == 0.0f) p_spec_ = 0.0f;  // pure Lambert
+}
+
+glm::vec3 Bsdf::fresnel(float c) const {
+  const float k = 1.0f - std::clamp(c, 0.0f, 1.0f);
+  return f0_ + (f90_ - f0_) * (k * k * k * k * k);
+}
+
+glm::vec3 Bsdf::eval(const glm::vec3& wi) const {
+  const float ci = glm::dot(n_, wi), co = glm::dot(n_, wo_);
+  if (!(ci > 0.0f) || !(co > 0.0f)) return glm::vec3(0.0f);
+  const glm::vec3 h = glm::normalize(wi + wo_);
+  const glm::vec3 F = fresnel(glm::dot(wi, h));
+  glm::vec3 f = (1.0f - metallic_) * (glm::vec3(1.0f) - F) * base_ / kPi;
+  if (p_spec_ > 0.0f) {
+    const float a2 = alpha_ * alpha_, nh = glm::dot(n_, h);
+    const float dd = nh * nh * (a2 - 1.0f) + 1.0f;
+    const float D = a2 / (kPi * dd * dd);
+    auto g1 = [&](float c) { return 2.0f * c / (c + std::sqrt(a2 + (1.0f - a2) * c * c)); };
+    f += D * g1(ci) * g1(co) * F / (4.0f * ci * co);
+  }
+  return f * ci;
+}
+
+float Bsdf::pdf(const glm::vec3& wi) const {
+  const float ci = glm::dot(n_, wi);
+  if (!(ci > 0.0f) || !(glm::dot(n_, wo_) > 0.0f)) return 0.0f;
+  float pdf = (1.0f - p_spec_) * ci / kPi;
+  if (p_spec_ > 0.0f) {
+    const glm::vec3 h = glm::normalize(wi + wo_);
+    const float a2 = alpha_ * alpha_, nh = glm::dot(n_, h);
+    const float dd = nh * nh * (a2 - 1.0f) + 1.0f;
+    const float D = a2 / (kPi * dd * dd);
+    pdf += p_spec_ * D * nh / (4.0f * std::max(glm::dot(wo_, h), 1e-8f));
+  }
+  return pdf;
+}
+
+BsdfSample Bsdf::sample(float u_lobe, float u1, float u2) const {
+  BsdfSample s;
+  if (!(glm::dot(n_, wo_) > 0.0f)) return s;
+  if (u_lobe < p_spec_) {
+    // GGX: cos^2(theta_h) = (1 - u) / (1 + (a^2 - 1) u).
+    const float a2 = alpha_ * alpha_;
+    const float c2 = (1.0f - u1) / (1.0f + (a2 - 1.0f) * u1);
+    const float c = std::sqrt(std::max(c2, 0.0f)), sn = std::sqrt(std::max(1.0f - c2, 0.0f)), phi = 2.0f * kPi * u2;
+    glm::vec3 t, b;
+    basis(n_, t, b);
+    const glm::vec3 h = glm::normalize(sn * std::cos(phi) * t + sn * std::sin(phi) * b + c * n_);
+    s.wi = glm::reflect(-wo_, h);
+  } else {
+    s.wi = cosine_direction(n_, u1, u2);
+  }
+  s.pdf = pdf(s.wi);
+  if (!(s.pdf > 0.0f)) return BsdfSample{};
+  s.weight = eval(s.wi) / s.pdf;
+  return s;
+}
+
+}  // namespace renderer

@@ -1,0 +1,56 @@
+// renderer/shading.h (internal to renderer/): what the integrators share about a hit point,
+// sampling helpers, and the glTF-style metallic-roughness BSDF.
+//
+// BSDF (used by `path`): f = (1 - metallic) (1 - F) base / pi + D G F / (4 |n.wo| |n.wi|) with
+// GGX D (alpha = roughness^2), separable Smith G, Schlick F with F0 = mix(0.04 specular, base,
+// metallic) and F90 = mix(specular, 1, metallic) (specular 0 and metallic 0: pure Lambert).
+// Sampling picks the specular lobe (GGX normal sampling) with a Fresnel-based probability,
+// else a cosine lobe; pdf() is the one-sample mixture of both, so weights are exact.
+#pragma once
+
+#include "renderer/ray_scene.h"
+#include "renderer/scene_desc.h"
+
+#include <glm/vec3.hpp>
+
+namespace renderer {
+
+struct SurfacePoint {
+  glm::vec3 p{0.0f};       // hit position
+  glm::vec3 ng{0.0f};      // unit geometric normal facing the incoming ray
+  glm::vec3 ns{0.0f};      // unit shading normal, same side as ng
+  glm::vec3 origin{0.0f};  // p offset along ng: start of rays leaving on the incoming side
+  glm::vec3 albedo{0.0f};  // base colour with patterns and texture applied
+  const Material* material = nullptr;
+  const Mesh* mesh = nullptr;
+};
+
+// Shading data of a hit of `r` (which must have hit). footprint_angle: radians per pixel, times
+// the distance travelled before this ray, gives the texture filter width.
+SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before);
+
+// Orthonormal basis around unit n; directions about n.
+void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b);
+glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2);
+glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2);
+
+struct BsdfSample {
+  glm::vec3 wi{0.0f};
+  glm::vec3 weight{0.0f};  // f cos / pdf
+  float pdf = 0.0f;        // solid angle; 0: no sample
+};
+
+class Bsdf {
+ public:
+  Bsdf(const SurfacePoint& sp, const glm::vec3& wo);
+  glm::vec3 eval(const glm::vec3& wi) const;  // f(wo, wi) |n.wi|, 0 below the surface
+  float pdf(const glm::vec3& wi) const;
+  BsdfSample sample(float u_lobe, float u1, float u2) const;
+
+ private:
+  glm::vec3 fresnel(float cos_theta) const;
+  glm::vec3 n_, wo_, base_, f0_, f90_;
+  float metallic_ = 0.0f, alpha_ = 1.0f, p_spec_ = 0.0f;
+};
+
+}  // namespace renderer

@@ -1,0 +1,69 @@
+#include "renderer/shading.h"
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+namespace renderer {
+namespace {
+
+SurfacePoint flat_point(const Material& m) {
+  SurfacePoint sp;
+  sp.ng = sp.ns = glm::vec3(0, 1, 0);
+  sp.albedo = m.base_color;
+  sp.material = &m;
+  return sp;
+}
+
+// Directional albedo by uniform hemisphere sampling of eval(), and by importance sampling.
+TEST(Bsdf, SamplingWeightsAgreeWithEvaluationAndConserveEnergy) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (float metallic : {0.0f, 1.0f}) {
+    for (float roughness : {0.3f, 0.7f, 1.0f}) {
+      Material m;
+      m.base_color = glm::vec3(0.9f);
+      m.metallic = metallic;
+      m.roughness = roughness;
+      m.specular = 1.0f;
+      const SurfacePoint sp = flat_point(m);
+      const glm::vec3 wo = glm::normalize(glm::vec3(0.4f, 0.8f, 0.1f));
+      const Bsdf bsdf(sp, wo);
+      double uniform = 0.0, importance = 0.0, pdf_integral = 0.0;
+      const int n = 200000;
+      for (int i = 0; i < n; ++i) {
+        // Uniform hemisphere direction.
+        const float z = u(rng), phi = 2.0f * std::numbers::pi_v<float> * u(rng), r = std::sqrt(1.0f - z * z);
+        const glm::vec3 wi(r * std::cos(phi), z, r * std::sin(phi));
+        uniform += bsdf.eval(wi).g * 2.0 * std::numbers::pi;
+        pdf_integral += bsdf.pdf(wi) * 2.0 * std::numbers::pi;
+        const BsdfSample s = bsdf.sample(u(rng), u(rng), u(rng));
+        if (s.pdf > 0.0f) importance += s.weight.g;
+      }
+      uniform /= n;
+      importance /= n;
+      pdf_integral /= n;
+      EXPECT_NEAR(importance, uniform, 0.02 * uniform + 0.005) << metallic << " " << roughness;
+      EXPECT_LE(importance, 1.0 + 0.01);                          // no energy gain
+      // The pdf integrates to at most 1 over the upper hemisphere (GGX reflections below the
+      // horizon are rejected samples), and to 1 for the diffuse-dominated rough cases.
+      EXPECT_LE(pdf_integral, 1.0 + 0.02) << metallic << " " << roughness;
+      if (metallic == 0.0f && roughness == 1.0f) {
+        EXPECT_NEAR(pdf_integral, 1.0, 0.05);
+      }
+    }
+  }
+}
+
+TEST(Bsdf, DefaultMaterialIsLambert) {
+  const Material m;  // specular 0, metallic 0
+  const Bsdf bsdf(flat_point(m), glm::vec3(0, 1, 0));
+  const glm::vec3 wi = glm::normalize(glm::vec3(0.3f, 0.5f, -0.2f));
+  EXPECT_NEAR(bsdf.eval(wi).r, m.base_color.r / std::numbers::pi_v<float> * wi.y, 1e-6f);
+  EXPECT_NEAR(bsdf.pdf(wi), wi.y / std::numbers::pi_v<float>, 1e-6f);
+}
+
+}  // namespace
+}  // namespace renderer
