@@ -14,6 +14,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,12 +65,18 @@ struct Sun {
   float angular_radius_rad = 0.00465f;  // the real sun's
 };
 
-// A simple analytic sky: radiance blends from `horizon` to `zenith` with elevation, `ground`
-// below the horizon, plus a glow around the sun.
+// The sky. kAnalytic: radiance blends from `horizon` to `zenith` with elevation, `ground`
+// below the horizon, plus a glow around the sun. kConstant: `constant` in every direction.
+// kEnvironment: an equirectangular (latitude-longitude) map, +y up, the image's centre column
+// looking down -z, u growing towards +x; radiance = texel x intensity.
 struct Sky {
+  enum class Type : std::uint8_t { kAnalytic, kConstant, kEnvironment } type = Type::kAnalytic;
   glm::vec3 zenith{0.25f, 0.45f, 0.85f};
   glm::vec3 horizon{0.75f, 0.85f, 0.95f};
   glm::vec3 ground{0.35f, 0.33f, 0.30f};
+  glm::vec3 constant{1.0f};                       // kConstant radiance
+  std::shared_ptr<const Texture> environment{};   // kEnvironment (shared, immutable)
+  float intensity = 1.0f;                         // kEnvironment scale
 };
 
 // A punctual light (glTF KHR_lights_punctual). Point and spot: `intensity` in candela (per

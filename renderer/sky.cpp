@@ -11,6 +11,12 @@
 namespace renderer {
 
 glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
+  if (sky.type == Sky::Type::kConstant) return sky.constant;
+  if (sky.type == Sky::Type::kEnvironment && sky.environment) {
+    const float u = 0.5f + std::atan2(dir.x, -dir.z) / (2.0f * std::numbers::pi_v<float>);
+    const float v = std::acos(std::clamp(dir.y, -1.0f, 1.0f)) / std::numbers::pi_v<float>;
+    return glm::vec3(sky.environment->sample({u, v}, 0.0f)) * sky.intensity;
+  }
   const float e = dir.y;
   glm::vec3 base;
   if (e >= 0.0f) {

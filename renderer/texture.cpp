@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <array>
@@ -52,7 +53,55 @@ Texture Texture::from_8bit(int width, int height, int channels, std::span<const 
     base.texels[i] = c;
   }
   t.levels_.push_back(std::move(base));
+  t.build_mips();
+  return t;
+}
+
+Texture Texture::from_float(int width, int height, int channels, std::span<const float> texels, Wrap wrap_s, Wrap wrap_t) {
+  if (width < 1 || height < 1 || channels < 1 || channels > 4 ||
+      texels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels)) {
+    throw Error("texture: inconsistent size " + std::to_string(width) + "x" + std::to_string(height) + "x" + std::to_string(channels));
+  }
+  Texture t;
+  t.wrap_s_ = wrap_s;
+  t.wrap_t_ = wrap_t;
+  Level base{width, height, std::vector<glm::vec4>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height))};
+  const auto ch = static_cast<std::size_t>(channels);
+  for (std::size_t i = 0; i < base.texels.size(); ++i) {
+    const float* p = texels.data() + i * ch;
+    auto clean = [](float v) { return std::isfinite(v) ? std::max(v, 0.0f) : 0.0f; };
+    glm::vec4 c(clean(p[0]), clean(p[0]), clean(p[0]), 1.0f);
+    if (channels >= 2) c.g = clean(p[1]);
+    if (channels >= 3) c.b = clean(p[2]);
+    if (channels == 2) c.b = 0.0f;
+    if (channels == 4) c.a = clean(p[3]);
+    base.texels[i] = c;
+  }
+  t.levels_.push_back(std::move(base));
+  t.build_mips();
+  return t;
+}
+
+Texture Texture::load(const std::string& path, Wrap wrap_s, Wrap wrap_t) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw Error(path + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec spec = in->spec();
+  const int channels = std::min(spec.nchannels, 4);
+  if (spec.width < 1 || spec.height < 1 || channels < 1) throw Error(path + ": empty image");
+  std::vector<float> px(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) * static_cast<std::size_t>(channels));
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, px.data())) throw Error(path + ": cannot read pixels: " + in->geterror());
+  if (spec.format.basetype == OIIO::TypeDesc::UINT8) {
+    for (std::size_t i = 0; i < px.size(); ++i) {
+      if (channels == 4 && i % 4 == 3) continue;
+      px[i] = srgb_to_linear(px[i]);
+    }
+  }
+  return from_float(spec.width, spec.height, channels, px, wrap_s, wrap_t);
+}
+
+void Texture::build_mips() {
   // MIP levels with OpenImageIO.
+  Texture& t = *this;
   while (t.levels_.back().width > 1 || t.levels_.back().height > 1) {
     const Level& prev = t.levels_.back();
     const int w = std::max(1, prev.width / 2), h = std::max(1, prev.height / 2);
@@ -64,7 +113,6 @@ Texture Texture::from_8bit(int width, int height, int channels, std::span<const 
     dst.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 4), OIIO::TypeDesc::FLOAT, next.texels.data());
     t.levels_.push_back(std::move(next));
   }
-  return t;
 }
 
 glm::vec4 Texture::bilinear(const Level& l, const glm::vec2& uv) const {

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace renderer {
@@ -28,6 +29,11 @@ class Texture {
   // width * height * channels.
   static Texture from_8bit(int width, int height, int channels, std::span<const std::uint8_t> bytes, bool srgb, Wrap wrap_s,
                            Wrap wrap_t);
+  // Linear float texels, 1 to 4 channels (missing ones as from_8bit); same size rules.
+  static Texture from_float(int width, int height, int channels, std::span<const float> texels, Wrap wrap_s, Wrap wrap_t);
+  // Reads an image file (EXR, HDR, PNG, ... through OpenImageIO) as linear float; 8-bit
+  // formats are taken as sRGB. Throws renderer::Error naming the file.
+  static Texture load(const std::string& path, Wrap wrap_s, Wrap wrap_t);
 
   int width() const { return levels_.empty() ? 0 : levels_[0].width; }
   int height() const { return levels_.empty() ? 0 : levels_[0].height; }
@@ -43,6 +49,7 @@ class Texture {
     std::vector<glm::vec4> texels;
   };
   glm::vec4 bilinear(const Level& l, const glm::vec2& uv) const;
+  void build_mips();
   std::vector<Level> levels_;
   Wrap wrap_s_ = Wrap::kRepeat, wrap_t_ = Wrap::kRepeat;
 };

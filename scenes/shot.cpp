@@ -3,6 +3,7 @@
 #include "scenes/builtin_scenes.h"
 #include "scenes/gltf_loader.h"
 #include "animation/rotation.h"
+#include "renderer/error.h"
 #include "scenes/json_reader.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -46,9 +47,40 @@ GltfFile parse_gltf_file(const JsonObject& o, const std::string& key, const std:
   return f;
 }
 
+SkySpec parse_sky(const JsonObject& o, const std::filesystem::path& base_dir) {
+  SkySpec k;
+  const std::string type = o.choice("type", {"analytic", "constant", "environment"}, "analytic");
+  auto colour = [&](const std::string& key) {
+    const glm::dvec3 c = o.vec3(key);
+    if (c.x < 0.0 || c.y < 0.0 || c.z < 0.0) o.fail(key, "expected a non-negative linear RGB radiance");
+    return c;
+  };
+  if (type == "analytic") {
+    for (const char* key : {"zenith", "horizon", "ground"}) {
+      if (!o.has(key)) continue;
+      const glm::dvec3 c = colour(key);
+      (std::string(key) == "zenith" ? k.zenith : std::string(key) == "horizon" ? k.horizon : k.ground) = c;
+    }
+  } else if (type == "constant") {
+    k.type = renderer::Sky::Type::kConstant;
+    k.color = colour("color");
+  } else {
+    k.type = renderer::Sky::Type::kEnvironment;
+    const std::filesystem::path f = o.string("file");
+    k.file = f.is_absolute() ? f : base_dir / f;
+    if (!std::filesystem::exists(k.file)) o.fail("file", "no such file: " + k.file.string());
+    k.intensity = o.number("intensity", 1.0);
+    if (!(k.intensity > 0.0)) o.fail("intensity", "expected a scale > 0");
+  }
+  k.sun = o.boolean("sun", type == "analytic");
+  o.finish();
+  return k;
+}
+
 SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir) {
   reject_unsupported(o, {"animation", "use_camera"});
   SceneRef s;
+  if (auto sky = o.optional_object("sky")) s.sky = parse_sky(*sky, base_dir);
   const int ways = o.has("builtin") + o.has("gltf") + o.has("files");
   if (ways != 1) o.fail(o.has("builtin") ? "builtin" : "gltf", "expected exactly one of 'builtin', 'gltf' or 'files'");
   if (o.has("gltf")) {
@@ -474,7 +506,28 @@ std::string frame_file_name(const std::string& pattern, int frame) {
   return pattern.substr(0, first) + num + pattern.substr(last);
 }
 
-renderer::SceneDesc load_scene(const SceneRef& ref) {
+namespace {
+
+void apply_sky(const SkySpec& k, renderer::SceneDesc& desc) {
+  renderer::Sky& sky = desc.sky;
+  sky.type = k.type;
+  if (k.zenith) sky.zenith = glm::vec3(*k.zenith);
+  if (k.horizon) sky.horizon = glm::vec3(*k.horizon);
+  if (k.ground) sky.ground = glm::vec3(*k.ground);
+  sky.constant = glm::vec3(k.color);
+  sky.intensity = static_cast<float>(k.intensity);
+  if (k.type == renderer::Sky::Type::kEnvironment) {
+    try {
+      sky.environment = std::make_shared<const renderer::Texture>(
+          renderer::Texture::load(k.file.string(), renderer::Wrap::kRepeat, renderer::Wrap::kClamp));
+    } catch (const renderer::Error& e) {
+      throw InputError(k.file.string(), "", std::string("cannot use as environment map: ") + e.what());
+    }
+  }
+  if (!k.sun) desc.sun.irradiance = glm::vec3(0.0f);
+}
+
+renderer::SceneDesc load_geometry(const SceneRef& ref) {
   if (ref.files.empty()) return builtin_scene(ref.builtin);
   renderer::SceneDesc desc;
   for (const GltfFile& f : ref.files) {
@@ -488,6 +541,14 @@ renderer::SceneDesc load_scene(const SceneRef& ref) {
   }
   // Files with their own lights replace the default sun (the sky stays as ambient light).
   if (!desc.lights.empty()) desc.sun.irradiance = glm::vec3(0.0f);
+  return desc;
+}
+
+}  // namespace
+
+renderer::SceneDesc load_scene(const SceneRef& ref) {
+  renderer::SceneDesc desc = load_geometry(ref);
+  if (ref.sky) apply_sky(*ref.sky, desc);
   return desc;
 }
 

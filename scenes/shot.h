@@ -6,7 +6,8 @@
 //
 // The keys and their meaning are fixed by docs/shot-format.md. This version accepts:
 //   scene.builtin | scene.gltf (+ gltf_scene) | scene.files [{gltf, gltf_scene, translate,
-//     rotate_deg, scale}];
+//     rotate_deg, scale}]; scene.sky {type analytic | constant | environment, zenith, horizon,
+//     ground, color, file, intensity, sun};
 //   camera.path {type linear | catmull-rom | kochanek-bartels | bspline | bezier, points, alpha,
 //     tcb, interpolate, closed, arc_length {method newton | table-u | table-s | polyline,
 //     tolerance, table_size}};
@@ -52,10 +53,21 @@ struct GltfFile {
   double scale = 1.0;
 };
 
+// scene.sky: replaces the scene's sky (and, with sun false, switches the sun off).
+struct SkySpec {
+  renderer::Sky::Type type = renderer::Sky::Type::kAnalytic;
+  std::optional<glm::dvec3> zenith, horizon, ground;  // kAnalytic overrides
+  glm::dvec3 color{1.0};                              // kConstant radiance
+  std::filesystem::path file;                         // kEnvironment: equirectangular EXR/HDR/...
+  double intensity = 1.0;                             // kEnvironment scale
+  bool sun = true;                                    // default: true for analytic, else false
+};
+
 // What to render: a built-in scene, or glTF files (one for "gltf", several for "files").
 struct SceneRef {
   std::string builtin = "city";  // name of a built-in scene (see builtin_scenes.h), when files is empty
   std::vector<GltfFile> files;
+  std::optional<SkySpec> sky;
 };
 
 // The renderer's scene for a SceneRef: the built-in scene, or the glTF files composed (each

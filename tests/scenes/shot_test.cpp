@@ -243,6 +243,23 @@ TEST(Shot, GltfScenesAndComposedFilesLoad) {
   EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"gltf_scene\": 1 }")).where(), "/scene/gltf_scene");
 }
 
+TEST(Shot, SkyBlockReplacesTheSkyAndCanSwitchTheSunOff) {
+  const Shot c = parse_shot(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"sky\": {\"type\": \"constant\", \"color\": [1, 1, 1]} }"),
+                            "s.json", "/");
+  ASSERT_TRUE(c.scene.sky.has_value());
+  const renderer::SceneDesc d = load_scene(c.scene);
+  EXPECT_EQ(d.sky.type, renderer::Sky::Type::kConstant);
+  EXPECT_EQ(d.sun.irradiance, glm::vec3(0.0f));  // constant skies default to no sun
+  const Shot a = parse_shot(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"sky\": {\"zenith\": [0, 0, 1]} }"), "s.json", "/");
+  const renderer::SceneDesc e = load_scene(a.scene);
+  EXPECT_EQ(e.sky.zenith, glm::vec3(0, 0, 1));
+  EXPECT_GT(e.sun.irradiance.x, 0.0f);
+  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"sky\": {\"type\": \"environment\", \"file\": \"none.exr\"} }")).where(),
+            "/scene/sky/file");
+  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"sky\": {\"type\": \"constant\", \"color\": [1, -1, 1]} }")).where(),
+            "/scene/sky/color");
+}
+
 TEST(Shot, ModelShotFramesAnyScale) {
   for (double size : {0.01, 1.0, 50.0}) {
     const Shot s = model_shot("m.glb", glm::dvec3(-size), glm::dvec3(size));
