@@ -2,6 +2,7 @@
 
 #include "renderer/path_tracer.h"
 #include "renderer/sampler.h"
+#include "renderer/shading.h"
 #include "renderer/sky.h"
 
 #include <glm/common.hpp>
@@ -29,31 +30,6 @@ constexpr std::uint32_t kDimPixel = 0;  // 0, 1
 constexpr std::uint32_t kDimSun = 2;    // 2, 3
 constexpr std::uint32_t kDimSky = 4;    // 4, 5 (sample index: camera sample * sky_samples + j)
 
-// Orthonormal basis around unit n (Duff et al. 2017).
-void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
-  const float sign = std::copysign(1.0f, n.z);
-  const float a = -1.0f / (sign + n.z);
-  const float c = n.x * n.y * a;
-  t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
-  b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
-}
-
-glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) {
-  glm::vec3 t, b;
-  basis(n, t, b);
-  const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
-  const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
-  return glm::normalize(r * std::cos(phi) * t + r * std::sin(phi) * b + z * n);
-}
-
-glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2) {
-  glm::vec3 t, b;
-  basis(axis, t, b);
-  const float c = 1.0f - u1 * (1.0f - cos_max);
-  const float s = std::sqrt(std::max(0.0f, 1.0f - c * c)), phi = 2.0f * kPi * u2;
-  return glm::normalize(s * std::cos(phi) * t + s * std::sin(phi) * b + c * axis);
-}
-
 float fract(float x) { return x - std::floor(x); }
 
 // What the shading pass keeps per camera sample that hit something.
@@ -61,6 +37,7 @@ struct Shade {
   int pixel = 0;        // index within the tile
   std::uint32_t lights = 0;  // light rays traced for this sample (their contributions in light_value)
   glm::vec3 normal{0};  // shading normal (for the normal AOV)
+  float occlusion = 1.0f;  // ambient occlusion map: scales the sky light
   glm::vec3 albedo{0};
   float sun_cos = 0.0f;  // n . l for the sampled sun direction (0: below the horizon)
 };
@@ -122,7 +99,6 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const glm::vec3 sun_dir = glm::normalize(desc.sun.direction);
   const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
   const glm::vec3 origin = camera.position();
-  const Material fallback_material;
 
   Image image(width, height);
   const AovSet& aovs = settings.aovs;
@@ -195,51 +171,17 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
             continue;
           }
           s.coverage[static_cast<std::size_t>(k)] += 1.0f;
-          const Mesh& mesh = desc.meshes[r.hit.geom_id];
-          const glm::vec3 p = r.ray.origin + r.ray.tfar * dir;
-          glm::vec3 ng = glm::normalize(r.hit.ng);
-          if (glm::dot(ng, dir) > 0.0f) ng = -ng;  // double-sided: face the viewer
-          glm::vec3 ns = ng;
-          if (!mesh.normals.empty()) {
-            const glm::uvec3 tri = mesh.triangles[r.hit.prim_id];
-            const glm::vec3 interp = (1.0f - r.hit.uv.x - r.hit.uv.y) * mesh.normals[tri.x] +
-                                     r.hit.uv.x * mesh.normals[tri.y] + r.hit.uv.y * mesh.normals[tri.z];
-            const float len = glm::length(interp);
-            if (len > 0.0f) {
-              ns = interp / len;
-              if (glm::dot(ns, ng) < 0.0f) ns = -ns;
-            }
-          }
-          const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : fallback_material;
-          const float scale = 1.0f + std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-          const glm::vec3 o = p + ng * (2e-5f * scale);
+          const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f);
+          const Mesh& mesh = *sp.mesh;
+          const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin;
           const int px = s.pixels[static_cast<std::size_t>(k)].x, py = s.pixels[static_cast<std::size_t>(k)].y;
           const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
 
           Shade sh;
           sh.pixel = k;
-          sh.albedo = surface_albedo(mat, p, ns);
-          if (mat.base_color_texture >= 0 && static_cast<std::size_t>(mat.base_color_texture) < desc.textures.size()) {
-            const std::vector<glm::vec2>& uvs = mat.base_color_uv == 1 ? mesh.uv1 : mesh.uv0;
-            if (!uvs.empty()) {
-              const Texture& tex = desc.textures[static_cast<std::size_t>(mat.base_color_texture)];
-              const glm::uvec3 tri = mesh.triangles[r.hit.prim_id];
-              const float b1 = r.hit.uv.x, b2 = r.hit.uv.y, b0 = 1.0f - b1 - b2;
-              const glm::vec2 uv = b0 * uvs[tri.x] + b1 * uvs[tri.y] + b2 * uvs[tri.z];
-              // MIP level from the pixel's footprint on the surface against the triangle's texel
-              // density (texels per metre).
-              const glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
-              const glm::vec2 size(static_cast<float>(tex.width()), static_cast<float>(tex.height()));
-              const glm::vec2 d1 = (uvs[tri.y] - uvs[tri.x]) * size, d2 = (uvs[tri.z] - uvs[tri.x]) * size;
-              const float world_area = glm::length(glm::cross(e1, e2));
-              const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x);
-              const float cos_view = std::max(std::abs(glm::dot(ng, dir)), 0.05f);
-              const float footprint = r.ray.tfar * pixel_angle / std::sqrt(cos_view);
-              const float density = world_area > 0.0f ? std::sqrt(texel_area / world_area) : 0.0f;
-              const float lod = std::log2(std::max(footprint * density, 1e-8f));
-              sh.albedo *= glm::vec3(tex.sample(uv, lod));
-            }
-          }
+          sh.albedo = sp.albedo;
+          sh.occlusion = sp.occlusion;
+          s.sum[static_cast<std::size_t>(k)] += sp.emission;
           sh.normal = ns;
           if (aovs.any()) {
             const auto pk = static_cast<std::size_t>(k);
@@ -338,7 +280,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
             const Ray& r = s.sky[sky_i++];
             if (r.tfar >= 0.0f) sky_sum += sky_radiance(desc.sky, desc.sun, r.direction);
           }
-          if (sky_n > 0) l += sky_sum / static_cast<float>(sky_n);
+          if (sky_n > 0) l += sh.occlusion * sky_sum / static_cast<float>(sky_n);
           for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
             if (s.light[light_i].tfar >= 0.0f) l += s.light_value[light_i];
           }

@@ -138,6 +138,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
               continue;
             }
             const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled);
+            p.radiance += p.throughput * sp.emission;
             if (bounce == 0) {
               s.coverage[pk] += 1.0f;
               s.normal[pk] += sp.ns;

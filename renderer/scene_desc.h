@@ -43,6 +43,14 @@ struct Material {
   float metallic = 0.0f;   // [0, 1]
   float roughness = 1.0f;  // [0, 1], GGX alpha = roughness^2
   float specular = 0.0f;   // [0, 1], dielectric reflectance scale (glTF materials: 1)
+  // Further glTF maps (texture index or -1, with their uv set 0 or 1):
+  int metallic_roughness_texture = -1, metallic_roughness_uv = 0;  // G: roughness, B: metallic (linear)
+  int normal_texture = -1, normal_uv = 0;                          // tangent-space normal map
+  float normal_scale = 1.0f;
+  int occlusion_texture = -1, occlusion_uv = 0;                    // R: ambient occlusion (linear)
+  float occlusion_strength = 1.0f;
+  glm::vec3 emissive{0.0f};                                        // radiance (factor x strength)
+  int emissive_texture = -1, emissive_uv = 0;                      // sRGB, multiplies `emissive`
 };
 
 // A triangle mesh in world space. normals are optional (empty: flat shading from the geometric

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 namespace renderer {
 namespace {
@@ -68,23 +69,53 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
   sp.origin = sp.p + sp.ng * (2e-5f * scale);
   sp.albedo = surface_albedo(mat, sp.p, sp.ns);
-  if (mat.base_color_texture >= 0 && static_cast<std::size_t>(mat.base_color_texture) < desc.textures.size()) {
-    const std::vector<glm::vec2>& uvs = mat.base_color_uv == 1 ? mesh.uv1 : mesh.uv0;
-    if (!uvs.empty()) {
-      const Texture& tex = desc.textures[static_cast<std::size_t>(mat.base_color_texture)];
-      const glm::vec2 uv = b0 * uvs[tri.x] + b1 * uvs[tri.y] + b2 * uvs[tri.z];
-      // MIP level from the pixel's footprint on the surface against the triangle's texel
-      // density (texels per metre).
-      const glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
-      const glm::vec2 size(static_cast<float>(tex.width()), static_cast<float>(tex.height()));
-      const glm::vec2 d1 = (uvs[tri.y] - uvs[tri.x]) * size, d2 = (uvs[tri.z] - uvs[tri.x]) * size;
-      const float world_area = glm::length(glm::cross(e1, e2));
-      const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x);
-      const float cos_view = std::max(std::abs(glm::dot(sp.ng, dir)), 0.05f);
-      const float footprint = (distance_before + r.ray.tfar) * pixel_angle / std::sqrt(cos_view);
-      const float density = world_area > 0.0f ? std::sqrt(texel_area / world_area) : 0.0f;
-      const float lod = std::log2(std::max(footprint * density, 1e-8f));
-      sp.albedo *= glm::vec3(tex.sample(uv, lod));
+  sp.metallic = mat.metallic;
+  sp.roughness = mat.roughness;
+  sp.emission = mat.emissive;
+  // Texture lookups share one footprint: the pixel's footprint on the surface against the
+  // triangle's texel density (texels per metre) gives the MIP level.
+  const glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
+  const float world_area = glm::length(glm::cross(e1, e2));
+  const float cos_view = std::max(std::abs(glm::dot(sp.ng, dir)), 0.05f);
+  const float footprint = (distance_before + r.ray.tfar) * pixel_angle / std::sqrt(cos_view);
+  auto lookup = [&](int texture, int uv_set, glm::vec2* uv_out = nullptr, glm::vec2* duv1 = nullptr, glm::vec2* duv2 = nullptr) -> std::optional<glm::vec4> {
+    if (texture < 0 || static_cast<std::size_t>(texture) >= desc.textures.size()) return std::nullopt;
+    const std::vector<glm::vec2>& uvs = uv_set == 1 ? mesh.uv1 : mesh.uv0;
+    if (uvs.empty()) return std::nullopt;
+    const Texture& tex = desc.textures[static_cast<std::size_t>(texture)];
+    const glm::vec2 uv = b0 * uvs[tri.x] + b1 * uvs[tri.y] + b2 * uvs[tri.z];
+    const glm::vec2 size(static_cast<float>(tex.width()), static_cast<float>(tex.height()));
+    const glm::vec2 d1 = uvs[tri.y] - uvs[tri.x], d2 = uvs[tri.z] - uvs[tri.x];
+    if (uv_out) *uv_out = uv;
+    if (duv1) *duv1 = d1;
+    if (duv2) *duv2 = d2;
+    const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x) * size.x * size.y;
+    const float density = world_area > 0.0f ? std::sqrt(texel_area / world_area) : 0.0f;
+    return tex.sample(uv, std::log2(std::max(footprint * density, 1e-8f)));
+  };
+  if (auto c = lookup(mat.base_color_texture, mat.base_color_uv)) sp.albedo *= glm::vec3(*c);
+  if (auto mr = lookup(mat.metallic_roughness_texture, mat.metallic_roughness_uv)) {
+    sp.roughness *= mr->g;
+    sp.metallic *= mr->b;
+  }
+  if (auto e = lookup(mat.emissive_texture, mat.emissive_uv)) sp.emission *= glm::vec3(*e);
+  if (auto ao = lookup(mat.occlusion_texture, mat.occlusion_uv)) sp.occlusion = 1.0f + mat.occlusion_strength * (ao->r - 1.0f);
+  glm::vec2 d1, d2;
+  if (auto nm = lookup(mat.normal_texture, mat.normal_uv, nullptr, &d1, &d2)) {
+    // Tangent frame of the triangle from its uv derivatives (per triangle, not MikkTSpace),
+    // orthogonalised against the shading normal.
+    const float det = d1.x * d2.y - d1.y * d2.x;
+    if (std::abs(det) > 1e-20f) {
+      glm::vec3 t = (e1 * d2.y - e2 * d1.y) / det, b = (e2 * d1.x - e1 * d2.x) / det;
+      t = t - sp.ns * glm::dot(sp.ns, t);
+      const float tl = glm::length(t);
+      if (tl > 0.0f) {
+        t /= tl;
+        const glm::vec3 bb = glm::cross(sp.ns, t) * (glm::dot(glm::cross(sp.ns, t), b) < 0.0f ? -1.0f : 1.0f);
+        const glm::vec3 tn(mat.normal_scale * (2.0f * nm->r - 1.0f), mat.normal_scale * (2.0f * nm->g - 1.0f), 2.0f * nm->b - 1.0f);
+        const glm::vec3 n = glm::normalize(tn.x * t + tn.y * bb + tn.z * sp.ns);
+        if (std::isfinite(n.x + n.y + n.z) && glm::dot(n, sp.ng) > 0.0f) sp.ns = n;
+      }
     }
   }
   return sp;
@@ -92,8 +123,8 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
 
 Bsdf::Bsdf(const SurfacePoint& sp, const glm::vec3& wo) : n_(sp.ns), wo_(wo), base_(sp.albedo) {
   const Material& m = *sp.material;
-  metallic_ = std::clamp(m.metallic, 0.0f, 1.0f);
-  const float r = std::clamp(m.roughness, 0.03f, 1.0f);
+  metallic_ = std::clamp(sp.metallic, 0.0f, 1.0f);
+  const float r = std::clamp(sp.roughness, 0.03f, 1.0f);
   alpha_ = r * r;
   const float s = std::clamp(m.specular, 0.0f, 1.0f);
   f0_ = glm::mix(glm::vec3(0.04f * s), base_, metallic_);

@@ -21,6 +21,9 @@ struct SurfacePoint {
   glm::vec3 ns{0.0f};      // unit shading normal, same side as ng
   glm::vec3 origin{0.0f};  // p offset along ng: start of rays leaving on the incoming side
   glm::vec3 albedo{0.0f};  // base colour with patterns and texture applied
+  float metallic = 0.0f, roughness = 1.0f;  // factors x metallic-roughness texture
+  glm::vec3 emission{0.0f};                 // emitted radiance (emissive factor x texture)
+  float occlusion = 1.0f;                   // ambient occlusion map (1: none)
   const Material* material = nullptr;
   const Mesh* mesh = nullptr;
 };

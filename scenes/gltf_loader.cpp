@@ -216,11 +216,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   const Reader r(model, name);
 
   GltfScene out;
-  // Textures are built on first use (as base colour: sRGB) and shared between materials.
-  std::vector<int> texture_slot(model.textures.size(), -2);  // -2 not built yet, -1 unusable
-  auto base_color_texture = [&](int index) -> int {
+  // Textures are built on first use, decoded as sRGB (colour) or linear (data), and shared.
+  std::vector<int> texture_slot[2] = {std::vector<int>(model.textures.size(), -2), std::vector<int>(model.textures.size(), -2)};
+  auto texture = [&](int index, bool srgb) -> int {
     if (index < 0 || static_cast<std::size_t>(index) >= model.textures.size()) return -1;
-    int& slot = texture_slot[static_cast<std::size_t>(index)];
+    int& slot = texture_slot[srgb ? 1 : 0][static_cast<std::size_t>(index)];
     if (slot != -2) return slot;
     slot = -1;
     const tinygltf::Texture& t = model.textures[static_cast<std::size_t>(index)];
@@ -245,7 +245,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       ws = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapS);
       wt = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapT);
     }
-    out.desc.textures.push_back(renderer::Texture::from_8bit(img.width, img.height, img.component, img.image, true, ws, wt));
+    out.desc.textures.push_back(renderer::Texture::from_8bit(img.width, img.height, img.component, img.image, srgb, ws, wt));
     slot = static_cast<int>(out.desc.textures.size()) - 1;
     return slot;
   };
@@ -260,8 +260,27 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     mat.roughness = static_cast<float>(std::clamp(m.pbrMetallicRoughness.roughnessFactor, 0.0, 1.0));
     mat.specular = 1.0f;  // glTF's dielectric: F0 = 0.04
     const tinygltf::TextureInfo& info = m.pbrMetallicRoughness.baseColorTexture;
-    mat.base_color_texture = base_color_texture(info.index);
+    mat.base_color_texture = texture(info.index, true);
     mat.base_color_uv = info.texCoord == 1 ? 1 : 0;
+    const tinygltf::TextureInfo& mr = m.pbrMetallicRoughness.metallicRoughnessTexture;
+    mat.metallic_roughness_texture = texture(mr.index, false);
+    mat.metallic_roughness_uv = mr.texCoord == 1 ? 1 : 0;
+    mat.normal_texture = texture(m.normalTexture.index, false);
+    mat.normal_uv = m.normalTexture.texCoord == 1 ? 1 : 0;
+    mat.normal_scale = static_cast<float>(m.normalTexture.scale);
+    mat.occlusion_texture = texture(m.occlusionTexture.index, false);
+    mat.occlusion_uv = m.occlusionTexture.texCoord == 1 ? 1 : 0;
+    mat.occlusion_strength = static_cast<float>(std::clamp(m.occlusionTexture.strength, 0.0, 1.0));
+    double strength = 1.0;
+    if (const auto es = m.extensions.find("KHR_materials_emissive_strength"); es != m.extensions.end() && es->second.Has("emissiveStrength")) {
+      strength = std::max(es->second.Get("emissiveStrength").GetNumberAsDouble(), 0.0);
+    }
+    if (m.emissiveFactor.size() == 3) {
+      mat.emissive = glm::vec3(static_cast<float>(m.emissiveFactor[0] * strength), static_cast<float>(m.emissiveFactor[1] * strength),
+                               static_cast<float>(m.emissiveFactor[2] * strength));
+    }
+    mat.emissive_texture = texture(m.emissiveTexture.index, true);
+    mat.emissive_uv = m.emissiveTexture.texCoord == 1 ? 1 : 0;
     // KHR_texture_transform: uv' = T(offset) R(rotation) S(scale) uv, baked into the uvs below.
     if (const auto tt = info.extensions.find("KHR_texture_transform"); tt != info.extensions.end() && tt->second.IsObject()) {
       const tinygltf::Value& v = tt->second;

@@ -13,11 +13,13 @@
 // Embree instances). The mesh's default morph weights (or the node's) are applied to POSITION and
 // NORMAL. Normals are transformed by the inverse transpose; primitives without NORMAL are shaded
 // flat.
-// Materials: baseColorFactor times the baseColorTexture (decoded from sRGB, MIP-mapped, the
-// sampler's wrap modes, TEXCOORD_0 or _1, KHR_texture_transform baked into the uvs); other
-// maps (metallic-roughness, normal, occlusion, emissive) are not used by this version. A
-// primitive without material gets glTF's default (white). A texture whose image is missing or
-// cannot be decoded adds a warning and falls back to the factor alone.
+// Materials: metallic-roughness with baseColor (sRGB) and metallicRoughness (linear) textures,
+// normal (scale), occlusion (strength) and emissive (sRGB, with KHR_materials_emissive_strength)
+// maps; MIP-mapped, the sampler's wrap modes, TEXCOORD_0 or _1; KHR_texture_transform of the
+// base colour texture is baked into the uvs (the other maps use the same uvs). Alpha modes are
+// not used by this version (every primitive is opaque and double-sided). A primitive without
+// material gets glTF's default (white rough metal). A texture whose image is missing or cannot
+// be decoded adds a warning and falls back to the factor alone.
 // Cameras: perspective and orthographic camera nodes are listed with their world transforms.
 // Lights: KHR_lights_punctual point, spot and directional lights at their nodes' world
 // transforms (intensity in candela / lux as the extension defines); a file with lights turns

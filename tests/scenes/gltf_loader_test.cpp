@@ -130,6 +130,20 @@ TEST(GltfLoader, PunctualLightsAreLoadedAndReplaceTheSun) {
   EXPECT_NEAR(glm::length(spot.desc.lights[0].direction), 1.0f, 1e-6f);
 }
 
+TEST(GltfLoader, DamagedHelmetHasAllItsMaps) {
+  const GltfScene g = load_gltf(sample("DamagedHelmet/DamagedHelmet.glb"));
+  ASSERT_EQ(g.desc.meshes.size(), 1u);
+  const renderer::Material& m = g.desc.materials[g.desc.meshes[0].material];
+  EXPECT_GE(m.base_color_texture, 0);
+  EXPECT_GE(m.metallic_roughness_texture, 0);
+  EXPECT_GE(m.normal_texture, 0);
+  EXPECT_GE(m.occlusion_texture, 0);
+  EXPECT_GE(m.emissive_texture, 0);
+  EXPECT_GT(m.emissive.x + m.emissive.y + m.emissive.z, 0.0f);
+  EXPECT_EQ(m.specular, 1.0f);
+  EXPECT_EQ(g.desc.textures.size(), 5u);  // each used once, in its own encoding
+}
+
 TEST(GltfLoader, BadFilesAreClearErrors) {
   EXPECT_THROW(load_gltf(sample("Box/NoSuchFile.glb")), InputError);
   const fs::path dir = fs::temp_directory_path() / ("flythrough_gltf_" + std::to_string(::getpid()));
