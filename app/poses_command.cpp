@@ -1,6 +1,7 @@
 // flythrough poses: the camera of every frame as CSV or JSON (docs/shot-format.md, "Poses").
 #include "animation/camera_rig.h"
 #include "app/commands.h"
+#include "scenes/gltf_loader.h"
 #include "scenes/shot.h"
 
 #include <cstdio>
@@ -9,7 +10,12 @@
 namespace app {
 
 int run_poses(const PosesOptions& opt) {
-  const scenes::Shot shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
+  scenes::Shot shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
+  if (shot.scene.use_camera) {  // the camera lives in the glTF file
+    std::vector<scenes::GltfCamera> cameras;
+    scenes::load_scene(shot.scene, &cameras);
+    scenes::use_scene_camera(shot, cameras);
+  }
   const animation::CameraRig rig(shot.camera);
   const bool json = opt.format == "json";
   if (json) std::printf("[\n");

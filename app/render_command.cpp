@@ -80,7 +80,9 @@ int run_render(const RenderOptions& opt) {
     desc = std::move(g.desc);
   } else {
     shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
-    desc = scenes::load_scene(shot.scene);
+    std::vector<scenes::GltfCamera> cameras;
+    desc = scenes::load_scene(shot.scene, &cameras);
+    scenes::use_scene_camera(shot, cameras);
   }
   if (opt.out_dir) shot.output.dir = *opt.out_dir;
   if (opt.frames) shot.output.frames = opt.frames;

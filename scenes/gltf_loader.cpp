@@ -339,7 +339,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     if (node.camera >= 0 && static_cast<std::size_t>(node.camera) < model.cameras.size()) {
       const tinygltf::Camera& cam = model.cameras[static_cast<std::size_t>(node.camera)];
       GltfCamera c;
-      c.name = node.name.empty() ? "camera" + std::to_string(node.camera) : node.name;
+      c.name = !node.name.empty() ? node.name : !cam.name.empty() ? cam.name : nwhere;
       c.position = glm::dvec3(world[3]);
       const glm::dmat3 rot(glm::normalize(glm::dvec3(world[0])), glm::normalize(glm::dvec3(world[1])), glm::normalize(glm::dvec3(world[2])));
       c.orientation = glm::normalize(glm::quat_cast(rot));

@@ -48,7 +48,7 @@ struct GltfOptions {
 };
 
 struct GltfCamera {
-  std::string name;            // the node's name (or "camera<i>")
+  std::string name;            // the node's name, else the camera's, else "nodes[i]"
   glm::dvec3 position{0.0};    // world space
   glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // camera-to-world (looks down -z)
   bool perspective = true;

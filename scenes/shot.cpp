@@ -78,8 +78,12 @@ SkySpec parse_sky(const JsonObject& o, const std::filesystem::path& base_dir) {
 }
 
 SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir) {
-  reject_unsupported(o, {"animation", "use_camera"});
+  reject_unsupported(o, {"animation"});
   SceneRef s;
+  if (o.has("use_camera")) {
+    if (!o.has("gltf") && !o.has("files")) o.fail("use_camera", "use_camera needs a glTF scene ('gltf' or 'files')");
+    s.use_camera = o.string("use_camera");
+  }
   if (auto sky = o.optional_object("sky")) s.sky = parse_sky(*sky, base_dir);
   const int ways = o.has("builtin") + o.has("gltf") + o.has("files");
   if (ways != 1) o.fail(o.has("builtin") ? "builtin" : "gltf", "expected exactly one of 'builtin', 'gltf' or 'files'");
@@ -458,7 +462,17 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
   Shot shot;
   shot.source = file;
   shot.scene = parse_scene(root.object("scene"), base_dir);
-  shot.camera = parse_camera(root.object("camera"));
+  if (shot.scene.use_camera) {
+    // The camera comes from the glTF file (resolved by use_scene_camera once it is loaded);
+    // the shot's camera block then holds only its timing.
+    const JsonObject cam = root.object("camera");
+    shot.camera.timing = parse_timing(cam.object("timing"), shot.camera.path);
+    if (shot.camera.timing.mode != animation::TimingSpec::Mode::kEase) cam.fail("timing", "with use_camera, give the timing as a duration");
+    cam.finish();
+    shot.camera.path.points = {glm::dvec3(0.0)};
+  } else {
+    shot.camera = parse_camera(root.object("camera"));
+  }
   if (auto out = root.optional_object("output")) shot.output = parse_output(*out, base_dir);
   else shot.output.dir = base_dir / shot.output.dir;
   reject_unsupported(root, {"deform"});
@@ -527,7 +541,7 @@ void apply_sky(const SkySpec& k, renderer::SceneDesc& desc) {
   if (!k.sun) desc.sun.irradiance = glm::vec3(0.0f);
 }
 
-renderer::SceneDesc load_geometry(const SceneRef& ref) {
+renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* cameras) {
   if (ref.files.empty()) return builtin_scene(ref.builtin);
   renderer::SceneDesc desc;
   for (const GltfFile& f : ref.files) {
@@ -537,7 +551,9 @@ renderer::SceneDesc load_geometry(const SceneRef& ref) {
     opt.transform = glm::translate(glm::dmat4(1.0), f.translate) * glm::rotate(glm::dmat4(1.0), r.z, glm::dvec3(0, 0, 1)) *
                     glm::rotate(glm::dmat4(1.0), r.y, glm::dvec3(0, 1, 0)) * glm::rotate(glm::dmat4(1.0), r.x, glm::dvec3(1, 0, 0)) *
                     glm::scale(glm::dmat4(1.0), glm::dvec3(f.scale));
-    append_scene(desc, load_gltf(f.path, opt).desc);
+    GltfScene g = load_gltf(f.path, opt);
+    append_scene(desc, g.desc);
+    if (cameras) cameras->insert(cameras->end(), g.cameras.begin(), g.cameras.end());
   }
   // Files with their own lights replace the default sun (the sky stays as ambient light).
   if (!desc.lights.empty()) desc.sun.irradiance = glm::vec3(0.0f);
@@ -546,10 +562,34 @@ renderer::SceneDesc load_geometry(const SceneRef& ref) {
 
 }  // namespace
 
-renderer::SceneDesc load_scene(const SceneRef& ref) {
-  renderer::SceneDesc desc = load_geometry(ref);
+renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras) {
+  renderer::SceneDesc desc = load_geometry(ref, cameras);
   if (ref.sky) apply_sky(*ref.sky, desc);
   return desc;
+}
+
+void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras) {
+  if (!shot.scene.use_camera) return;
+  const std::string& name = *shot.scene.use_camera;
+  std::string names;
+  for (const GltfCamera& c : cameras) {
+    names += (names.empty() ? "" : ", ") + c.name;
+    if (c.name != name) continue;
+    if (!c.perspective) throw InputError(shot.source, "/scene/use_camera", "camera \"" + name + "\" is orthographic; this version renders perspective cameras only");
+    animation::RigSpec& r = shot.camera;
+    r.path = animation::PathSpec{};
+    r.path.type = animation::PathType::kLinear;
+    r.path.points = {c.position};
+    r.look = animation::LookSpec{};
+    r.look.mode = animation::LookSpec::Mode::kKeys;
+    r.look.key_times = {0.0};
+    r.look.quaternions = {c.orientation};
+    r.fov_y_rad = c.yfov_rad;
+    r.fov_keys.clear();
+    r.roll_keys.clear();
+    return;
+  }
+  throw InputError(shot.source, "/scene/use_camera", "no camera node named \"" + name + "\"; the scene has: " + (names.empty() ? "none" : names));
 }
 
 bool parse_aov_names(const std::vector<std::string>& names, std::vector<std::string>& out, std::string& error) {

@@ -68,11 +68,14 @@ struct SceneRef {
   std::string builtin = "city";  // name of a built-in scene (see builtin_scenes.h), when files is empty
   std::vector<GltfFile> files;
   std::optional<SkySpec> sky;
+  std::optional<std::string> use_camera;  // a glTF camera node's name: the shot camera
 };
 
 // The renderer's scene for a SceneRef: the built-in scene, or the glTF files composed (each
-// with its placement) under the default sun and sky. Throws InputError.
-renderer::SceneDesc load_scene(const SceneRef& ref);
+// with its placement) under the default sun and sky. `cameras`, when given, receives the
+// files' camera nodes (in world space). Throws InputError.
+struct GltfCamera;
+renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras = nullptr);
 
 struct OutputSpec {
   std::filesystem::path dir = "out/default";
@@ -116,6 +119,11 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
 // The built-in default shot: a 4 s, 24 fps, 640x360 flight through the built-in "city" scene on
 // a centripetal Catmull-Rom path with sine ease-in/ease-out, keeping the central dome framed.
 Shot default_shot();
+
+// For a shot with scene.use_camera: replaces shot.camera by a still camera at that glTF camera
+// node (position, orientation, vertical fov), keeping the shot's duration. Throws InputError
+// when no camera has that name or it is orthographic (not rendered by this version).
+void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras);
 
 // "Just show me my model": a shot that flies once around an already loaded glTF scene in 6 s
 // at constant speed, on a circle at 20 degrees elevation around the centre of its bounds, far

@@ -1,6 +1,8 @@
 #include "scenes/shot.h"
 
+#include "animation/rotation.h"
 #include "scenes/error.h"
+#include "scenes/gltf_loader.h"
 
 #include <gtest/gtest.h>
 
@@ -96,8 +98,8 @@ TEST(Shot, WrongTypesAndRangesNameTheValue) {
 }
 
 TEST(Shot, FeaturesOfLaterVersionsAreRejectedExplicitly) {
-  const InputError e = error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"use_camera\": \"cam\" }"));
-  EXPECT_EQ(e.where(), "/scene/use_camera");
+  const InputError e = error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"animation\": \"all\" }"));
+  EXPECT_EQ(e.where(), "/scene/animation");
   EXPECT_NE(std::string(e.what()).find("not supported by this version"), std::string::npos);
   EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"gltf\": \"a.glb\" }")).where(), "/scene/gltf");  // missing file
   EXPECT_EQ(error_of(with("\"direct\"", "\"photon\"")).where(), "/output/integrator");
@@ -258,6 +260,27 @@ TEST(Shot, SkyBlockReplacesTheSkyAndCanSwitchTheSunOff) {
             "/scene/sky/file");
   EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"sky\": {\"type\": \"constant\", \"color\": [1, -1, 1]} }")).where(),
             "/scene/sky/color");
+}
+
+TEST(Shot, UseCameraMakesAGltfCameraTheShotCamera) {
+  const std::filesystem::path duck = std::filesystem::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / "Duck" / "Duck.glb";
+  const std::string text = R"({"scene": {"gltf": ")" + duck.string() + R"(", "use_camera": "nodes[1]"},
+                               "camera": {"timing": {"duration": 0.5}}})";
+  Shot s = parse_shot(text, "s.json", "/");
+  std::vector<GltfCamera> cams;
+  load_scene(s.scene, &cams);
+  ASSERT_EQ(cams.size(), 1u);
+  use_scene_camera(s, cams);
+  EXPECT_EQ(s.frame_count(), 12);
+  const animation::CameraRig rig(s.camera);
+  const animation::Pose p = rig.pose(0.25);
+  EXPECT_LT(glm::length(p.position - cams[0].position), 1e-9);
+  EXPECT_LT(animation::rotation_distance(p.orientation, cams[0].orientation), 1e-9);
+  EXPECT_NEAR(p.fov_y_rad, cams[0].yfov_rad, 1e-12);
+  Shot bad = parse_shot(text, "s.json", "/");
+  bad.scene.use_camera = "nope";
+  EXPECT_THROW(use_scene_camera(bad, cams), InputError);
+  EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"use_camera\": \"x\" }")).where(), "/scene/use_camera");
 }
 
 TEST(Shot, ModelShotFramesAnyScale) {
