@@ -36,26 +36,19 @@ float fract(float x) { return x - std::floor(x); }
 struct Shade {
   int pixel = 0;        // index within the tile
   std::uint32_t lights = 0;  // light rays traced for this sample (their contributions in light_value)
-  glm::vec3 normal{0};  // shading normal (for the normal AOV)
   float occlusion = 1.0f;  // ambient occlusion map: scales the sky light
   glm::vec3 albedo{0};
   float sun_cos = 0.0f;  // n . l for the sampled sun direction (0: below the horizon)
 };
 
 struct Scratch {
-  std::vector<glm::ivec2> pixels;  // the tile's pixels, in tracing order
+  TileFilm film;
   std::vector<RayHit> camera;
   std::vector<Shade> shade;
   std::vector<Ray> shadow;
   std::vector<Ray> sky;
   std::vector<Ray> light;             // shadow rays towards punctual lights
   std::vector<glm::vec3> light_value;  // what each light ray brings if unoccluded
-  std::vector<glm::vec3> sum;
-  std::vector<float> coverage;
-  // AOV accumulators (per tile pixel).
-  std::vector<float> depth;
-  std::vector<glm::vec3> normal, albedo;
-  std::vector<float> object_id, material_id;
 };
 
 }  // namespace
@@ -100,19 +93,11 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
   const glm::vec3 origin = camera.position();
 
-  Image image(width, height);
   const AovSet& aovs = settings.aovs;
   const glm::vec3 forward = camera.forward();
   const float pixel_angle = camera.pixel_angle();
   const bool sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
-  const std::size_t pixel_count = image.pixels.size();
-  if (aovs.depth) image.depth.assign(pixel_count, kInf);
-  if (aovs.normal) image.normal.assign(pixel_count, glm::vec3(0.0f));
-  if (aovs.albedo) image.albedo.assign(pixel_count, glm::vec3(0.0f));
-  if (aovs.id) {
-    image.object_id.assign(pixel_count, 0.0f);
-    image.material_id.assign(pixel_count, 0.0f);
-  }
+  Image image = make_image(width, height, aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;
 
@@ -121,29 +106,16 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
     FrameStats& count = counts.local();
     for (int tile = range.begin(); tile != range.end(); ++tile) {
       const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-      // The tile's pixels in packet-friendly order (4x4 quads), clipped to the image.
-      s.pixels.clear();
-      for (int k = 0; k < kTileSize * kTileSize; ++k) {
-        const int px = x0 + tile_pixel_x(k), py = y0 + tile_pixel_y(k);
-        if (px < width && py < height) s.pixels.push_back({px, py});
-      }
-      const int n = static_cast<int>(s.pixels.size());
-      s.sum.assign(static_cast<std::size_t>(n), glm::vec3(0.0f));
-      s.coverage.assign(static_cast<std::size_t>(n), 0.0f);
-      if (aovs.any()) {
-        s.depth.assign(static_cast<std::size_t>(n), kInf);
-        s.normal.assign(static_cast<std::size_t>(n), glm::vec3(0.0f));
-        s.albedo.assign(static_cast<std::size_t>(n), glm::vec3(0.0f));
-        s.object_id.assign(static_cast<std::size_t>(n), 0.0f);
-        s.material_id.assign(static_cast<std::size_t>(n), 0.0f);
-      }
+      TileFilm& film = s.film;
+      film.begin(x0, y0, width, height);
+      const int n = static_cast<int>(film.pixels.size());
 
       for (int sample = 0; sample < spp; ++sample) {
         const auto si = static_cast<std::uint32_t>(sample);
         // 1. Camera rays: one coherent batch for the tile.
         s.camera.resize(static_cast<std::size_t>(n));
         for (int k = 0; k < n; ++k) {
-          const int px = s.pixels[static_cast<std::size_t>(k)].x, py = s.pixels[static_cast<std::size_t>(k)].y;
+          const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
           const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
           const float jx = sample_value(settings.frame, upx, upy, si, kDimPixel);
           const float jy = sample_value(settings.frame, upx, upy, si, kDimPixel + 1);
@@ -167,39 +139,24 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           const RayHit& r = s.camera[static_cast<std::size_t>(k)];
           const glm::vec3 dir = r.ray.direction;
           if (r.hit.geom_id == kNoHit) {
-            s.sum[static_cast<std::size_t>(k)] += background_radiance(desc.sky, desc.sun, dir);
+            film.sum[static_cast<std::size_t>(k)] += background_radiance(desc.sky, desc.sun, dir);
             continue;
           }
-          s.coverage[static_cast<std::size_t>(k)] += 1.0f;
           const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f);
-          const Mesh& mesh = *sp.mesh;
           const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin;
-          const int px = s.pixels[static_cast<std::size_t>(k)].x, py = s.pixels[static_cast<std::size_t>(k)].y;
+          film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), r.hit.geom_id, sp.mesh->material, ns,
+                           sp.albedo);
+          const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
           const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
 
           Shade sh;
           sh.pixel = k;
           sh.albedo = sp.albedo;
           sh.occlusion = sp.occlusion;
-          s.sum[static_cast<std::size_t>(k)] += sp.emission;
-          sh.normal = ns;
-          if (aovs.any()) {
-            const auto pk = static_cast<std::size_t>(k);
-            const float z = r.ray.tfar * glm::dot(dir, forward);
-            if (z < s.depth[pk]) {
-              s.depth[pk] = z;
-              s.object_id[pk] = static_cast<float>(r.hit.geom_id + 1);
-              s.material_id[pk] = static_cast<float>(mesh.material + 1);
-            }
-          }
+          film.sum[static_cast<std::size_t>(k)] += sp.emission;
           if (settings.integrator == Integrator::kPreview) {
             // Headlight: no secondary rays; enough to check framing.
-            const auto pk = static_cast<std::size_t>(k);
-            s.sum[pk] += sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir)));
-            if (aovs.any()) {
-              s.normal[pk] += ns;
-              s.albedo[pk] += sh.albedo;
-            }
+            film.sum[static_cast<std::size_t>(k)] += sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir)));
             continue;
           }
           const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
@@ -213,35 +170,15 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
           if (sh.sun_cos > 0.0f) s.shadow.push_back(shadow);
           for (const Light& light : desc.lights) {
-            glm::vec3 to_light;
-            float dist = kInf;
-            glm::vec3 e = light.intensity;  // irradiance at normal incidence
-            if (light.type == Light::Type::kDirectional) {
-              to_light = -glm::normalize(light.direction);
-            } else {
-              const glm::vec3 d = light.position - o;
-              dist = glm::length(d);
-              if (!(dist > 0.0f)) continue;
-              to_light = d / dist;
-              float window = 1.0f;
-              if (light.range > 0.0f) {
-                const float q = dist / light.range;
-                window = std::clamp(1.0f - q * q * q * q, 0.0f, 1.0f);
-              }
-              e *= window / (dist * dist);
-              if (light.type == Light::Type::kSpot) {
-                const float c = glm::dot(-to_light, glm::normalize(light.direction));
-                const float ci = std::cos(light.inner_cone), co = std::cos(light.outer_cone);
-                const float x = ci > co ? std::clamp((c - co) / (ci - co), 0.0f, 1.0f) : (c >= co ? 1.0f : 0.0f);
-                e *= x * x * (3.0f - 2.0f * x);
-              }
-            }
+            glm::vec3 to_light, e;
+            float tfar;
+            if (!light_incidence(light, o, to_light, tfar, e)) continue;
             const float cos_l = glm::dot(ns, to_light);
-            if (!(cos_l > 0.0f) || glm::dot(ng, to_light) <= 0.0f || !(e.x + e.y + e.z > 0.0f)) continue;
+            if (!(cos_l > 0.0f) || glm::dot(ng, to_light) <= 0.0f) continue;
             Ray ray;
             ray.origin = o;
             ray.direction = to_light;
-            ray.tfar = std::isinf(dist) ? kInf : dist * (1.0f - 1e-4f);
+            ray.tfar = tfar;
             s.light.push_back(ray);
             s.light_value.push_back(e * (cos_l / kPi));
             ++sh.lights;
@@ -284,43 +221,15 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
             if (s.light[light_i].tfar >= 0.0f) l += s.light_value[light_i];
           }
-          s.sum[static_cast<std::size_t>(sh.pixel)] += sh.albedo * l;
-          if (aovs.any()) {
-            s.normal[static_cast<std::size_t>(sh.pixel)] += sh.normal;
-            s.albedo[static_cast<std::size_t>(sh.pixel)] += sh.albedo;
-          }
+          film.sum[static_cast<std::size_t>(sh.pixel)] += sh.albedo * l;
         }
       }
 
-      const float inv = 1.0f / static_cast<float>(spp);
-      for (int k = 0; k < n; ++k) {
-        const glm::vec3 c = s.sum[static_cast<std::size_t>(k)] * inv;
-        const int px = s.pixels[static_cast<std::size_t>(k)].x, py = s.pixels[static_cast<std::size_t>(k)].y;
-        image.at(px, py) = glm::vec4(c, s.coverage[static_cast<std::size_t>(k)] * inv);
-        const std::size_t at = static_cast<std::size_t>(py) * static_cast<std::size_t>(width) + static_cast<std::size_t>(px);
-        const auto pk = static_cast<std::size_t>(k);
-        if (aovs.depth) image.depth[at] = s.depth[pk];
-        if (aovs.normal) {
-          const float len = glm::length(s.normal[pk]);
-          image.normal[at] = len > 0.0f ? s.normal[pk] / len : glm::vec3(0.0f);
-        }
-        if (aovs.albedo) image.albedo[at] = s.albedo[pk] * inv;
-        if (aovs.id) {
-          image.object_id[at] = s.object_id[pk];
-          image.material_id[at] = s.material_id[pk];
-        }
-      }
+      film.write(image, spp, aovs);
     }
   });
 
-  if (stats) {
-    *stats = FrameStats{};
-    counts.combine_each([&](const FrameStats& c) {
-      stats->camera_rays += c.camera_rays;
-      stats->shadow_rays += c.shadow_rays;
-      stats->sky_rays += c.sky_rays;
-    });
-  }
+  combine_stats(counts, stats);
   return image;
 }
 

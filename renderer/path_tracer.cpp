@@ -39,13 +39,11 @@ struct Pending {  // a next-event shadow ray's contribution, added when unocclud
 };
 
 struct Scratch {
-  std::vector<glm::ivec2> pixels;
+  TileFilm film;
   std::vector<Path> paths, next;
   std::vector<RayHit> rays;
   std::vector<Ray> shadow;
   std::vector<Pending> pending;
-  std::vector<glm::vec3> sum, normal, albedo;
-  std::vector<float> coverage, depth, object_id, material_id;
 };
 
 }  // namespace
@@ -63,15 +61,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   const float pixel_angle = camera.pixel_angle();
   const AovSet& aovs = settings.aovs;
 
-  Image image(width, height);
-  const std::size_t pixel_count = image.pixels.size();
-  if (aovs.depth) image.depth.assign(pixel_count, kInf);
-  if (aovs.normal) image.normal.assign(pixel_count, glm::vec3(0.0f));
-  if (aovs.albedo) image.albedo.assign(pixel_count, glm::vec3(0.0f));
-  if (aovs.id) {
-    image.object_id.assign(pixel_count, 0.0f);
-    image.material_id.assign(pixel_count, 0.0f);
-  }
+  Image image = make_image(width, height, aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;
 
@@ -80,24 +70,13 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
     FrameStats& count = counts.local();
     for (int tile = range.begin(); tile != range.end(); ++tile) {
       const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-      s.pixels.clear();
-      for (int k = 0; k < kTileSize * kTileSize; ++k) {
-        const int px = x0 + tile_pixel_x(k), py = y0 + tile_pixel_y(k);
-        if (px < width && py < height) s.pixels.push_back({px, py});
-      }
-      const auto n = s.pixels.size();
-      s.sum.assign(n, glm::vec3(0.0f));
-      s.coverage.assign(n, 0.0f);
-      s.normal.assign(n, glm::vec3(0.0f));
-      s.albedo.assign(n, glm::vec3(0.0f));
-      s.depth.assign(n, kInf);
-      s.object_id.assign(n, 0.0f);
-      s.material_id.assign(n, 0.0f);
-
+      TileFilm& film = s.film;
+      film.begin(x0, y0, width, height);
+      const auto n = film.pixels.size();
       for (int sample = 0; sample < spp; ++sample) {
         const auto si = static_cast<std::uint32_t>(sample);
         auto u = [&](const Path& p, std::uint32_t dim) {
-          const glm::ivec2 px = s.pixels[static_cast<std::size_t>(p.pixel)];
+          const glm::ivec2 px = film.pixels[static_cast<std::size_t>(p.pixel)];
           return sample_value(settings.frame, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, dim);
         };
         s.paths.assign(n, Path{});
@@ -108,7 +87,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           RayHit& r = s.rays[k];
           r = RayHit{};
           r.ray.origin = origin;
-          r.ray.direction = camera.direction(static_cast<float>(s.pixels[k].x) + u(p, 0), static_cast<float>(s.pixels[k].y) + u(p, 1));
+          r.ray.direction = camera.direction(static_cast<float>(film.pixels[k].x) + u(p, 0), static_cast<float>(film.pixels[k].y) + u(p, 1));
           r.ray.tfar = kInf;
         }
         for (int bounce = 0; !s.paths.empty(); ++bounce) {
@@ -134,21 +113,13 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
                 const float w = p.prev_pdf * p.prev_pdf / (p.prev_pdf * p.prev_pdf + pdf_light * pdf_light);
                 p.radiance += p.throughput * sky_radiance(desc.sky, desc.sun, dir) * w;
               }
-              s.sum[pk] += p.radiance;
+              film.sum[pk] += p.radiance;
               continue;
             }
             const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled);
             p.radiance += p.throughput * sp.emission;
             if (bounce == 0) {
-              s.coverage[pk] += 1.0f;
-              s.normal[pk] += sp.ns;
-              s.albedo[pk] += sp.albedo;
-              const float z = r.ray.tfar * glm::dot(dir, forward);
-              if (z < s.depth[pk]) {
-                s.depth[pk] = z;
-                s.object_id[pk] = static_cast<float>(r.hit.geom_id + 1);
-                s.material_id[pk] = static_cast<float>(sp.mesh->material + 1);
-              }
+              film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), r.hit.geom_id, sp.mesh->material, sp.ns, sp.albedo);
             }
             const Bsdf bsdf(sp, -dir);
             auto shadow_ray = [&](const glm::vec3& wi, float tfar, const glm::vec3& value) {
@@ -167,29 +138,9 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             }
             // Punctual lights.
             for (const Light& light : desc.lights) {
-              glm::vec3 wi, e = light.intensity;
-              float dist = kInf;
-              if (light.type == Light::Type::kDirectional) {
-                wi = -glm::normalize(light.direction);
-              } else {
-                const glm::vec3 d = light.position - sp.origin;
-                dist = glm::length(d);
-                if (!(dist > 0.0f)) continue;
-                wi = d / dist;
-                float window = 1.0f;
-                if (light.range > 0.0f) {
-                  const float q = dist / light.range;
-                  window = std::clamp(1.0f - q * q * q * q, 0.0f, 1.0f);
-                }
-                e *= window / (dist * dist);
-                if (light.type == Light::Type::kSpot) {
-                  const float c = glm::dot(-wi, glm::normalize(light.direction));
-                  const float ci = std::cos(light.inner_cone), co = std::cos(light.outer_cone);
-                  const float x = ci > co ? std::clamp((c - co) / (ci - co), 0.0f, 1.0f) : (c >= co ? 1.0f : 0.0f);
-                  e *= x * x * (3.0f - 2.0f * x);
-                }
-              }
-              shadow_ray(wi, std::isinf(dist) ? kInf : dist * (1.0f - 1e-4f), p.throughput * bsdf.eval(wi) * e);
+              glm::vec3 wi, e;
+              float tfar;
+              if (light_incidence(light, sp.origin, wi, tfar, e)) shadow_ray(wi, tfar, p.throughput * bsdf.eval(wi) * e);
             }
             // Sky, by a cosine sample, MIS-weighted against BSDF sampling.
             {
@@ -251,7 +202,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             Path& q = s.next[ni];
             q.radiance += add[i];
             if (q.pixel < 0) {
-              s.sum[static_cast<std::size_t>(-1 - q.pixel)] += q.radiance;
+              film.sum[static_cast<std::size_t>(-1 - q.pixel)] += q.radiance;
             } else {
               alive_paths.push_back(q);
               alive_rays.push_back(next_rays[ni]);
@@ -263,31 +214,10 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
         }
       }
 
-      const float inv = 1.0f / static_cast<float>(spp);
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t at = static_cast<std::size_t>(s.pixels[k].y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(s.pixels[k].x);
-        image.pixels[at] = glm::vec4(s.sum[k] * inv, s.coverage[k] * inv);
-        if (aovs.depth) image.depth[at] = s.depth[k];
-        if (aovs.normal) {
-          const float len = glm::length(s.normal[k]);
-          image.normal[at] = len > 0.0f ? s.normal[k] / len : glm::vec3(0.0f);
-        }
-        if (aovs.albedo) image.albedo[at] = s.albedo[k] * inv;
-        if (aovs.id) {
-          image.object_id[at] = s.object_id[k];
-          image.material_id[at] = s.material_id[k];
-        }
-      }
+      film.write(image, spp, aovs);
     }
   });
-  if (stats) {
-    *stats = FrameStats{};
-    counts.combine_each([&](const FrameStats& c) {
-      stats->camera_rays += c.camera_rays;
-      stats->shadow_rays += c.shadow_rays;
-      stats->sky_rays += c.sky_rays;
-    });
-  }
+  combine_stats(counts, stats);
   return image;
 }
 

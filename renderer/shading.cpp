@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -42,6 +43,102 @@ glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u
   const float c = 1.0f - u1 * (1.0f - cos_max);
   const float s = std::sqrt(std::max(0.0f, 1.0f - c * c)), phi = 2.0f * kPi * u2;
   return glm::normalize(s * std::cos(phi) * t + s * std::sin(phi) * b + c * axis);
+}
+
+bool light_incidence(const Light& light, const glm::vec3& origin, glm::vec3& wi, float& tfar, glm::vec3& e) {
+  e = light.intensity;
+  tfar = std::numeric_limits<float>::infinity();
+  if (light.type == Light::Type::kDirectional) {
+    wi = -glm::normalize(light.direction);
+  } else {
+    const glm::vec3 d = light.position - origin;
+    const float dist = glm::length(d);
+    if (!(dist > 0.0f)) return false;
+    wi = d / dist;
+    tfar = dist * (1.0f - 1e-4f);
+    float window = 1.0f;
+    if (light.range > 0.0f) {
+      const float q = dist / light.range;
+      window = std::clamp(1.0f - q * q * q * q, 0.0f, 1.0f);
+    }
+    e *= window / (dist * dist);
+    if (light.type == Light::Type::kSpot) {
+      const float c = glm::dot(-wi, glm::normalize(light.direction));
+      const float ci = std::cos(light.inner_cone), co = std::cos(light.outer_cone);
+      const float x = ci > co ? std::clamp((c - co) / (ci - co), 0.0f, 1.0f) : (c >= co ? 1.0f : 0.0f);
+      e *= x * x * (3.0f - 2.0f * x);
+    }
+  }
+  return e.x + e.y + e.z > 0.0f;
+}
+
+void TileFilm::begin(int x0, int y0, int width, int height) {
+  pixels.clear();
+  for (int k = 0; k < kTileSize * kTileSize; ++k) {
+    const int px = x0 + tile_pixel_x(k), py = y0 + tile_pixel_y(k);
+    if (px < width && py < height) pixels.push_back({px, py});
+  }
+  const std::size_t n = pixels.size();
+  sum.assign(n, glm::vec3(0.0f));
+  normal.assign(n, glm::vec3(0.0f));
+  albedo.assign(n, glm::vec3(0.0f));
+  coverage.assign(n, 0.0f);
+  depth.assign(n, std::numeric_limits<float>::infinity());
+  object_id.assign(n, 0.0f);
+  material_id.assign(n, 0.0f);
+}
+
+void TileFilm::primary_hit(std::size_t k, float z, std::uint32_t geom_id, std::uint32_t material, const glm::vec3& ns,
+                           const glm::vec3& albedo_value) {
+  coverage[k] += 1.0f;
+  normal[k] += ns;
+  albedo[k] += albedo_value;
+  if (z < depth[k]) {
+    depth[k] = z;
+    object_id[k] = static_cast<float>(geom_id + 1);
+    material_id[k] = static_cast<float>(material + 1);
+  }
+}
+
+void TileFilm::write(Image& image, int spp, const AovSet& aovs) const {
+  const float inv = 1.0f / static_cast<float>(spp);
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    const std::size_t at = static_cast<std::size_t>(pixels[k].y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(pixels[k].x);
+    image.pixels[at] = glm::vec4(sum[k] * inv, coverage[k] * inv);
+    if (aovs.depth) image.depth[at] = depth[k];
+    if (aovs.normal) {
+      const float len = glm::length(normal[k]);
+      image.normal[at] = len > 0.0f ? normal[k] / len : glm::vec3(0.0f);
+    }
+    if (aovs.albedo) image.albedo[at] = albedo[k] * inv;
+    if (aovs.id) {
+      image.object_id[at] = object_id[k];
+      image.material_id[at] = material_id[k];
+    }
+  }
+}
+
+Image make_image(int width, int height, const AovSet& aovs) {
+  Image image(width, height);
+  const std::size_t n = image.pixels.size();
+  if (aovs.depth) image.depth.assign(n, std::numeric_limits<float>::infinity());
+  if (aovs.normal) image.normal.assign(n, glm::vec3(0.0f));
+  if (aovs.albedo) image.albedo.assign(n, glm::vec3(0.0f));
+  if (aovs.id) {
+    image.object_id.assign(n, 0.0f);
+    image.material_id.assign(n, 0.0f);
+  }
+  return image;
+}
+
+void combine_stats(tbb::combinable<FrameStats>& counts, FrameStats* stats) {
+  if (!stats) return;
+  *stats = FrameStats{};
+  counts.combine_each([&](const FrameStats& c) {
+    stats->camera_rays += c.camera_rays;
+    stats->shadow_rays += c.shadow_rays;
+    stats->sky_rays += c.sky_rays;
+  });
 }
 
 SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before) {

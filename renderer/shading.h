@@ -8,10 +8,16 @@
 // else a cosine lobe; pdf() is the one-sample mixture of both, so weights are exact.
 #pragma once
 
+#include "renderer/image.h"
+#include "renderer/integrator.h"
 #include "renderer/ray_scene.h"
 #include "renderer/scene_desc.h"
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <tbb/combinable.h>
+
+#include <vector>
 
 namespace renderer {
 
@@ -36,6 +42,29 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
 void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b);
 glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2);
 glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2);
+
+// Direction, shadow-ray length and irradiance (at normal incidence) of a punctual light seen
+// from `origin`; false when it cannot light the point (zero distance or no energy).
+bool light_incidence(const Light& light, const glm::vec3& origin, glm::vec3& wi, float& tfar, glm::vec3& irradiance);
+
+// Per-tile accumulators shared by the integrators: the tile's pixels in tracing order (4x4
+// quads), beauty and AOV sums; write() turns them into pixels of the image.
+struct TileFilm {
+  std::vector<glm::ivec2> pixels;
+  std::vector<glm::vec3> sum, normal, albedo;
+  std::vector<float> coverage, depth, object_id, material_id;
+
+  void begin(int x0, int y0, int width, int height);
+  // A camera sample of pixel k hit a surface at view-axis depth z: coverage, AOVs.
+  void primary_hit(std::size_t k, float z, std::uint32_t geom_id, std::uint32_t material, const glm::vec3& ns,
+                   const glm::vec3& albedo_value);
+  void write(Image& image, int spp, const AovSet& aovs) const;
+};
+
+// An image of the camera's size with the requested AOV planes allocated (depth at +inf).
+Image make_image(int width, int height, const AovSet& aovs);
+// Sums per-thread ray counts into *stats (when given).
+void combine_stats(tbb::combinable<FrameStats>& counts, FrameStats* stats);
 
 struct BsdfSample {
   glm::vec3 wi{0.0f};
