@@ -1,12 +1,14 @@
 #include "renderer/ray_scene.h"
 
 #include "renderer/error.h"
+#include "renderer/sampler.h"
 
 #include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <cstring>
 #include <mutex>
+#include <vector>
 
 namespace renderer {
 
@@ -14,7 +16,60 @@ static_assert(sizeof(Ray) == sizeof(RTCRay), "Ray must match RTCRay's layout");
 static_assert(sizeof(RayHit) == sizeof(RTCRayHit), "RayHit must match RTCRayHit's layout");
 static_assert(alignof(RayHit) >= alignof(RTCRayHit));
 
+namespace {
+
+// What an alpha filter needs about one mesh; owned by RayScene::Impl, pointing into its desc_.
+struct AlphaData {
+  const Mesh* mesh = nullptr;
+  const Material* material = nullptr;
+  const Texture* texture = nullptr;  // base colour texture (alpha channel), or null
+};
+
+float coverage_at(const AlphaData& a, unsigned prim, float u, float v) {
+  float alpha = a.material->base_alpha;
+  if (a.texture) {
+    const std::vector<glm::vec2>& uvs = a.material->base_color_uv == 1 ? a.mesh->uv1 : a.mesh->uv0;
+    if (!uvs.empty() && prim < a.mesh->triangles.size()) {
+      const glm::uvec3 t = a.mesh->triangles[prim];
+      alpha *= a.texture->sample((1.0f - u - v) * uvs[t.x] + u * uvs[t.y] + v * uvs[t.z], 0.0f).a;
+    }
+  }
+  return alpha;
+}
+
+std::uint32_t float_bits(float f) {
+  std::uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+
+// Rejects hits on transparent parts (both for closest hits and occlusion).
+void alpha_filter(const RTCFilterFunctionNArguments* args) {
+  const auto* a = static_cast<const AlphaData*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    const float alpha = coverage_at(*a, prim, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i));
+    bool pass;
+    if (a->material->alpha_mode == Material::Alpha::kMask) {
+      pass = alpha < a->material->alpha_cutoff;
+    } else {
+      // A pure function of the ray and the triangle, so every query path gives the same answer.
+      std::uint32_t h = hash32(prim + 0x51ed270bu);
+      for (float f : {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i), RTCRayN_org_z(args->ray, args->N, i),
+                      RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i)}) {
+        h = hash32(h ^ float_bits(f));
+      }
+      pass = static_cast<float>(h >> 8) * (1.0f / 16777216.0f) >= alpha;
+    }
+    if (pass) args->valid[i] = 0;
+  }
+}
+
+}  // namespace
+
 struct RayScene::Impl {
+  std::vector<AlphaData> alpha;  // per mesh that needs an alpha filter (stable addresses)
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::mutex mutex;
@@ -60,6 +115,7 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_NONE);
   impl_->check("rtcNewScene");
 
+  impl_->alpha.reserve(desc_.meshes.size());
   for (std::size_t i = 0; i < desc_.meshes.size(); ++i) {
     const Mesh& m = desc_.meshes[i];
     if (m.positions.empty() || m.triangles.empty()) continue;
@@ -72,6 +128,14 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
     impl_->check("rtcSetNewGeometryBuffer");
     std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(glm::vec3));
     std::memcpy(t, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
+    if (m.material < desc_.materials.size() && desc_.materials[m.material].alpha_mode != Material::Alpha::kOpaque) {
+      const Material& mat = desc_.materials[m.material];
+      const bool textured = mat.base_color_texture >= 0 && static_cast<std::size_t>(mat.base_color_texture) < desc_.textures.size();
+      impl_->alpha.push_back({&m, &mat, textured ? &desc_.textures[static_cast<std::size_t>(mat.base_color_texture)] : nullptr});
+      rtcSetGeometryUserData(g, &impl_->alpha.back());
+      rtcSetGeometryIntersectFilterFunction(g, &alpha_filter);
+      rtcSetGeometryOccludedFilterFunction(g, &alpha_filter);
+    }
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(i));
     rtcReleaseGeometry(g);

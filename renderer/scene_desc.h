@@ -51,6 +51,12 @@ struct Material {
   float occlusion_strength = 1.0f;
   glm::vec3 emissive{0.0f};                                        // radiance (factor x strength)
   int emissive_texture = -1, emissive_uv = 0;                      // sRGB, multiplies `emissive`
+  // Coverage (glTF alpha modes): alpha = base_alpha x the base colour texture's alpha.
+  // kMask: surfaces with alpha < alpha_cutoff are not hit; kBlend: a ray passes with
+  // probability 1 - alpha (stochastic transparency, a hash of the ray and triangle: deterministic).
+  enum class Alpha : std::uint8_t { kOpaque, kMask, kBlend } alpha_mode = Alpha::kOpaque;
+  float base_alpha = 1.0f;
+  float alpha_cutoff = 0.5f;
 };
 
 // A triangle mesh in world space. normals are optional (empty: flat shading from the geometric

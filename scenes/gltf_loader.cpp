@@ -256,6 +256,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     renderer::Material mat;
     const auto& f = m.pbrMetallicRoughness.baseColorFactor;
     if (f.size() >= 3) mat.base_color = glm::clamp(glm::vec3(static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2])), 0.0f, 1.0f);
+    if (f.size() == 4) mat.base_alpha = static_cast<float>(std::clamp(f[3], 0.0, 1.0));
+    mat.alpha_mode = m.alphaMode == "MASK" ? renderer::Material::Alpha::kMask
+                     : m.alphaMode == "BLEND" ? renderer::Material::Alpha::kBlend
+                                              : renderer::Material::Alpha::kOpaque;
+    mat.alpha_cutoff = static_cast<float>(m.alphaCutoff);
     mat.metallic = static_cast<float>(std::clamp(m.pbrMetallicRoughness.metallicFactor, 0.0, 1.0));
     mat.roughness = static_cast<float>(std::clamp(m.pbrMetallicRoughness.roughnessFactor, 0.0, 1.0));
     mat.specular = 1.0f;  // glTF's dielectric: F0 = 0.04

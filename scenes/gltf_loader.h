@@ -16,8 +16,9 @@
 // Materials: metallic-roughness with baseColor (sRGB) and metallicRoughness (linear) textures,
 // normal (scale), occlusion (strength) and emissive (sRGB, with KHR_materials_emissive_strength)
 // maps; MIP-mapped, the sampler's wrap modes, TEXCOORD_0 or _1; KHR_texture_transform of the
-// base colour texture is baked into the uvs (the other maps use the same uvs). Alpha modes are
-// not used by this version (every primitive is opaque and double-sided). A primitive without
+// base colour texture is baked into the uvs (the other maps use the same uvs). Alpha modes:
+// OPAQUE, MASK (alphaCutoff) and BLEND (stochastic transparency) on base colour alpha x
+// texture alpha (see renderer::Material); every surface is double-sided. A primitive without
 // material gets glTF's default (white rough metal). A texture whose image is missing or cannot
 // be decoded adds a warning and falls back to the factor alone.
 // Cameras: perspective and orthographic camera nodes are listed with their world transforms.

@@ -228,6 +228,39 @@ TEST(Integrator, PathTracedFramesAreBitIdenticalForAnyThreadCount) {
   EXPECT_EQ(std::memcmp(one.pixels.data(), all.pixels.data(), one.pixels.size() * sizeof(glm::vec4)), 0);
 }
 
+TEST(Integrator, AlphaMaskAndBlendLetRaysThrough) {
+  auto scene_with = [](Material::Alpha mode, float alpha) {
+    SceneDesc d = floor_scene(glm::vec3(0.5f));
+    Material glass;
+    glass.alpha_mode = mode;
+    glass.base_alpha = alpha;
+    d.materials.push_back(glass);
+    Mesh upper;
+    upper.name = "upper";
+    upper.positions = {{-50, 1, -50}, {50, 1, -50}, {50, 1, 50}, {-50, 1, 50}};
+    upper.triangles = {{0, 2, 1}, {0, 3, 2}};
+    upper.material = 1;
+    d.meshes.push_back(upper);
+    return d;
+  };
+  RenderSettings s{.integrator = Integrator::kPreview, .spp = 1};
+  s.aovs.id = true;
+  const Camera cam({0, 2, 0}, glm::angleAxis(-std::numbers::pi / 2, glm::dvec3(1, 0, 0)), 0.6, 32, 32);
+  auto upper_fraction = [&](const SceneDesc& d) {
+    const RayScene scene(d);
+    const Image img = render_frame(scene, cam, s);
+    double n = 0;
+    for (float id : img.object_id) n += id == 2.0f;
+    return n / static_cast<double>(img.object_id.size());
+  };
+  EXPECT_EQ(upper_fraction(scene_with(Material::Alpha::kMask, 0.2f)), 0.0);  // below the cutoff: invisible
+  EXPECT_EQ(upper_fraction(scene_with(Material::Alpha::kMask, 0.8f)), 1.0);
+  EXPECT_EQ(upper_fraction(scene_with(Material::Alpha::kOpaque, 0.0f)), 1.0);
+  const double blend = upper_fraction(scene_with(Material::Alpha::kBlend, 0.3f));
+  EXPECT_NEAR(blend, 0.3, 0.06);
+  EXPECT_EQ(blend, upper_fraction(scene_with(Material::Alpha::kBlend, 0.3f)));  // deterministic
+}
+
 TEST(Integrator, StatsCountEveryRay) {
   const SceneDesc d = floor_scene(glm::vec3(0.5f));
   const RayScene scene(d);
