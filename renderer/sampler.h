@@ -2,9 +2,11 @@
 // (frame, pixel, sample, dimension). No state, no shared RNG: any thread, tile order, frame
 // range or shard gives the same numbers.
 //
-// Dimensions come in pairs (2k, 2k+1). Within a pixel, sample index i of a pair walks the R2
-// low-discrepancy sequence (Roberts 2018), Cranley-Patterson rotated by a per-(frame, pixel,
-// dimension) hash offset, so samples of one pixel are well stratified and pixels decorrelated.
+// Dimensions come in pairs (2k, 2k+1). Within a pixel, sample index i of a pair is point i of
+// the first two Sobol dimensions, shuffled and Owen-scrambled by Burley's hash-based nested
+// uniform scrambling ("Practical Hash-based Owen Scrambling", JCGT 2020) with a seed from
+// (frame, pixel, pair). Any power-of-two prefix of a pixel's samples is a (0, m, 2)-net:
+// stratified in every elementary interval; pixels and pairs are decorrelated.
 #pragma once
 
 #include <cstdint>
@@ -21,18 +23,56 @@ constexpr std::uint32_t hash32(std::uint32_t x) {
   return x;
 }
 
-// A value in [0, 1). Deterministic for equal arguments on every platform (integer maths and one
-// correctly rounded double operation).
+constexpr std::uint32_t reverse_bits(std::uint32_t x) {
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+// Owen scrambling of a 32-bit fixed-point value (Laine-Karras permutation on reversed bits).
+constexpr std::uint32_t nested_uniform_scramble(std::uint32_t x, std::uint32_t seed) {
+  x = reverse_bits(x);
+  x += seed;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  return reverse_bits(x);
+}
+
+// Sobol dimension 1 (dimension 0 is the bit reversal of the index): the XOR of the direction
+// numbers v_k = v_{k-1} ^ (v_{k-1} >> 1), v_0 = 2^31, of the index's set bits, by byte tables.
+struct Sobol1Tables {
+  std::uint32_t t[4][256] = {};
+  constexpr Sobol1Tables() {
+    std::uint32_t v[32] = {};
+    v[0] = 1u << 31;
+    for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+    for (int b = 0; b < 4; ++b)
+      for (int x = 0; x < 256; ++x) {
+        std::uint32_t r = 0;
+        for (int k = 0; k < 8; ++k)
+          if (x & (1 << k)) r ^= v[8 * b + k];
+        t[b][x] = r;
+      }
+  }
+};
+inline constexpr Sobol1Tables kSobol1{};
+
+constexpr std::uint32_t sobol1(std::uint32_t i) {
+  return kSobol1.t[0][i & 0xffu] ^ kSobol1.t[1][(i >> 8) & 0xffu] ^ kSobol1.t[2][(i >> 16) & 0xffu] ^ kSobol1.t[3][i >> 24];
+}
+
+// A value in [0, 1). Integer maths only: identical on every platform.
 inline float sample_value(std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t sample,
                           std::uint32_t dim) {
-  const std::uint32_t h = hash32(hash32(hash32(hash32(dim + 0x9e3779b9u) ^ frame) ^ px) ^ (py * 0x85ebca6bu));
-  const double offset = static_cast<double>(h) * (1.0 / 4294967296.0);
-  // R2 sequence constants: 1/g and 1/g^2 for the plastic number g.
-  const double alpha = (dim & 1u) ? 0.5698402909980532 : 0.7548776662466927;
-  double v = offset + static_cast<double>(sample) * alpha;
-  v -= static_cast<double>(static_cast<std::uint64_t>(v));
-  const float f = static_cast<float>(v);
-  return f < 1.0f ? f : 0x1.fffffep-1f;
+  const std::uint32_t seed = hash32(hash32(hash32(hash32((dim >> 1) + 0x9e3779b9u) ^ frame) ^ px) ^ (py * 0x85ebca6bu));
+  const std::uint32_t index = nested_uniform_scramble(sample, seed);
+  const std::uint32_t raw = (dim & 1u) ? sobol1(index) : reverse_bits(index);
+  const std::uint32_t v = nested_uniform_scramble(raw, hash32(seed ^ (0x68bc21ebu + (dim & 1u))));
+  return static_cast<float>(v >> 8) * (1.0f / 16777216.0f);
 }
 
 }  // namespace renderer

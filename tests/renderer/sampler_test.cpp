@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <vector>
 
 namespace renderer {
 namespace {
@@ -26,22 +27,29 @@ TEST(Sampler, DecorrelatedAcrossFramesPixelsAndDimensions) {
   EXPECT_GT(seen.size(), 120u);  // 128 draws, essentially all distinct
 }
 
-TEST(Sampler, SamplesOfAPixelAreStratified) {
-  // 64 samples of a dimension pair (R2, low discrepancy): each of the 16 cells of a 4 x 4 grid
-  // over [0, 1)^2 holds 4 +- 2; independent random points miss that bound with high probability.
+TEST(Sampler, SamplesOfAPixelFormA02Net) {
+  // Owen-scrambled Sobol: 64 samples of a dimension pair put exactly one point in each of the
+  // 64 cells of every elementary partition (64x1, 32x2, 16x4, 8x8, ...).
   for (std::uint32_t pixel = 0; pixel < 16; ++pixel) {
-    int cells[4][4] = {};
-    for (std::uint32_t s = 0; s < 64; ++s) {
-      const int i = static_cast<int>(sample_value(1, pixel, 3, s, 2) * 4);
-      const int j = static_cast<int>(sample_value(1, pixel, 3, s, 3) * 4);
-      ++cells[i][j];
-    }
-    for (auto& row : cells)
-      for (int c : row) {
-        EXPECT_GE(c, 2) << pixel;
-        EXPECT_LE(c, 6) << pixel;
+    for (int log_cols = 0; log_cols <= 6; ++log_cols) {
+      const int cols = 1 << log_cols, rows = 64 / cols;
+      std::vector<int> cells(64, 0);
+      for (std::uint32_t s = 0; s < 64; ++s) {
+        const int i = static_cast<int>(sample_value(1, pixel, 3, s, 2) * static_cast<float>(cols));
+        const int j = static_cast<int>(sample_value(1, pixel, 3, s, 3) * static_cast<float>(rows));
+        ++cells[static_cast<std::size_t>(j * cols + i)];
       }
+      for (int c : cells) ASSERT_EQ(c, 1) << "pixel " << pixel << " partition " << cols << "x" << rows;
+    }
   }
+}
+
+TEST(Sampler, BitReversalAndSobolAreCorrect) {
+  EXPECT_EQ(reverse_bits(1u), 0x80000000u);
+  EXPECT_EQ(reverse_bits(0x12345678u), 0x1e6a2c48u);
+  EXPECT_EQ(sobol1(1), 0x80000000u);
+  EXPECT_EQ(sobol1(2), 0xc0000000u);
+  EXPECT_EQ(sobol1(3), 0x40000000u);
 }
 
 }  // namespace
