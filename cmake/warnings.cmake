@@ -1,5 +1,5 @@
 # flythrough_warnings: an INTERFACE target every project target links PRIVATE.
-# Floating point stays IEEE-exact: no -ffast-math, no FMA contraction (bit-identical frames
+# Floating point stays IEEE-exact: no fast-math style flags, no FMA contraction (bit-identical frames
 # must not depend on where the compiler chose to fuse a multiply-add).
 add_library(flythrough_warnings INTERFACE)
 target_compile_options(flythrough_warnings INTERFACE
