@@ -76,12 +76,15 @@ int run_render(const RenderOptions& opt) {
   if (opt.shot && is_model(*opt.shot)) {
     // Just show me my model: load it once, frame it from its bounds.
     scenes::GltfScene g = scenes::load_gltf(*opt.shot);
+    for (const std::string& w : g.warnings) std::fprintf(stderr, "flythrough: warning: %s: %s\n", opt.shot->c_str(), w.c_str());
     shot = scenes::model_shot(*opt.shot, g.bounds_min, g.bounds_max);
     desc = std::move(g.desc);
   } else {
     shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
     std::vector<scenes::GltfCamera> cameras;
-    desc = scenes::load_scene(shot.scene, &cameras);
+    std::vector<std::string> warnings;
+    desc = scenes::load_scene(shot.scene, &cameras, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
     scenes::use_scene_camera(shot, cameras);
   }
   if (opt.out_dir) shot.output.dir = *opt.out_dir;

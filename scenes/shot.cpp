@@ -541,7 +541,7 @@ void apply_sky(const SkySpec& k, renderer::SceneDesc& desc) {
   if (!k.sun) desc.sun.irradiance = glm::vec3(0.0f);
 }
 
-renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* cameras) {
+renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* cameras, std::vector<std::string>* warnings) {
   if (ref.files.empty()) return builtin_scene(ref.builtin);
   renderer::SceneDesc desc;
   for (const GltfFile& f : ref.files) {
@@ -554,6 +554,9 @@ renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* 
     GltfScene g = load_gltf(f.path, opt);
     append_scene(desc, g.desc);
     if (cameras) cameras->insert(cameras->end(), g.cameras.begin(), g.cameras.end());
+    if (warnings) {
+      for (const std::string& w : g.warnings) warnings->push_back(f.path.string() + ": " + w);
+    }
   }
   // Files with their own lights replace the default sun (the sky stays as ambient light).
   if (!desc.lights.empty()) desc.sun.irradiance = glm::vec3(0.0f);
@@ -562,8 +565,8 @@ renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* 
 
 }  // namespace
 
-renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras) {
-  renderer::SceneDesc desc = load_geometry(ref, cameras);
+renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras, std::vector<std::string>* warnings) {
+  renderer::SceneDesc desc = load_geometry(ref, cameras, warnings);
   if (ref.sky) apply_sky(*ref.sky, desc);
   return desc;
 }

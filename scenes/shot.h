@@ -73,9 +73,11 @@ struct SceneRef {
 
 // The renderer's scene for a SceneRef: the built-in scene, or the glTF files composed (each
 // with its placement) under the default sun and sky. `cameras`, when given, receives the
-// files' camera nodes (in world space). Throws InputError.
+// files' camera nodes (in world space); `warnings` the loader's warnings ("FILE: message", e.g.
+// a missing texture image). Throws InputError.
 struct GltfCamera;
-renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras = nullptr);
+renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras = nullptr,
+                               std::vector<std::string>* warnings = nullptr);
 
 struct OutputSpec {
   std::filesystem::path dir = "out/default";

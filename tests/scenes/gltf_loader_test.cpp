@@ -144,6 +144,20 @@ TEST(GltfLoader, DamagedHelmetHasAllItsMaps) {
   EXPECT_EQ(g.desc.textures.size(), 5u);  // each used once, in its own encoding
 }
 
+TEST(GltfLoader, AMissingTextureIsAWarningAndFallsBackToTheFactor) {
+  const fs::path dir = fs::temp_directory_path() / ("flythrough_notex_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::copy_file(sample("AnimatedCube/AnimatedCube.gltf"), dir / "cube.gltf", fs::copy_options::overwrite_existing);
+  fs::copy_file(sample("AnimatedCube/AnimatedCube.bin"), dir / "AnimatedCube.bin", fs::copy_options::overwrite_existing);
+  const GltfScene g = load_gltf(dir / "cube.gltf");  // the two PNGs are not there
+  EXPECT_EQ(g.desc.triangle_count(), 12u);
+  EXPECT_EQ(g.warnings.size(), 2u);
+  for (const auto& w : g.warnings) EXPECT_NE(w.find("missing or undecodable"), std::string::npos) << w;
+  EXPECT_TRUE(g.desc.textures.empty());
+  EXPECT_EQ(g.desc.materials[g.desc.meshes[0].material].base_color_texture, -1);
+  fs::remove_all(dir);
+}
+
 TEST(GltfLoader, BadFilesAreClearErrors) {
   EXPECT_THROW(load_gltf(sample("Box/NoSuchFile.glb")), InputError);
   const fs::path dir = fs::temp_directory_path() / ("flythrough_gltf_" + std::to_string(::getpid()));
