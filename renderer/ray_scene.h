@@ -51,6 +51,8 @@ inline constexpr std::uint32_t kNoHit = 0xffffffffu;
 class RayScene {
  public:
   // Builds one Embree geometry per mesh (geometry id = mesh index) at high build quality.
+  // Meshes whose material uses alpha MASK or BLEND get intersection and occlusion filter
+  // functions that skip transparent hits (see Material::Alpha).
   // `device_config` is passed to rtcNewDevice (e.g. "threads=1", "isa=sse4.2").
   explicit RayScene(const SceneDesc& desc, const std::string& device_config = "");
   ~RayScene();
