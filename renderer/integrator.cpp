@@ -144,7 +144,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           }
           const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f);
           const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin;
-          film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), r.hit.geom_id, sp.mesh->material, ns,
+          film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, ns,
                            sp.albedo);
           const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
           const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);

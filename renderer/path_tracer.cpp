@@ -119,7 +119,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled);
             p.radiance += p.throughput * sp.emission;
             if (bounce == 0) {
-              film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), r.hit.geom_id, sp.mesh->material, sp.ns, sp.albedo);
+              film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
             }
             const Bsdf bsdf(sp, -dir);
             auto shadow_ray = [&](const glm::vec3& wi, float tfar, const glm::vec3& value) {

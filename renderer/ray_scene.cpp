@@ -70,6 +70,7 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
 
 struct RayScene::Impl {
   std::vector<AlphaData> alpha;  // per mesh that needs an alpha filter (stable addresses)
+  std::vector<RTCScene> prototypes;  // per mesh: its own scene when it is a prototype
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::mutex mutex;
@@ -96,6 +97,8 @@ struct RayScene::Impl {
   }
 
   ~Impl() {
+    for (RTCScene p : prototypes)
+      if (p) rtcReleaseScene(p);
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
@@ -137,9 +140,32 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
       rtcSetGeometryOccludedFilterFunction(g, &alpha_filter);
     }
     rtcCommitGeometry(g);
-    rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(i));
+    if (m.prototype) {
+      // Its own scene, instanced below.
+      impl_->prototypes.resize(desc_.meshes.size(), nullptr);
+      RTCScene proto = rtcNewScene(impl_->device);
+      rtcSetSceneBuildQuality(proto, RTC_BUILD_QUALITY_HIGH);
+      rtcAttachGeometryByID(proto, g, 0);
+      rtcCommitScene(proto);
+      impl_->prototypes[i] = proto;
+    } else {
+      rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(i));
+    }
     rtcReleaseGeometry(g);
     impl_->check(("geometry of mesh '" + m.name + "'").c_str());
+  }
+  for (std::size_t k = 0; k < desc_.instances.size(); ++k) {
+    const Instance& inst = desc_.instances[k];
+    if (inst.mesh >= impl_->prototypes.size() || !impl_->prototypes[inst.mesh]) {
+      throw Error("instance " + std::to_string(k) + ": mesh " + std::to_string(inst.mesh) + " is not a prototype with triangles");
+    }
+    RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(g, impl_->prototypes[inst.mesh]);
+    rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
+    rtcCommitGeometry(g);
+    rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(desc_.meshes.size() + k));
+    rtcReleaseGeometry(g);
+    impl_->check("instance geometry");
   }
   rtcCommitScene(impl_->scene);
   impl_->check("rtcCommitScene");

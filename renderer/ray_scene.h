@@ -50,7 +50,10 @@ inline constexpr std::uint32_t kNoHit = 0xffffffffu;
 
 class RayScene {
  public:
-  // Builds one Embree geometry per mesh (geometry id = mesh index) at high build quality.
+  // Builds one Embree geometry per mesh (geometry id = mesh index) at high build quality, and
+  // for every instance an Embree instance (geometry id = meshes.size() + instance index) of its
+  // prototype's own scene; instance hits report the prototype's geometry id 0 in geom_id and
+  // the instance geometry id in inst_id.
   // Meshes whose material uses alpha MASK or BLEND get intersection and occlusion filter
   // functions that skip transparent hits (see Material::Alpha).
   // `device_config` is passed to rtcNewDevice (e.g. "threads=1", "isa=sse4.2").

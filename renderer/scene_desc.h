@@ -11,6 +11,7 @@
 #include "renderer/texture.h"
 
 #include <glm/vec2.hpp>
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstdint>
@@ -68,6 +69,15 @@ struct Mesh {
   std::vector<glm::uvec3> triangles;
   std::vector<glm::vec2> uv0, uv1;  // texture coordinates per position (optional)
   std::uint32_t material = 0;  // index into SceneDesc::materials
+  // A prototype is not drawn by itself; its positions and normals are in object space and it
+  // appears through SceneDesc::instances (an Embree instance each, sharing one BVH).
+  bool prototype = false;
+};
+
+// One placement of a prototype mesh: world = transform x object (affine, column vectors).
+struct Instance {
+  std::uint32_t mesh = 0;  // index of a prototype in SceneDesc::meshes
+  glm::mat4 transform{1.0f};
 };
 
 // A distant sun: `direction` points from the scene towards the sun (need not be unit length);
@@ -109,17 +119,22 @@ struct Light {
 
 struct SceneDesc {
   std::vector<Mesh> meshes;
+  std::vector<Instance> instances;
   std::vector<Light> lights;  // lit in addition to the sun (whose irradiance may be zero)
   std::vector<Material> materials;  // at least one when meshes reference index 0
   std::vector<Texture> textures;
   Sun sun;
   Sky sky;
 
+  // Triangles drawn: meshes that are not prototypes, plus each instance's prototype.
   std::size_t triangle_count() const {
     std::size_t n = 0;
-    for (const auto& m : meshes) n += m.triangles.size();
+    for (const auto& m : meshes) n += m.prototype ? 0 : m.triangles.size();
+    for (const auto& i : instances) n += i.mesh < meshes.size() ? meshes[i.mesh].triangles.size() : 0;
     return n;
   }
+  // The object id a hit reports (AOV id.object minus 1): the mesh index for direct hits,
+  // meshes.size() + instance index for instance hits.
 };
 
 }  // namespace renderer

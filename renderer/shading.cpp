@@ -4,6 +4,8 @@
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include <algorithm>
 #include <limits>
@@ -144,17 +146,28 @@ void combine_stats(tbb::combinable<FrameStats>& counts, FrameStats* stats) {
 SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before) {
   static const Material kFallback;
   SurfacePoint sp;
-  const Mesh& mesh = desc.meshes[r.hit.geom_id];
+  // Direct hit, or a hit on an instance of a prototype (object space -> world by its transform).
+  const bool instanced = r.hit.inst_id != kNoHit && r.hit.inst_id >= desc.meshes.size();
+  const Instance* inst = instanced ? &desc.instances[r.hit.inst_id - desc.meshes.size()] : nullptr;
+  const Mesh& mesh = instanced ? desc.meshes[inst->mesh] : desc.meshes[r.hit.geom_id];
   sp.mesh = &mesh;
+  sp.object = instanced ? r.hit.inst_id : r.hit.geom_id;
   const glm::vec3 dir = r.ray.direction;
   sp.p = r.ray.origin + r.ray.tfar * dir;
-  sp.ng = glm::normalize(r.hit.ng);
-  if (glm::dot(sp.ng, dir) > 0.0f) sp.ng = -sp.ng;  // double-sided: face the incoming ray
-  sp.ns = sp.ng;
   const glm::uvec3 tri = mesh.triangles[r.hit.prim_id];
   const float b1 = r.hit.uv.x, b2 = r.hit.uv.y, b0 = 1.0f - b1 - b2;
+  auto world_point = [&](const glm::vec3& q) { return instanced ? glm::vec3(inst->transform * glm::vec4(q, 1.0f)) : q; };
+  const glm::vec3 v0 = world_point(mesh.positions[tri.x]);
+  const glm::vec3 e1 = world_point(mesh.positions[tri.y]) - v0, e2 = world_point(mesh.positions[tri.z]) - v0;
+  // The geometric normal from the world-space triangle (the same for direct and instance hits).
+  glm::vec3 ng = glm::cross(e1, e2);
+  const float ngl = glm::length(ng);
+  sp.ng = ngl > 0.0f ? ng / ngl : -dir;
+  if (glm::dot(sp.ng, dir) > 0.0f) sp.ng = -sp.ng;  // double-sided: face the incoming ray
+  sp.ns = sp.ng;
   if (!mesh.normals.empty()) {
-    const glm::vec3 interp = b0 * mesh.normals[tri.x] + b1 * mesh.normals[tri.y] + b2 * mesh.normals[tri.z];
+    glm::vec3 interp = b0 * mesh.normals[tri.x] + b1 * mesh.normals[tri.y] + b2 * mesh.normals[tri.z];
+    if (instanced) interp = glm::transpose(glm::inverse(glm::mat3(inst->transform))) * interp;
     const float len = glm::length(interp);
     if (len > 0.0f) {
       sp.ns = interp / len;
@@ -171,7 +184,6 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   sp.emission = mat.emissive;
   // Texture lookups share one footprint: the pixel's footprint on the surface against the
   // triangle's texel density (texels per metre) gives the MIP level.
-  const glm::vec3 e1 = mesh.positions[tri.y] - mesh.positions[tri.x], e2 = mesh.positions[tri.z] - mesh.positions[tri.x];
   const float world_area = glm::length(glm::cross(e1, e2));
   const float cos_view = std::max(std::abs(glm::dot(sp.ng, dir)), 0.05f);
   const float footprint = (distance_before + r.ray.tfar) * pixel_angle / std::sqrt(cos_view);

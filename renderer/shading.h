@@ -32,6 +32,7 @@ struct SurfacePoint {
   float occlusion = 1.0f;                   // ambient occlusion map (1: none)
   const Material* material = nullptr;
   const Mesh* mesh = nullptr;
+  std::uint32_t object = 0;  // object id (see SceneDesc::triangle_count's note)
 };
 
 // Shading data of a hit of `r` (which must have hit). footprint_angle: radians per pixel, times

@@ -183,6 +183,11 @@ glm::dmat4 local_matrix(const tinygltf::Node& n) {
 
 void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
   const auto base = static_cast<std::uint32_t>(desc.materials.size());
+  const auto mesh_base = static_cast<std::uint32_t>(desc.meshes.size());
+  for (renderer::Instance i : g.instances) {
+    i.mesh += mesh_base;
+    desc.instances.push_back(i);
+  }
   const auto tex_base = static_cast<int>(desc.textures.size());
   desc.textures.insert(desc.textures.end(), g.textures.begin(), g.textures.end());
   desc.lights.insert(desc.lights.end(), g.lights.begin(), g.lights.end());
@@ -329,6 +334,23 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     glm::dmat4 parent;
     int depth;
   };
+  // How often each mesh is used by the scene's nodes (meshes used more than once are instanced).
+  std::vector<int> use_count(model.meshes.size(), 0);
+  {
+    std::vector<std::pair<int, int>> todo;  // (node, depth)
+    for (int root : roots) todo.push_back({root, 0});
+    while (!todo.empty()) {
+      const auto [ni, depth] = todo.back();
+      todo.pop_back();
+      if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || depth > 1000) continue;  // reported below
+      const tinygltf::Node& n = model.nodes[static_cast<std::size_t>(ni)];
+      if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < use_count.size() && n.weights.empty()) ++use_count[static_cast<std::size_t>(n.mesh)];
+      for (int c : n.children) todo.push_back({c, depth + 1});
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> prototypes(model.meshes.size());  // mesh -> prototype mesh indices
+  std::vector<bool> prototype_built(model.meshes.size(), false);
+
   std::vector<Item> stack;
   for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({*it, options.transform, 0});
   while (!stack.empty()) {
@@ -377,9 +399,16 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) throw InputError(name, nwhere + ".mesh", "refers to a missing mesh");
     const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
     const std::vector<double>& weights = !node.weights.empty() ? node.weights : mesh.weights;
-    const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(world));
-    const bool flip = glm::determinant(glm::dmat3(world)) < 0.0;
-
+    // A mesh used by several nodes becomes prototypes in object space (one per primitive),
+    // placed by Embree instances; a mesh used once is baked into world space.
+    const bool instanced = use_count[static_cast<std::size_t>(node.mesh)] > 1 && node.weights.empty();
+    if (instanced && prototype_built[static_cast<std::size_t>(node.mesh)]) {
+      for (std::uint32_t proto : prototypes[static_cast<std::size_t>(node.mesh)]) out.desc.instances.push_back({proto, glm::mat4(world)});
+      continue;
+    }
+    const glm::dmat4 xf = instanced ? glm::dmat4(1.0) : world;
+    const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(xf));
+    const bool flip = glm::determinant(glm::dmat3(xf)) < 0.0;
     for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
       const tinygltf::Primitive& prim = mesh.primitives[pi];
       const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
@@ -435,10 +464,8 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
                        : default_material;
       m.positions.resize(nv);
       for (std::size_t k = 0; k < nv; ++k) {
-        const glm::dvec4 p = world * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0);
+        const glm::dvec4 p = xf * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0);
         m.positions[k] = glm::vec3(p);
-        lo = glm::min(lo, glm::dvec3(p));
-        hi = glm::max(hi, glm::dvec3(p));
       }
       const glm::dmat3 uvt = m.material < uv_transform.size() ? uv_transform[m.material] : glm::dmat3(1.0);
       for (int set = 0; set < 2; ++set) {
@@ -468,7 +495,26 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       } else {
         for (std::size_t k = 1; k + 1 < idx.size(); ++k) tri(idx[0], idx[k], idx[k + 1]);
       }
+      m.prototype = instanced;
+      if (instanced) {
+        prototypes[static_cast<std::size_t>(node.mesh)].push_back(static_cast<std::uint32_t>(out.desc.meshes.size()));
+        out.desc.instances.push_back({static_cast<std::uint32_t>(out.desc.meshes.size()), glm::mat4(world)});
+      }
       out.desc.meshes.push_back(std::move(m));
+    }
+    if (instanced) prototype_built[static_cast<std::size_t>(node.mesh)] = true;
+  }
+  // World bounds: baked meshes as they are, prototypes through each of their instances.
+  for (const renderer::Mesh& m : out.desc.meshes) {
+    if (m.prototype) continue;
+    for (const glm::vec3& p : m.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+  }
+  for (const renderer::Instance& inst : out.desc.instances) {
+    const glm::dmat4 t(inst.transform);
+    for (const glm::vec3& p : out.desc.meshes[inst.mesh].positions) {
+      const glm::dvec3 w(t * glm::dvec4(glm::dvec3(p), 1.0));
+      lo = glm::min(lo, w);
+      hi = glm::max(hi, w);
     }
   }
   // The file's own lights replace the default sun (the sky stays as ambient light).

@@ -8,9 +8,10 @@
 // not (any index component type), attributes of any component type (normalised integers
 // included) and sparse accessors; POINTS and LINES primitives are skipped (counted in
 // `skipped_primitives`). Nodes of the chosen scene are walked with their TRS or matrix
-// transforms; a node with a negative determinant flips the triangles' winding. Each use of a
-// mesh becomes its own world-space mesh (instances are flattened: this version does not build
-// Embree instances). The mesh's default morph weights (or the node's) are applied to POSITION and
+// transforms; a node with a negative determinant flips the triangles' winding. A mesh used by
+// several nodes (without node morph weights) becomes object-space prototype meshes placed by
+// renderer::Instance entries (Embree instances, one BVH shared); a mesh used once is baked into
+// world space. The mesh's default morph weights (or the node's) are applied to POSITION and
 // NORMAL. Normals are transformed by the inverse transpose; primitives without NORMAL are shaded
 // flat.
 // Materials: metallic-roughness with baseColor (sRGB) and metallicRoughness (linear) textures,

@@ -261,6 +261,55 @@ TEST(Integrator, AlphaMaskAndBlendLetRaysThrough) {
   EXPECT_EQ(blend, upper_fraction(scene_with(Material::Alpha::kBlend, 0.3f)));  // deterministic
 }
 
+// The same boxes, once as two world-space meshes and once as two instances of one prototype,
+// render the same depth, normals and coverage; instance hits report their own object ids.
+TEST(Integrator, InstancesRenderLikeTheirFlattenedGeometry) {
+  auto box = [](const glm::vec3& c, float h) {
+    Mesh m;
+    m.name = "box";
+    const glm::vec3 lo = c - glm::vec3(0.5f, 0.0f, 0.5f), hi = c + glm::vec3(0.5f, h, 0.5f);
+    m.positions = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                   {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+    m.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 4, 7}, {0, 7, 3}, {1, 2, 6}, {1, 6, 5}, {3, 7, 6}, {3, 6, 2}};
+    return m;
+  };
+  SceneDesc flat = floor_scene(glm::vec3(0.5f));
+  flat.meshes.push_back(box({-1.0f, 0.0f, -3.0f}, 1.0f));
+  flat.meshes.push_back(box({1.0f, 0.0f, -3.0f}, 2.0f));  // scaled x2 in y
+  SceneDesc inst = floor_scene(glm::vec3(0.5f));
+  Mesh proto = box({0.0f, 0.0f, 0.0f}, 1.0f);
+  proto.prototype = true;
+  inst.meshes.push_back(proto);
+  glm::mat4 a(1.0f), b(1.0f);
+  a[3] = glm::vec4(-1.0f, 0.0f, -3.0f, 1.0f);
+  b[1][1] = 2.0f;
+  b[3] = glm::vec4(1.0f, 0.0f, -3.0f, 1.0f);
+  inst.instances = {{1, a}, {1, b}};
+  EXPECT_EQ(inst.triangle_count(), flat.triangle_count());
+  RenderSettings s{.integrator = Integrator::kPreview, .spp = 1};
+  s.aovs = {.depth = true, .normal = true, .id = true};
+  const Camera cam({0, 1.5, 1}, glm::angleAxis(-0.3, glm::dvec3(1, 0, 0)), 0.9, 40, 30);
+  const RayScene fs(flat), is(inst);
+  const Image fi = render_frame(fs, cam, s), ii = render_frame(is, cam, s);
+  int box_pixels = 0;
+  for (std::size_t p = 0; p < fi.pixels.size(); ++p) {
+    if (std::isinf(fi.depth[p])) {
+      EXPECT_TRUE(std::isinf(ii.depth[p]));
+    } else {
+      EXPECT_NEAR(fi.depth[p], ii.depth[p], 1e-4f * (1.0f + fi.depth[p]));
+    }
+    EXPECT_LT(glm::length(fi.normal[p] - ii.normal[p]), 1e-4f);
+    if (fi.object_id[p] == 2.0f) {
+      EXPECT_EQ(ii.object_id[p], 3.0f);  // meshes.size() + 0 + 1
+    }
+    if (fi.object_id[p] == 3.0f) {
+      EXPECT_EQ(ii.object_id[p], 4.0f);
+    }
+    box_pixels += fi.object_id[p] > 1.0f;
+  }
+  EXPECT_GT(box_pixels, 50);
+}
+
 TEST(Integrator, StatsCountEveryRay) {
   const SceneDesc d = floor_scene(glm::vec3(0.5f));
   const RayScene scene(d);

@@ -158,6 +158,20 @@ TEST(GltfLoader, AMissingTextureIsAWarningAndFallsBackToTheFactor) {
   fs::remove_all(dir);
 }
 
+TEST(GltfLoader, MeshesUsedTwiceBecomeEmbreeInstances) {
+  const GltfScene g = load_gltf(sample("CesiumMilkTruck/CesiumMilkTruck.glb"));
+  EXPECT_EQ(g.desc.triangle_count(), 3624u);  // drawn, instancing counted
+  std::size_t stored = 0, prototypes = 0;
+  for (const auto& m : g.desc.meshes) {
+    stored += m.triangles.size();
+    prototypes += m.prototype;
+  }
+  EXPECT_EQ(stored, 2856u);  // unique: the wheel mesh is stored once
+  EXPECT_GE(prototypes, 1u);
+  EXPECT_EQ(g.desc.instances.size(), 2 * prototypes);
+  for (const auto& i : g.desc.instances) EXPECT_TRUE(g.desc.meshes[i.mesh].prototype);
+}
+
 TEST(GltfLoader, BadFilesAreClearErrors) {
   EXPECT_THROW(load_gltf(sample("Box/NoSuchFile.glb")), InputError);
   const fs::path dir = fs::temp_directory_path() / ("flythrough_gltf_" + std::to_string(::getpid()));
