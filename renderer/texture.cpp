@@ -38,23 +38,13 @@ Texture Texture::from_8bit(int width, int height, int channels, std::span<const 
   }
   std::array<float, 256> lut{};
   for (int i = 0; i < 256; ++i) lut[static_cast<std::size_t>(i)] = srgb ? srgb_to_linear(i / 255.0f) : i / 255.0f;
-  Texture t;
-  t.wrap_s_ = wrap_s;
-  t.wrap_t_ = wrap_t;
-  Level base{width, height, std::vector<glm::vec4>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height))};
-  const auto ch = static_cast<std::size_t>(channels);
-  for (std::size_t i = 0; i < base.texels.size(); ++i) {
-    const std::uint8_t* p = bytes.data() + i * ch;
-    glm::vec4 c(lut[p[0]], lut[p[0]], lut[p[0]], 1.0f);
-    if (channels >= 2) c.g = lut[p[1]];
-    if (channels >= 3) c.b = lut[p[2]];
-    if (channels == 2) c.b = 0.0f;
-    if (channels == 4) c.a = p[3] / 255.0f;
-    base.texels[i] = c;
+  // Decode to linear floats (alpha is never sRGB-encoded) and build from those.
+  std::vector<float> texels(bytes.size());
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    const bool alpha = channels == 4 && i % 4 == 3;
+    texels[i] = alpha ? bytes[i] / 255.0f : lut[bytes[i]];
   }
-  t.levels_.push_back(std::move(base));
-  t.build_mips();
-  return t;
+  return from_float(width, height, channels, texels, wrap_s, wrap_t);
 }
 
 Texture Texture::from_float(int width, int height, int channels, std::span<const float> texels, Wrap wrap_s, Wrap wrap_t) {
