@@ -20,6 +20,11 @@ double ramp_slope(Ease e, double x) { return e == Ease::kSine ? 0.5 * kPi * std:
 
 double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
+// Index i of the key interval [keys[i], keys[i+1]) holding t (keys[0] < t < keys.back()).
+std::size_t interval(const std::vector<double>& keys, double t) {
+  return static_cast<std::size_t>(std::upper_bound(keys.begin(), keys.end(), t) - keys.begin()) - 1;
+}
+
 }  // namespace
 
 double ease(Ease e, double x) {
@@ -179,7 +184,7 @@ double Timing::distance(double t) const {
     case TimingSpec::Mode::kKeyTimes: {
       if (t <= kt_.front()) return ks_.front();
       if (t >= kt_.back()) return ks_.back();
-      const std::size_t i = static_cast<std::size_t>(std::upper_bound(kt_.begin(), kt_.end(), t) - kt_.begin()) - 1;
+      const std::size_t i = interval(kt_, t);
       const double h = kt_[i + 1] - kt_[i], w = (t - kt_[i]) / h, w2 = w * w, w3 = w2 * w;
       const double s = (2 * w3 - 3 * w2 + 1) * ks_[i] + (w3 - 2 * w2 + w) * h * km_[i] + (-2 * w3 + 3 * w2) * ks_[i + 1] +
                        (w3 - w2) * h * km_[i + 1];
@@ -194,7 +199,7 @@ double Timing::distance(double t) const {
       } else if (t >= sp_t_.back()) {
         s = sp_s_.back() + sp_v_.back() * (t - sp_t_.back());
       } else {
-        const std::size_t j = static_cast<std::size_t>(std::upper_bound(sp_t_.begin(), sp_t_.end(), t) - sp_t_.begin()) - 1;
+        const std::size_t j = interval(sp_t_, t);
         const double h = sp_t_[j + 1] - sp_t_[j], x = t - sp_t_[j];
         s = sp_s_[j] + sp_v_[j] * x + 0.5 * (sp_v_[j + 1] - sp_v_[j]) / h * x * x;
       }
@@ -209,7 +214,7 @@ double Timing::speed(double t) const {
     case TimingSpec::Mode::kEase: return length_ * ease_rate(t);
     case TimingSpec::Mode::kKeyTimes: {
       if (t <= kt_.front() || t >= kt_.back()) return 0.0;
-      const std::size_t i = static_cast<std::size_t>(std::upper_bound(kt_.begin(), kt_.end(), t) - kt_.begin()) - 1;
+      const std::size_t i = interval(kt_, t);
       const double h = kt_[i + 1] - kt_[i], w = (t - kt_[i]) / h, w2 = w * w;
       return ((6 * w2 - 6 * w) * ks_[i] + (3 * w2 - 4 * w + 1) * h * km_[i] + (-6 * w2 + 6 * w) * ks_[i + 1] +
               (3 * w2 - 2 * w) * h * km_[i + 1]) / h;
@@ -218,7 +223,7 @@ double Timing::speed(double t) const {
       if (t < 0.0 || t >= end_time_) return 0.0;
       if (t <= sp_t_.front()) return sp_v_.front();
       if (t >= sp_t_.back()) return sp_v_.back();
-      const std::size_t j = static_cast<std::size_t>(std::upper_bound(sp_t_.begin(), sp_t_.end(), t) - sp_t_.begin()) - 1;
+      const std::size_t j = interval(sp_t_, t);
       return sp_v_[j] + (sp_v_[j + 1] - sp_v_[j]) * (t - sp_t_[j]) / (sp_t_[j + 1] - sp_t_[j]);
     }
   }
@@ -230,14 +235,14 @@ double Timing::acceleration(double t) const {
     case TimingSpec::Mode::kEase: return length_ * ease_accel(t);
     case TimingSpec::Mode::kKeyTimes: {
       if (t <= kt_.front() || t >= kt_.back()) return 0.0;
-      const std::size_t i = static_cast<std::size_t>(std::upper_bound(kt_.begin(), kt_.end(), t) - kt_.begin()) - 1;
+      const std::size_t i = interval(kt_, t);
       const double h = kt_[i + 1] - kt_[i], w = (t - kt_[i]) / h;
       return ((12 * w - 6) * ks_[i] + (6 * w - 4) * h * km_[i] + (-12 * w + 6) * ks_[i + 1] + (6 * w - 2) * h * km_[i + 1]) /
              (h * h);
     }
     case TimingSpec::Mode::kSpeed: {
       if (t < 0.0 || t >= end_time_ || t <= sp_t_.front() || t >= sp_t_.back()) return 0.0;
-      const std::size_t j = static_cast<std::size_t>(std::upper_bound(sp_t_.begin(), sp_t_.end(), t) - sp_t_.begin()) - 1;
+      const std::size_t j = interval(sp_t_, t);
       return (sp_v_[j + 1] - sp_v_[j]) / (sp_t_[j + 1] - sp_t_[j]);
     }
   }

@@ -87,8 +87,6 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const int width = camera.width(), height = camera.height();
   const int spp = std::max(settings.spp, 1);
   const int sky_n = std::max(settings.sky_samples, 0);
-  const int tiles_x = (width + kTileSize - 1) / kTileSize;
-  const int tiles_y = (height + kTileSize - 1) / kTileSize;
   const glm::vec3 sun_dir = glm::normalize(desc.sun.direction);
   const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
   const glm::vec3 origin = camera.position();
@@ -101,132 +99,127 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
-    Scratch& s = scratch.local();
-    FrameStats& count = counts.local();
-    for (int tile = range.begin(); tile != range.end(); ++tile) {
-      const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-      TileFilm& film = s.film;
-      film.begin(x0, y0, width, height);
-      const int n = static_cast<int>(film.pixels.size());
+  for_each_tile(width, height, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
+    TileFilm& film = s.film;
+    film.begin(x0, y0, width, height);
+    const int n = static_cast<int>(film.pixels.size());
 
-      for (int sample = 0; sample < spp; ++sample) {
-        const auto si = static_cast<std::uint32_t>(sample);
-        // 1. Camera rays: one coherent batch for the tile.
-        s.camera.resize(static_cast<std::size_t>(n));
-        for (int k = 0; k < n; ++k) {
-          const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
-          const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
-          const float jx = sample_value(settings.frame, upx, upy, si, kDimPixel);
-          const float jy = sample_value(settings.frame, upx, upy, si, kDimPixel + 1);
-          RayHit& r = s.camera[static_cast<std::size_t>(k)];
-          r = RayHit{};
-          r.ray.origin = origin;
-          r.ray.direction = camera.direction(static_cast<float>(px) + jx, static_cast<float>(py) + jy);
-          r.ray.tnear = 0.0f;
-          r.ray.tfar = kInf;
+    for (int sample = 0; sample < spp; ++sample) {
+      const auto si = static_cast<std::uint32_t>(sample);
+      // 1. Camera rays: one coherent batch for the tile.
+      s.camera.resize(static_cast<std::size_t>(n));
+      for (int k = 0; k < n; ++k) {
+        const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
+        const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
+        const float jx = sample_value(settings.frame, upx, upy, si, kDimPixel);
+        const float jy = sample_value(settings.frame, upx, upy, si, kDimPixel + 1);
+        RayHit& r = s.camera[static_cast<std::size_t>(k)];
+        r = RayHit{};
+        r.ray.origin = origin;
+        r.ray.direction = camera.direction(static_cast<float>(px) + jx, static_cast<float>(py) + jy);
+        r.ray.tnear = 0.0f;
+        r.ray.tfar = kInf;
+      }
+      scene.intersect(s.camera, /*coherent=*/true);
+      count.camera_rays += static_cast<std::uint64_t>(n);
+
+      // 2. Shade hits; build shadow and sky rays. Misses see the background.
+      s.shade.clear();
+      s.shadow.clear();
+      s.sky.clear();
+      s.light.clear();
+      s.light_value.clear();
+      for (int k = 0; k < n; ++k) {
+        const RayHit& r = s.camera[static_cast<std::size_t>(k)];
+        const glm::vec3 dir = r.ray.direction;
+        if (r.hit.geom_id == kNoHit) {
+          film.sum[static_cast<std::size_t>(k)] += background_radiance(desc.sky, desc.sun, dir);
+          continue;
         }
-        scene.intersect(s.camera, /*coherent=*/true);
-        count.camera_rays += static_cast<std::uint64_t>(n);
+        const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f);
+        const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin;
+        film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, ns,
+                         sp.albedo);
+        const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
+        const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
 
-        // 2. Shade hits; build shadow and sky rays. Misses see the background.
-        s.shade.clear();
-        s.shadow.clear();
-        s.sky.clear();
-        s.light.clear();
-        s.light_value.clear();
-        for (int k = 0; k < n; ++k) {
-          const RayHit& r = s.camera[static_cast<std::size_t>(k)];
-          const glm::vec3 dir = r.ray.direction;
-          if (r.hit.geom_id == kNoHit) {
-            film.sum[static_cast<std::size_t>(k)] += background_radiance(desc.sky, desc.sun, dir);
-            continue;
-          }
-          const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f);
-          const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin;
-          film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, ns,
-                           sp.albedo);
-          const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
-          const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
-
-          Shade sh;
-          sh.pixel = k;
-          sh.albedo = sp.albedo;
-          sh.occlusion = sp.occlusion;
-          film.sum[static_cast<std::size_t>(k)] += sp.emission;
-          if (settings.integrator == Integrator::kPreview) {
-            // Headlight: no secondary rays; enough to check framing.
-            film.sum[static_cast<std::size_t>(k)] += sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir)));
-            continue;
-          }
-          const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
-                                             sample_value(settings.frame, upx, upy, si, kDimSun + 1));
-          sh.sun_cos = sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
-          if (glm::dot(ng, l) <= 0.0f) sh.sun_cos = 0.0f;
-          Ray shadow;
-          shadow.origin = o;
-          shadow.direction = l;
-          shadow.tnear = 0.0f;
-          shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
-          if (sh.sun_cos > 0.0f) s.shadow.push_back(shadow);
-          for (const Light& light : desc.lights) {
-            glm::vec3 to_light, e;
-            float tfar;
-            if (!light_incidence(light, o, to_light, tfar, e)) continue;
-            const float cos_l = glm::dot(ns, to_light);
-            if (!(cos_l > 0.0f) || glm::dot(ng, to_light) <= 0.0f) continue;
-            Ray ray;
-            ray.origin = o;
-            ray.direction = to_light;
-            ray.tfar = tfar;
-            s.light.push_back(ray);
-            s.light_value.push_back(e * (cos_l / kPi));
-            ++sh.lights;
-          }
-          for (int j = 0; j < sky_n; ++j) {
-            // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
-            const auto index = si * static_cast<std::uint32_t>(sky_n) + static_cast<std::uint32_t>(j);
-            Ray sky;
-            sky.origin = o;
-            sky.direction = cosine_direction(ns, sample_value(settings.frame, upx, upy, index, kDimSky),
-                                             sample_value(settings.frame, upx, upy, index, kDimSky + 1));
-            // Directions below the geometric surface cannot see the sky.
-            sky.tfar = glm::dot(sky.direction, ng) > 0.0f ? kInf : -kInf;
-            s.sky.push_back(sky);
-          }
-          s.shade.push_back(sh);
+        Shade sh;
+        sh.pixel = k;
+        sh.albedo = sp.albedo;
+        sh.occlusion = sp.occlusion;
+        film.sum[static_cast<std::size_t>(k)] += sp.emission;
+        if (settings.integrator == Integrator::kPreview) {
+          // Headlight: no secondary rays; enough to check framing.
+          film.sum[static_cast<std::size_t>(k)] += sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir)));
+          continue;
         }
-
-        // 3. Shadow rays (coherent: all towards the sun) and sky rays (incoherent).
-        scene.occluded(s.shadow, /*coherent=*/true);
-        scene.occluded(s.sky, /*coherent=*/false);
-        scene.occluded(s.light, /*coherent=*/true);
-        count.shadow_rays += s.shadow.size() + s.light.size();
-        count.sky_rays += s.sky.size();
-
-        // 4. Accumulate in a fixed order.
-        std::size_t shadow_i = 0, sky_i = 0, light_i = 0;
-        for (const Shade& sh : s.shade) {
-          glm::vec3 l(0.0f);
-          if (sh.sun_cos > 0.0f) {
-            const Ray& r = s.shadow[shadow_i++];
-            if (r.tfar >= 0.0f) l += desc.sun.irradiance * (sh.sun_cos / kPi);
-          }
-          glm::vec3 sky_sum(0.0f);
-          for (int j = 0; j < sky_n; ++j) {
-            const Ray& r = s.sky[sky_i++];
-            if (r.tfar >= 0.0f) sky_sum += sky_radiance(desc.sky, desc.sun, r.direction);
-          }
-          if (sky_n > 0) l += sh.occlusion * sky_sum / static_cast<float>(sky_n);
-          for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
-            if (s.light[light_i].tfar >= 0.0f) l += s.light_value[light_i];
-          }
-          film.sum[static_cast<std::size_t>(sh.pixel)] += sh.albedo * l;
+        const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
+                                           sample_value(settings.frame, upx, upy, si, kDimSun + 1));
+        sh.sun_cos = sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
+        if (glm::dot(ng, l) <= 0.0f) sh.sun_cos = 0.0f;
+        Ray shadow;
+        shadow.origin = o;
+        shadow.direction = l;
+        shadow.tnear = 0.0f;
+        shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
+        if (sh.sun_cos > 0.0f) s.shadow.push_back(shadow);
+        for (const Light& light : desc.lights) {
+          glm::vec3 to_light, e;
+          float tfar;
+          if (!light_incidence(light, o, to_light, tfar, e)) continue;
+          const float cos_l = glm::dot(ns, to_light);
+          if (!(cos_l > 0.0f) || glm::dot(ng, to_light) <= 0.0f) continue;
+          Ray ray;
+          ray.origin = o;
+          ray.direction = to_light;
+          ray.tfar = tfar;
+          s.light.push_back(ray);
+          s.light_value.push_back(e * (cos_l / kPi));
+          ++sh.lights;
         }
+        for (int j = 0; j < sky_n; ++j) {
+          // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
+          const auto index = si * static_cast<std::uint32_t>(sky_n) + static_cast<std::uint32_t>(j);
+          Ray sky;
+          sky.origin = o;
+          sky.direction = cosine_direction(ns, sample_value(settings.frame, upx, upy, index, kDimSky),
+                                           sample_value(settings.frame, upx, upy, index, kDimSky + 1));
+          // Directions below the geometric surface cannot see the sky.
+          sky.tfar = glm::dot(sky.direction, ng) > 0.0f ? kInf : -kInf;
+          s.sky.push_back(sky);
+        }
+        s.shade.push_back(sh);
       }
 
-      film.write(image, spp, aovs);
+      // 3. Shadow rays (coherent: all towards the sun) and sky rays (incoherent).
+      scene.occluded(s.shadow, /*coherent=*/true);
+      scene.occluded(s.sky, /*coherent=*/false);
+      scene.occluded(s.light, /*coherent=*/true);
+      count.shadow_rays += s.shadow.size() + s.light.size();
+      count.sky_rays += s.sky.size();
+
+      // 4. Accumulate in a fixed order.
+      std::size_t shadow_i = 0, sky_i = 0, light_i = 0;
+      for (const Shade& sh : s.shade) {
+        glm::vec3 l(0.0f);
+        if (sh.sun_cos > 0.0f) {
+          const Ray& r = s.shadow[shadow_i++];
+          if (r.tfar >= 0.0f) l += desc.sun.irradiance * (sh.sun_cos / kPi);
+        }
+        glm::vec3 sky_sum(0.0f);
+        for (int j = 0; j < sky_n; ++j) {
+          const Ray& r = s.sky[sky_i++];
+          if (r.tfar >= 0.0f) sky_sum += sky_radiance(desc.sky, desc.sun, r.direction);
+        }
+        if (sky_n > 0) l += sh.occlusion * sky_sum / static_cast<float>(sky_n);
+        for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
+          if (s.light[light_i].tfar >= 0.0f) l += s.light_value[light_i];
+        }
+        film.sum[static_cast<std::size_t>(sh.pixel)] += sh.albedo * l;
+      }
     }
+
+    film.write(image, spp, aovs);
   });
 
   combine_stats(counts, stats);

@@ -53,7 +53,6 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   const int width = camera.width(), height = camera.height();
   const int spp = std::max(settings.spp, 1);
   const int max_bounces = std::clamp(settings.max_bounces, 0, 1024);
-  const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
   const glm::vec3 sun_dir = glm::normalize(desc.sun.direction);
   const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
   const bool sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
@@ -65,157 +64,152 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
-    Scratch& s = scratch.local();
-    FrameStats& count = counts.local();
-    for (int tile = range.begin(); tile != range.end(); ++tile) {
-      const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
-      TileFilm& film = s.film;
-      film.begin(x0, y0, width, height);
-      const auto n = film.pixels.size();
-      for (int sample = 0; sample < spp; ++sample) {
-        const auto si = static_cast<std::uint32_t>(sample);
-        auto u = [&](const Path& p, std::uint32_t dim) {
-          const glm::ivec2 px = film.pixels[static_cast<std::size_t>(p.pixel)];
-          return sample_value(settings.frame, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, dim);
-        };
-        s.paths.assign(n, Path{});
-        s.rays.resize(n);
-        for (std::size_t k = 0; k < n; ++k) {
-          Path& p = s.paths[k];
-          p.pixel = static_cast<int>(k);
-          RayHit& r = s.rays[k];
-          r = RayHit{};
-          r.ray.origin = origin;
-          r.ray.direction = camera.direction(static_cast<float>(film.pixels[k].x) + u(p, 0), static_cast<float>(film.pixels[k].y) + u(p, 1));
-          r.ray.tfar = kInf;
-        }
-        for (int bounce = 0; !s.paths.empty(); ++bounce) {
-          scene.intersect(s.rays, /*coherent=*/bounce == 0);
-          count.camera_rays += s.rays.size();
-          s.shadow.clear();
-          s.pending.clear();
-          s.next.clear();
-          const std::uint32_t dim = 2 + kDimsPerBounce * static_cast<std::uint32_t>(bounce);
-          std::vector<RayHit> next_rays;
-          next_rays.reserve(s.rays.size());
-          for (std::size_t i = 0; i < s.paths.size(); ++i) {
-            Path& p = s.paths[i];
-            const RayHit& r = s.rays[i];
-            const glm::vec3 dir = r.ray.direction;
-            const auto pk = static_cast<std::size_t>(p.pixel);
-            if (r.hit.geom_id == kNoHit) {
-              if (bounce == 0) {
-                p.radiance += background_radiance(desc.sky, desc.sun, dir);
-              } else {
-                // The sky was also sampled by next-event estimation: MIS weight of the BSDF sample.
-                const float pdf_light = std::max(glm::dot(p.prev_normal, dir), 0.0f) / kPi;
-                const float w = p.prev_pdf * p.prev_pdf / (p.prev_pdf * p.prev_pdf + pdf_light * pdf_light);
-                p.radiance += p.throughput * sky_radiance(desc.sky, desc.sun, dir) * w;
-              }
-              film.sum[pk] += p.radiance;
-              continue;
-            }
-            const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled);
-            p.radiance += p.throughput * sp.emission;
-            if (bounce == 0) {
-              film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
-            }
-            const Bsdf bsdf(sp, -dir);
-            auto shadow_ray = [&](const glm::vec3& wi, float tfar, const glm::vec3& value) {
-              if (!(value.x + value.y + value.z > 0.0f) || glm::dot(sp.ng, wi) <= 0.0f) return;
-              Ray ray;
-              ray.origin = sp.origin;
-              ray.direction = wi;
-              ray.tfar = tfar;
-              s.shadow.push_back(ray);
-              s.pending.push_back({static_cast<int>(i), value});
-            };
-            // Sun.
-            if (sun_on) {
-              const glm::vec3 wi = cone_direction(sun_dir, sun_cos_max, u(p, dim), u(p, dim + 1));
-              shadow_ray(wi, kInf, p.throughput * bsdf.eval(wi) * desc.sun.irradiance);
-            }
-            // Punctual lights.
-            for (const Light& light : desc.lights) {
-              glm::vec3 wi, e;
-              float tfar;
-              if (light_incidence(light, sp.origin, wi, tfar, e)) shadow_ray(wi, tfar, p.throughput * bsdf.eval(wi) * e);
-            }
-            // Sky, by a cosine sample, MIS-weighted against BSDF sampling.
-            {
-              const glm::vec3 wi = cosine_direction(sp.ns, u(p, dim + 2), u(p, dim + 3));
-              const float pdf_light = std::max(glm::dot(sp.ns, wi), 0.0f) / kPi;
-              if (pdf_light > 0.0f) {
-                const float pdf_bsdf = bsdf.pdf(wi);
-                const float w = pdf_light * pdf_light / (pdf_light * pdf_light + pdf_bsdf * pdf_bsdf);
-                shadow_ray(wi, kInf, p.throughput * bsdf.eval(wi) * sky_radiance(desc.sky, desc.sun, wi) * (w / pdf_light));
-              }
-            }
-            // Continue the path.
-            bool alive = bounce < max_bounces;
-            BsdfSample bs;
-            if (alive) {
-              bs = bsdf.sample(u(p, dim + 4), u(p, dim + 5), u(p, dim + 6));
-              alive = bs.pdf > 0.0f && glm::dot(sp.ng, bs.wi) > 0.0f;
-            }
-            Path q = p;
-            if (alive) {
-              q.throughput *= bs.weight;
-              if (bounce >= 3) {
-                const float survive = std::min(std::max({q.throughput.x, q.throughput.y, q.throughput.z}), 0.95f);
-                if (!(u(p, dim + 7) < survive)) alive = false;
-                else q.throughput /= survive;
-              }
-            }
-            // Pending shadow contributions refer to path i of this bounce; radiance is settled
-            // below, before paths are compacted.
-            if (alive) {
-              q.prev_pdf = bs.pdf;
-              q.prev_normal = sp.ns;
-              q.travelled = p.travelled + r.ray.tfar;
-              RayHit nr{};
-              nr.ray.origin = sp.origin;
-              nr.ray.direction = bs.wi;
-              nr.ray.tfar = kInf;
-              next_rays.push_back(nr);
-              s.next.push_back(q);
-            } else {
-              s.next.push_back(q);
-              s.next.back().pixel = -1 - p.pixel;  // finished: radiance goes to the pixel after NEE
-              next_rays.push_back(RayHit{});
-            }
-          }
-          scene.occluded(s.shadow, /*coherent=*/false);
-          count.shadow_rays += s.shadow.size();
-          // Settle NEE contributions onto this bounce's paths, in a fixed order.
-          std::vector<glm::vec3> add(s.paths.size(), glm::vec3(0.0f));
-          for (std::size_t j = 0; j < s.pending.size(); ++j) {
-            if (s.shadow[j].tfar >= 0.0f) add[static_cast<std::size_t>(s.pending[j].path)] += s.pending[j].value;
-          }
-          // Map: path i of this bounce -> its continuation (if it hit something) in s.next.
-          std::vector<Path> alive_paths;
-          std::vector<RayHit> alive_rays;
-          std::size_t ni = 0;
-          for (std::size_t i = 0; i < s.paths.size(); ++i) {
-            if (s.rays[i].hit.geom_id == kNoHit) continue;  // already added to the pixel
-            Path& q = s.next[ni];
-            q.radiance += add[i];
-            if (q.pixel < 0) {
-              film.sum[static_cast<std::size_t>(-1 - q.pixel)] += q.radiance;
-            } else {
-              alive_paths.push_back(q);
-              alive_rays.push_back(next_rays[ni]);
-            }
-            ++ni;
-          }
-          s.paths.swap(alive_paths);
-          s.rays.swap(alive_rays);
-        }
+  for_each_tile(width, height, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
+    TileFilm& film = s.film;
+    film.begin(x0, y0, width, height);
+    const auto n = film.pixels.size();
+    for (int sample = 0; sample < spp; ++sample) {
+      const auto si = static_cast<std::uint32_t>(sample);
+      auto u = [&](const Path& p, std::uint32_t dim) {
+        const glm::ivec2 px = film.pixels[static_cast<std::size_t>(p.pixel)];
+        return sample_value(settings.frame, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, dim);
+      };
+      s.paths.assign(n, Path{});
+      s.rays.resize(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        Path& p = s.paths[k];
+        p.pixel = static_cast<int>(k);
+        RayHit& r = s.rays[k];
+        r = RayHit{};
+        r.ray.origin = origin;
+        r.ray.direction = camera.direction(static_cast<float>(film.pixels[k].x) + u(p, 0), static_cast<float>(film.pixels[k].y) + u(p, 1));
+        r.ray.tfar = kInf;
       }
-
-      film.write(image, spp, aovs);
+      for (int bounce = 0; !s.paths.empty(); ++bounce) {
+        scene.intersect(s.rays, /*coherent=*/bounce == 0);
+        count.camera_rays += s.rays.size();
+        s.shadow.clear();
+        s.pending.clear();
+        s.next.clear();
+        const std::uint32_t dim = 2 + kDimsPerBounce * static_cast<std::uint32_t>(bounce);
+        std::vector<RayHit> next_rays;
+        next_rays.reserve(s.rays.size());
+        for (std::size_t i = 0; i < s.paths.size(); ++i) {
+          Path& p = s.paths[i];
+          const RayHit& r = s.rays[i];
+          const glm::vec3 dir = r.ray.direction;
+          const auto pk = static_cast<std::size_t>(p.pixel);
+          if (r.hit.geom_id == kNoHit) {
+            if (bounce == 0) {
+              p.radiance += background_radiance(desc.sky, desc.sun, dir);
+            } else {
+              // The sky was also sampled by next-event estimation: MIS weight of the BSDF sample.
+              const float pdf_light = std::max(glm::dot(p.prev_normal, dir), 0.0f) / kPi;
+              const float w = p.prev_pdf * p.prev_pdf / (p.prev_pdf * p.prev_pdf + pdf_light * pdf_light);
+              p.radiance += p.throughput * sky_radiance(desc.sky, desc.sun, dir) * w;
+            }
+            film.sum[pk] += p.radiance;
+            continue;
+          }
+          const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled);
+          p.radiance += p.throughput * sp.emission;
+          if (bounce == 0) {
+            film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
+          }
+          const Bsdf bsdf(sp, -dir);
+          auto shadow_ray = [&](const glm::vec3& wi, float tfar, const glm::vec3& value) {
+            if (!(value.x + value.y + value.z > 0.0f) || glm::dot(sp.ng, wi) <= 0.0f) return;
+            Ray ray;
+            ray.origin = sp.origin;
+            ray.direction = wi;
+            ray.tfar = tfar;
+            s.shadow.push_back(ray);
+            s.pending.push_back({static_cast<int>(i), value});
+          };
+          // Sun.
+          if (sun_on) {
+            const glm::vec3 wi = cone_direction(sun_dir, sun_cos_max, u(p, dim), u(p, dim + 1));
+            shadow_ray(wi, kInf, p.throughput * bsdf.eval(wi) * desc.sun.irradiance);
+          }
+          // Punctual lights.
+          for (const Light& light : desc.lights) {
+            glm::vec3 wi, e;
+            float tfar;
+            if (light_incidence(light, sp.origin, wi, tfar, e)) shadow_ray(wi, tfar, p.throughput * bsdf.eval(wi) * e);
+          }
+          // Sky, by a cosine sample, MIS-weighted against BSDF sampling.
+          {
+            const glm::vec3 wi = cosine_direction(sp.ns, u(p, dim + 2), u(p, dim + 3));
+            const float pdf_light = std::max(glm::dot(sp.ns, wi), 0.0f) / kPi;
+            if (pdf_light > 0.0f) {
+              const float pdf_bsdf = bsdf.pdf(wi);
+              const float w = pdf_light * pdf_light / (pdf_light * pdf_light + pdf_bsdf * pdf_bsdf);
+              shadow_ray(wi, kInf, p.throughput * bsdf.eval(wi) * sky_radiance(desc.sky, desc.sun, wi) * (w / pdf_light));
+            }
+          }
+          // Continue the path.
+          bool alive = bounce < max_bounces;
+          BsdfSample bs;
+          if (alive) {
+            bs = bsdf.sample(u(p, dim + 4), u(p, dim + 5), u(p, dim + 6));
+            alive = bs.pdf > 0.0f && glm::dot(sp.ng, bs.wi) > 0.0f;
+          }
+          Path q = p;
+          if (alive) {
+            q.throughput *= bs.weight;
+            if (bounce >= 3) {
+              const float survive = std::min(std::max({q.throughput.x, q.throughput.y, q.throughput.z}), 0.95f);
+              if (!(u(p, dim + 7) < survive)) alive = false;
+              else q.throughput /= survive;
+            }
+          }
+          // Pending shadow contributions refer to path i of this bounce; radiance is settled
+          // below, before paths are compacted.
+          if (alive) {
+            q.prev_pdf = bs.pdf;
+            q.prev_normal = sp.ns;
+            q.travelled = p.travelled + r.ray.tfar;
+            RayHit nr{};
+            nr.ray.origin = sp.origin;
+            nr.ray.direction = bs.wi;
+            nr.ray.tfar = kInf;
+            next_rays.push_back(nr);
+            s.next.push_back(q);
+          } else {
+            s.next.push_back(q);
+            s.next.back().pixel = -1 - p.pixel;  // finished: radiance goes to the pixel after NEE
+            next_rays.push_back(RayHit{});
+          }
+        }
+        scene.occluded(s.shadow, /*coherent=*/false);
+        count.shadow_rays += s.shadow.size();
+        // Settle NEE contributions onto this bounce's paths, in a fixed order.
+        std::vector<glm::vec3> add(s.paths.size(), glm::vec3(0.0f));
+        for (std::size_t j = 0; j < s.pending.size(); ++j) {
+          if (s.shadow[j].tfar >= 0.0f) add[static_cast<std::size_t>(s.pending[j].path)] += s.pending[j].value;
+        }
+        // Map: path i of this bounce -> its continuation (if it hit something) in s.next.
+        std::vector<Path> alive_paths;
+        std::vector<RayHit> alive_rays;
+        std::size_t ni = 0;
+        for (std::size_t i = 0; i < s.paths.size(); ++i) {
+          if (s.rays[i].hit.geom_id == kNoHit) continue;  // already added to the pixel
+          Path& q = s.next[ni];
+          q.radiance += add[i];
+          if (q.pixel < 0) {
+            film.sum[static_cast<std::size_t>(-1 - q.pixel)] += q.radiance;
+          } else {
+            alive_paths.push_back(q);
+            alive_rays.push_back(next_rays[ni]);
+          }
+          ++ni;
+        }
+        s.paths.swap(alive_paths);
+        s.rays.swap(alive_rays);
+      }
     }
+
+    film.write(image, spp, aovs);
   });
   combine_stats(counts, stats);
   return image;

@@ -15,7 +15,10 @@
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include <vector>
 
@@ -61,6 +64,21 @@ struct TileFilm {
                    const glm::vec3& albedo_value);
   void write(Image& image, int spp, const AovSet& aovs) const;
 };
+
+// Runs fn(x0, y0, scratch, counts) for every kTileSize tile of a width x height image, tiles in
+// parallel with TBB; scratch and counts are the calling thread's own.
+template <typename Scratch, typename Fn>
+void for_each_tile(int width, int height, tbb::enumerable_thread_specific<Scratch>& scratch,
+                   tbb::combinable<FrameStats>& counts, Fn&& fn) {
+  const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
+    Scratch& s = scratch.local();
+    FrameStats& count = counts.local();
+    for (int tile = range.begin(); tile != range.end(); ++tile) {
+      fn((tile % tiles_x) * kTileSize, (tile / tiles_x) * kTileSize, s, count);
+    }
+  });
+}
 
 // An image of the camera's size with the requested AOV planes allocated (depth at +inf).
 Image make_image(int width, int height, const AovSet& aovs);
