@@ -202,6 +202,7 @@ Pose CameraRig::pose(double t) const {
   const double u = motion_.param_at(p.distance);
   p.position = motion_.arc_length().curve().position(u);
   p.fov_y_rad = std::clamp(fov_.value(t), 1e-6, 3.14159);
+  p.ortho_height = spec_.ortho_height;
   glm::dquat q = spec_.look.mode == LookSpec::Mode::kKeys ? keys_.value(t) : frame(t, p.distance, u, p.position);
   if (!roll_.empty()) {
     const double roll = roll_.value(t);

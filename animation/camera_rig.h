@@ -91,6 +91,9 @@ struct RigSpec {
   double fov_y_rad = 0.872664625997164788;  // 50 degrees; used when fov_keys is empty
   std::vector<glm::dvec2> fov_keys;         // (t, radians) keys, Catmull-Rom in time
   std::vector<glm::dvec2> roll_keys;        // (t, radians) keys, Catmull-Rom in time
+  // > 0: an orthographic camera seeing this many metres from the bottom to the top of the
+  // image (fov unused); 0: perspective.
+  double ortho_height = 0.0;
 };
 
 // Camera state at one instant. orientation is camera-to-world; the camera looks down its -z.
@@ -100,6 +103,7 @@ struct Pose {
   glm::dvec3 position{0.0};
   glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
   double fov_y_rad = 0.872664625997164788;
+  double ortho_height = 0.0;  // RigSpec::ortho_height (> 0: orthographic, metres)
 
   glm::dvec3 forward() const { return orientation * glm::dvec3(0.0, 0.0, -1.0); }
   glm::dvec3 up() const { return orientation * glm::dvec3(0.0, 1.0, 0.0); }

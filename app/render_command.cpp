@@ -140,7 +140,7 @@ int run_render(const RenderOptions& opt) {
   for (int f = first; f <= last; ++f) {
     const double t = shot.frame_time(f);
     const animation::Pose pose = rig.pose(t);
-    const renderer::Camera camera(pose.position, pose.orientation, pose.fov_y_rad, out.width, out.height);
+    const renderer::Camera camera = scenes::shot_camera(shot, pose);
     const renderer::Image image =
         renderer::render_frame(scene, camera, {.integrator = integrator, .spp = out.spp, .frame = static_cast<std::uint32_t>(f), .max_bounces = out.max_bounces, .aovs = aovs});
     renderer::write_exr(out.dir / scenes::frame_file_name(out.name, f), image,

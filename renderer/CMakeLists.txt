@@ -8,6 +8,7 @@ add_library(flythrough_renderer
   exr_writer.cpp
   contact_sheet.cpp
   texture.cpp
+  mesh_ops.cpp
   shading.cpp
   path_tracer.cpp
   atomic_file.cpp)

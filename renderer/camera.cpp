@@ -21,9 +21,26 @@ Camera::Camera(const glm::dvec3& position, const glm::dquat& orientation, double
   du_ = glm::vec3(right * (2.0 * tx / width_));
   dv_ = glm::vec3(-up * (2.0 * ty / height_));
   d0_ = glm::vec3(forward - right * tx + up * ty);
+  forward_ = glm::vec3(forward);
 }
 
-glm::vec3 Camera::direction(float x, float y) const { return glm::normalize(x * du_ + y * dv_ + d0_); }
+Camera Camera::orthographic(const glm::dvec3& position, const glm::dquat& orientation, double height_m, int width, int height) {
+  Camera c(position, orientation, 0.5, width, height);
+  c.ortho_ = true;
+  c.tan_half_y_ = 0.0;
+  c.half_height_ = 0.5 * std::max(height_m, 1e-9);
+  const glm::dvec3 right = c.orientation_ * glm::dvec3(1, 0, 0);
+  const glm::dvec3 up = c.orientation_ * glm::dvec3(0, 1, 0);
+  const double hx = c.half_height_ * c.aspect_, hy = c.half_height_;
+  c.du_ = glm::vec3(right * (2.0 * hx / c.width_));
+  c.dv_ = glm::vec3(-up * (2.0 * hy / c.height_));
+  c.d0_ = glm::vec3(position - right * hx + up * hy);
+  return c;
+}
+
+glm::vec3 Camera::origin(float x, float y) const { return ortho_ ? x * du_ + y * dv_ + d0_ : glm::vec3(position_); }
+
+glm::vec3 Camera::direction(float x, float y) const { return ortho_ ? forward_ : glm::normalize(x * du_ + y * dv_ + d0_); }
 
 glm::dmat4 Camera::camera_from_world() const {
   const glm::dmat4 world_from_camera = glm::translate(glm::dmat4(1.0), position_) * glm::mat4_cast(orientation_);
@@ -31,6 +48,17 @@ glm::dmat4 Camera::camera_from_world() const {
 }
 
 glm::dmat4 Camera::ndc_from_world() const {
+  if (ortho_) {
+    // Affine: x_ndc = 0.5 x / (h aspect) + 0.5, y_ndc = -0.5 y / h + 0.5, z_ndc = z, w = 1.
+    glm::dmat4 o(0.0);
+    o[0][0] = 0.5 / (half_height_ * aspect_);
+    o[3][0] = 0.5;
+    o[1][1] = -0.5 / half_height_;
+    o[3][1] = 0.5;
+    o[2][2] = 1.0;
+    o[3][3] = 1.0;
+    return o * camera_from_world();
+  }
   // Rows (math notation) of the projective map from camera space, w = -z:
   //   x_ndc w = 0.5 x / (tan_y aspect) + 0.5 (-z)
   //   y_ndc w = -0.5 y / tan_y + 0.5 (-z)
@@ -47,6 +75,10 @@ glm::dmat4 Camera::ndc_from_world() const {
 
 std::optional<glm::dvec2> Camera::project(const glm::dvec3& world) const {
   const glm::dvec4 c = camera_from_world() * glm::dvec4(world, 1.0);
+  if (ortho_) {
+    if (!(c.z <= 0.0)) return std::nullopt;
+    return glm::dvec2((c.x / (half_height_ * aspect_) + 1.0) * 0.5 * width_, (1.0 - c.y / half_height_) * 0.5 * height_);
+  }
   if (!(c.z < 0.0)) return std::nullopt;
   const double sx = c.x / (-c.z) / (tan_half_y_ * aspect_);
   const double sy = c.y / (-c.z) / tan_half_y_;

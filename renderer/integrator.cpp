@@ -89,11 +89,10 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const int sky_n = std::max(settings.sky_samples, 0);
   const glm::vec3 sun_dir = glm::normalize(desc.sun.direction);
   const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
-  const glm::vec3 origin = camera.position();
 
   const AovSet& aovs = settings.aovs;
   const glm::vec3 forward = camera.forward();
-  const float pixel_angle = camera.pixel_angle();
+  const float pixel_angle = camera.pixel_angle(), pixel_size = camera.pixel_size();
   const bool sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
   Image image = make_image(width, height, aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;
@@ -115,7 +114,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         const float jy = sample_value(settings.frame, upx, upy, si, kDimPixel + 1);
         RayHit& r = s.camera[static_cast<std::size_t>(k)];
         r = RayHit{};
-        r.ray.origin = origin;
+        r.ray.origin = camera.origin(static_cast<float>(px) + jx, static_cast<float>(py) + jy);
         r.ray.direction = camera.direction(static_cast<float>(px) + jx, static_cast<float>(py) + jy);
         r.ray.tnear = 0.0f;
         r.ray.tfar = kInf;
@@ -136,7 +135,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           film.sum[static_cast<std::size_t>(k)] += background_radiance(desc.sky, desc.sun, dir);
           continue;
         }
-        const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f);
+        const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f, pixel_size);
         const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin;
         film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, ns,
                          sp.albedo);

@@ -56,8 +56,8 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   const glm::vec3 sun_dir = glm::normalize(desc.sun.direction);
   const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
   const bool sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
-  const glm::vec3 origin = camera.position(), forward = camera.forward();
-  const float pixel_angle = camera.pixel_angle();
+  const glm::vec3 forward = camera.forward();
+  const float pixel_angle = camera.pixel_angle(), pixel_size = camera.pixel_size();
   const AovSet& aovs = settings.aovs;
 
   Image image = make_image(width, height, aovs);
@@ -81,8 +81,9 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
         p.pixel = static_cast<int>(k);
         RayHit& r = s.rays[k];
         r = RayHit{};
-        r.ray.origin = origin;
-        r.ray.direction = camera.direction(static_cast<float>(film.pixels[k].x) + u(p, 0), static_cast<float>(film.pixels[k].y) + u(p, 1));
+        const float cx = static_cast<float>(film.pixels[k].x) + u(p, 0), cy = static_cast<float>(film.pixels[k].y) + u(p, 1);
+        r.ray.origin = camera.origin(cx, cy);
+        r.ray.direction = camera.direction(cx, cy);
         r.ray.tfar = kInf;
       }
       for (int bounce = 0; !s.paths.empty(); ++bounce) {
@@ -111,7 +112,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             film.sum[pk] += p.radiance;
             continue;
           }
-          const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled);
+          const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled, pixel_size);
           p.radiance += p.throughput * sp.emission;
           if (bounce == 0) {
             film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);

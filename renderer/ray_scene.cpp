@@ -28,10 +28,11 @@ struct AlphaData {
 float coverage_at(const AlphaData& a, unsigned prim, float u, float v) {
   float alpha = a.material->base_alpha;
   if (a.texture) {
-    const std::vector<glm::vec2>& uvs = a.material->base_color_uv == 1 ? a.mesh->uv1 : a.mesh->uv0;
+    const TextureRef& ref = a.material->base_color_map;
+    const std::vector<glm::vec2>& uvs = ref.uv == 1 ? a.mesh->uv1 : a.mesh->uv0;
     if (!uvs.empty() && prim < a.mesh->triangles.size()) {
       const glm::uvec3 t = a.mesh->triangles[prim];
-      alpha *= a.texture->sample((1.0f - u - v) * uvs[t.x] + u * uvs[t.y] + v * uvs[t.z], 0.0f).a;
+      alpha *= a.texture->sample(ref.apply((1.0f - u - v) * uvs[t.x] + u * uvs[t.y] + v * uvs[t.z]), 0.0f).a;
     }
   }
   return alpha;
@@ -133,8 +134,9 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
     std::memcpy(t, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
     if (m.material < desc_.materials.size() && desc_.materials[m.material].alpha_mode != Material::Alpha::kOpaque) {
       const Material& mat = desc_.materials[m.material];
-      const bool textured = mat.base_color_texture >= 0 && static_cast<std::size_t>(mat.base_color_texture) < desc_.textures.size();
-      impl_->alpha.push_back({&m, &mat, textured ? &desc_.textures[static_cast<std::size_t>(mat.base_color_texture)] : nullptr});
+      const int tex = mat.base_color_map.texture;
+      const bool textured = tex >= 0 && static_cast<std::size_t>(tex) < desc_.textures.size();
+      impl_->alpha.push_back({&m, &mat, textured ? &desc_.textures[static_cast<std::size_t>(tex)] : nullptr});
       rtcSetGeometryUserData(g, &impl_->alpha.back());
       rtcSetGeometryIntersectFilterFunction(g, &alpha_filter);
       rtcSetGeometryOccludedFilterFunction(g, &alpha_filter);

@@ -11,8 +11,10 @@
 #include "renderer/texture.h"
 
 #include <glm/vec2.hpp>
+#include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -28,6 +30,19 @@ enum class Pattern : std::uint8_t {
   kWindows,  // on vertical faces: windows of secondary_color on a `scale` x `scale_y` grid
 };
 
+// A material's use of one texture: which image, which uv set of the mesh, and the affine uv
+// transform of glTF's KHR_texture_transform, uv' = transform x (u, v, 1) (column vectors;
+// identity by default). The MIP footprint follows the transformed uvs.
+struct TextureRef {
+  int texture = -1;  // index into SceneDesc::textures; -1 (or out of range): no texture
+  int uv = 0;        // 0: Mesh::uv0, 1: Mesh::uv1
+  glm::mat3 transform{1.0f};
+
+  glm::vec2 apply(const glm::vec2& uv_in) const { return glm::vec2(transform * glm::vec3(uv_in, 1.0f)); }
+  // A uv difference (derivative) through the linear part only.
+  glm::vec2 apply_delta(const glm::vec2& d) const { return glm::vec2(transform * glm::vec3(d, 0.0f)); }
+};
+
 struct Material {
   glm::vec3 base_color{0.8f, 0.8f, 0.8f};  // albedo in [0, 1]
   Pattern pattern = Pattern::kSolid;
@@ -36,22 +51,20 @@ struct Material {
   float scale_y = 1.0f;     // metres (kWindows storey height)
   float line_width = 0.1f;  // metres (kGrid), or window fraction of a cell (kWindows)
   float offset = 0.0f;      // metres: kGrid lines sit at x, z = offset + k * scale
-  // Base colour texture (index into SceneDesc::textures, -1 for none), multiplied with
-  // base_color, looked up with the mesh's uv set `base_color_uv` (0 or 1).
-  int base_color_texture = -1;
-  int base_color_uv = 0;
+  // Base colour texture (alpha: coverage), multiplied with base_color.
+  TextureRef base_color_map{};
   // Used by the `path` integrator (see shading.h); the defaults make a pure Lambert surface.
   float metallic = 0.0f;   // [0, 1]
   float roughness = 1.0f;  // [0, 1], GGX alpha = roughness^2
   float specular = 0.0f;   // [0, 1], dielectric reflectance scale (glTF materials: 1)
-  // Further glTF maps (texture index or -1, with their uv set 0 or 1):
-  int metallic_roughness_texture = -1, metallic_roughness_uv = 0;  // G: roughness, B: metallic (linear)
-  int normal_texture = -1, normal_uv = 0;                          // tangent-space normal map
+  // Further glTF maps:
+  TextureRef metallic_roughness_map{};  // G: roughness, B: metallic (linear)
+  TextureRef normal_map{};              // tangent-space normal map (see Mesh::tangents)
   float normal_scale = 1.0f;
-  int occlusion_texture = -1, occlusion_uv = 0;                    // R: ambient occlusion (linear)
+  TextureRef occlusion_map{};           // R: ambient occlusion (linear)
   float occlusion_strength = 1.0f;
-  glm::vec3 emissive{0.0f};                                        // radiance (factor x strength)
-  int emissive_texture = -1, emissive_uv = 0;                      // sRGB, multiplies `emissive`
+  glm::vec3 emissive{0.0f};           // radiance (factor x strength)
+  TextureRef emissive_map{};            // sRGB, multiplies `emissive`
   // Coverage (glTF alpha modes): alpha = base_alpha x the base colour texture's alpha.
   // kMask: surfaces with alpha < alpha_cutoff are not hit; kBlend: a ray passes with
   // probability 1 - alpha (stochastic transparency, a hash of the ray and triangle: deterministic).
@@ -68,6 +81,12 @@ struct Mesh {
   std::vector<glm::vec3> normals;
   std::vector<glm::uvec3> triangles;
   std::vector<glm::vec2> uv0, uv1;  // texture coordinates per position (optional)
+  // Tangent frame for normal maps (optional; one per position when given): xyz the unit
+  // tangent along +u of the normal map's uv set, w = +-1 the handedness, bitangent =
+  // w x cross(normal, tangent), pointing up the normal map's image (towards -v; glTF's TANGENT
+  // convention, in which a normal map's green channel points up the image). Empty: normal maps use each
+  // triangle's tangent frame from its uv derivatives.
+  std::vector<glm::vec4> tangents;
   std::uint32_t material = 0;  // index into SceneDesc::materials
   // A prototype is not drawn by itself; its positions and normals are in object space and it
   // appears through SceneDesc::instances (an Embree instance each, sharing one BVH).

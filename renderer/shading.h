@@ -38,9 +38,11 @@ struct SurfacePoint {
   std::uint32_t object = 0;  // object id (see SceneDesc::triangle_count's note)
 };
 
-// Shading data of a hit of `r` (which must have hit). footprint_angle: radians per pixel, times
-// the distance travelled before this ray, gives the texture filter width.
-SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before);
+// Shading data of a hit of `r` (which must have hit). The texture filter width at the hit is
+// pixel_size + pixel_angle x (distance_before + r's hit distance), metres: pixel_angle in
+// radians per pixel (Camera::pixel_angle), pixel_size the orthographic pixel width
+// (Camera::pixel_size, 0 for pinhole), distance_before what the path travelled before `r`.
+SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before, float pixel_size = 0.0f);
 
 // Orthonormal basis around unit n; directions about n.
 void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b);

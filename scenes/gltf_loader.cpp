@@ -1,5 +1,6 @@
 #include "scenes/gltf_loader.h"
 
+#include "renderer/mesh_ops.h"
 #include "scenes/error.h"
 
 #include <glm/geometric.hpp>
@@ -192,7 +193,9 @@ void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
   desc.textures.insert(desc.textures.end(), g.textures.begin(), g.textures.end());
   desc.lights.insert(desc.lights.end(), g.lights.begin(), g.lights.end());
   for (renderer::Material m : g.materials) {
-    if (m.base_color_texture >= 0) m.base_color_texture += tex_base;
+    for (renderer::TextureRef* ref : {&m.base_color_map, &m.metallic_roughness_map, &m.normal_map, &m.occlusion_map, &m.emissive_map}) {
+      if (ref->texture >= 0) ref->texture += tex_base;
+    }
     desc.materials.push_back(m);
   }
   for (renderer::Mesh m : g.meshes) {
@@ -254,8 +257,32 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     slot = static_cast<int>(out.desc.textures.size()) - 1;
     return slot;
   };
+  // A texture reference: image, uv set and KHR_texture_transform (uv' = T(offset) R(rotation)
+  // S(scale) uv; its texCoord overrides the reference's). R turns the uvs counter-clockwise in
+  // glTF's v-down uv space, u' = cos u + sin v, v' = -sin u + cos v: what the sample model
+  // TextureTransformTest, Blender and Babylon.js do (the extension's GLSL listing has the
+  // transpose; KhronosGroup/glTF issue 1563).
+  auto texture_ref = [&](const auto& info, bool srgb) {
+    renderer::TextureRef ref;
+    ref.texture = texture(info.index, srgb);
+    ref.uv = info.texCoord == 1 ? 1 : 0;
+    if (info.texCoord > 1) out.warnings.push_back("a texture uses TEXCOORD_" + std::to_string(info.texCoord) + "; only sets 0 and 1 are read, using 0");
+    if (const auto tt = info.extensions.find("KHR_texture_transform"); tt != info.extensions.end() && tt->second.IsObject()) {
+      const tinygltf::Value& v = tt->second;
+      auto num = [](const tinygltf::Value& x, double d) { return x.IsNumber() ? x.GetNumberAsDouble() : d; };
+      const double rot = v.Has("rotation") ? num(v.Get("rotation"), 0.0) : 0.0;
+      glm::dvec2 off(0.0), sc(1.0);
+      if (v.Has("offset") && v.Get("offset").IsArray() && v.Get("offset").ArrayLen() == 2) off = {num(v.Get("offset").Get(0), 0), num(v.Get("offset").Get(1), 0)};
+      if (v.Has("scale") && v.Get("scale").IsArray() && v.Get("scale").ArrayLen() == 2) sc = {num(v.Get("scale").Get(0), 1), num(v.Get("scale").Get(1), 1)};
+      if (v.Has("texCoord") && v.Get("texCoord").IsInt()) ref.uv = v.Get("texCoord").GetNumberAsInt() == 1 ? 1 : 0;
+      const glm::dmat3 T(1, 0, 0, 0, 1, 0, off.x, off.y, 1);
+      const glm::dmat3 R(std::cos(rot), -std::sin(rot), 0, std::sin(rot), std::cos(rot), 0, 0, 0, 1);
+      const glm::dmat3 S(sc.x, 0, 0, 0, sc.y, 0, 0, 0, 1);
+      ref.transform = glm::mat3(T * R * S);
+    }
+    return ref;
+  };
   // Materials: one per glTF material, plus the default at the end.
-  std::vector<glm::dmat3> uv_transform(model.materials.size(), glm::dmat3(1.0));
   for (std::size_t mi = 0; mi < model.materials.size(); ++mi) {
     const tinygltf::Material& m = model.materials[mi];
     renderer::Material mat;
@@ -269,17 +296,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     mat.metallic = static_cast<float>(std::clamp(m.pbrMetallicRoughness.metallicFactor, 0.0, 1.0));
     mat.roughness = static_cast<float>(std::clamp(m.pbrMetallicRoughness.roughnessFactor, 0.0, 1.0));
     mat.specular = 1.0f;  // glTF's dielectric: F0 = 0.04
-    const tinygltf::TextureInfo& info = m.pbrMetallicRoughness.baseColorTexture;
-    mat.base_color_texture = texture(info.index, true);
-    mat.base_color_uv = info.texCoord == 1 ? 1 : 0;
-    const tinygltf::TextureInfo& mr = m.pbrMetallicRoughness.metallicRoughnessTexture;
-    mat.metallic_roughness_texture = texture(mr.index, false);
-    mat.metallic_roughness_uv = mr.texCoord == 1 ? 1 : 0;
-    mat.normal_texture = texture(m.normalTexture.index, false);
-    mat.normal_uv = m.normalTexture.texCoord == 1 ? 1 : 0;
+    mat.base_color_map = texture_ref(m.pbrMetallicRoughness.baseColorTexture, true);
+    mat.metallic_roughness_map = texture_ref(m.pbrMetallicRoughness.metallicRoughnessTexture, false);
+    mat.normal_map = texture_ref(m.normalTexture, false);
     mat.normal_scale = static_cast<float>(m.normalTexture.scale);
-    mat.occlusion_texture = texture(m.occlusionTexture.index, false);
-    mat.occlusion_uv = m.occlusionTexture.texCoord == 1 ? 1 : 0;
+    mat.occlusion_map = texture_ref(m.occlusionTexture, false);
     mat.occlusion_strength = static_cast<float>(std::clamp(m.occlusionTexture.strength, 0.0, 1.0));
     double strength = 1.0;
     if (const auto es = m.extensions.find("KHR_materials_emissive_strength"); es != m.extensions.end() && es->second.Has("emissiveStrength")) {
@@ -289,22 +310,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       mat.emissive = glm::vec3(static_cast<float>(m.emissiveFactor[0] * strength), static_cast<float>(m.emissiveFactor[1] * strength),
                                static_cast<float>(m.emissiveFactor[2] * strength));
     }
-    mat.emissive_texture = texture(m.emissiveTexture.index, true);
-    mat.emissive_uv = m.emissiveTexture.texCoord == 1 ? 1 : 0;
-    // KHR_texture_transform: uv' = T(offset) R(rotation) S(scale) uv, baked into the uvs below.
-    if (const auto tt = info.extensions.find("KHR_texture_transform"); tt != info.extensions.end() && tt->second.IsObject()) {
-      const tinygltf::Value& v = tt->second;
-      auto num = [](const tinygltf::Value& x, double d) { return x.IsNumber() ? x.GetNumberAsDouble() : d; };
-      const double rot = v.Has("rotation") ? num(v.Get("rotation"), 0.0) : 0.0;
-      glm::dvec2 off(0.0), sc(1.0);
-      if (v.Has("offset") && v.Get("offset").IsArray() && v.Get("offset").ArrayLen() == 2) off = {num(v.Get("offset").Get(0), 0), num(v.Get("offset").Get(1), 0)};
-      if (v.Has("scale") && v.Get("scale").IsArray() && v.Get("scale").ArrayLen() == 2) sc = {num(v.Get("scale").Get(0), 1), num(v.Get("scale").Get(1), 1)};
-      if (v.Has("texCoord") && v.Get("texCoord").IsInt()) mat.base_color_uv = v.Get("texCoord").GetNumberAsInt() == 1 ? 1 : 0;
-      const glm::dmat3 T(1, 0, 0, 0, 1, 0, off.x, off.y, 1);
-      const glm::dmat3 R(std::cos(rot), -std::sin(rot), 0, std::sin(rot), std::cos(rot), 0, 0, 0, 1);
-      const glm::dmat3 S(sc.x, 0, 0, 0, sc.y, 0, 0, 0, 1);
-      uv_transform[mi] = T * R * S;
-    }
+    mat.emissive_map = texture_ref(m.emissiveTexture, true);
     out.desc.materials.push_back(mat);
   }
   const auto default_material = static_cast<std::uint32_t>(out.desc.materials.size());
@@ -426,6 +432,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
         if (r.count(n_it->second) != nv) throw InputError(name, pwhere + ".attributes.NORMAL", "count differs from POSITION's");
         nrm = r.floats(n_it->second, 3);
       }
+      std::vector<float> tan;
+      if (const auto t_it = prim.attributes.find("TANGENT"); t_it != prim.attributes.end()) {
+        if (r.count(t_it->second) != nv) throw InputError(name, pwhere + ".attributes.TANGENT", "count differs from POSITION's");
+        tan = r.floats(t_it->second, 4);
+      }
       std::vector<float> uv[2];
       for (int set = 0; set < 2; ++set) {
         const auto t_it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
@@ -467,12 +478,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
         const glm::dvec4 p = xf * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0);
         m.positions[k] = glm::vec3(p);
       }
-      const glm::dmat3 uvt = m.material < uv_transform.size() ? uv_transform[m.material] : glm::dmat3(1.0);
       for (int set = 0; set < 2; ++set) {
         if (uv[set].empty()) continue;
         std::vector<glm::vec2>& dst = set == 0 ? m.uv0 : m.uv1;
         dst.resize(nv);
-        for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec2(uvt * glm::dvec3(uv[set][2 * k], uv[set][2 * k + 1], 1.0));
+        for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec2(uv[set][2 * k], uv[set][2 * k + 1]);
       }
       if (!nrm.empty()) {
         m.normals.resize(nv);
@@ -480,6 +490,17 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
           const glm::dvec3 n = normal_matrix * glm::dvec3(nrm[3 * k], nrm[3 * k + 1], nrm[3 * k + 2]);
           const double l = glm::length(n);
           m.normals[k] = l > 0.0 ? glm::vec3(n / l) : glm::vec3(0.0f);
+        }
+      }
+      if (!tan.empty() && !nrm.empty()) {
+        // Tangents are directions on the surface: the linear part of the transform; a mirroring
+        // transform flips the handedness (as it flips the winding).
+        m.tangents.resize(nv);
+        for (std::size_t k = 0; k < nv; ++k) {
+          const glm::dvec3 t = glm::dmat3(xf) * glm::dvec3(tan[4 * k], tan[4 * k + 1], tan[4 * k + 2]);
+          const double l = glm::length(t);
+          const float w = (tan[4 * k + 3] < 0.0f ? -1.0f : 1.0f) * (flip ? -1.0f : 1.0f);
+          m.tangents[k] = glm::vec4(l > 0.0 ? glm::vec3(t / l) : glm::vec3(1.0f, 0.0f, 0.0f), w);
         }
       }
       auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
@@ -495,6 +516,9 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       } else {
         for (std::size_t k = 1; k + 1 < idx.size(); ++k) tri(idx[0], idx[k], idx[k + 1]);
       }
+      // Normal maps without TANGENT: per-vertex tangents from the normal map's uvs (mesh_ops.h).
+      const renderer::TextureRef& nmap = out.desc.materials[m.material].normal_map;
+      if (m.tangents.empty() && nmap.texture >= 0) renderer::generate_tangents(m, nmap);
       m.prototype = instanced;
       if (instanced) {
         prototypes[static_cast<std::size_t>(node.mesh)].push_back(static_cast<std::uint32_t>(out.desc.meshes.size()));

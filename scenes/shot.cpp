@@ -367,6 +367,12 @@ animation::RigSpec parse_camera(const JsonObject& o) {
     r.fov_y_rad = fov * kDegToRad;
   }
   if (o.has("roll_deg")) r.roll_keys = parse_time_keys(o, "roll_deg", "degrees", [](double) { return std::string(); }, kDegToRad);
+  if (o.choice("projection", {"perspective", "orthographic"}, "perspective") == "orthographic") {
+    r.ortho_height = o.number("ortho_height", 10.0);
+    if (!(r.ortho_height > 0.0)) o.fail("ortho_height", "expected the orthographic view height in metres, > 0");
+  } else if (o.has("ortho_height")) {
+    o.fail("ortho_height", "only used with \"projection\": \"orthographic\"");
+  }
   o.finish();
   return r;
 }
@@ -578,7 +584,6 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras) {
   for (const GltfCamera& c : cameras) {
     names += (names.empty() ? "" : ", ") + c.name;
     if (c.name != name) continue;
-    if (!c.perspective) throw InputError(shot.source, "/scene/use_camera", "camera \"" + name + "\" is orthographic; this version renders perspective cameras only");
     animation::RigSpec& r = shot.camera;
     r.path = animation::PathSpec{};
     r.path.type = animation::PathType::kLinear;
@@ -588,11 +593,18 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras) {
     r.look.key_times = {0.0};
     r.look.quaternions = {c.orientation};
     r.fov_y_rad = c.yfov_rad;
+    r.ortho_height = c.perspective ? 0.0 : 2.0 * c.ymag;  // glTF ymag is the half height
     r.fov_keys.clear();
     r.roll_keys.clear();
     return;
   }
   throw InputError(shot.source, "/scene/use_camera", "no camera node named \"" + name + "\"; the scene has: " + (names.empty() ? "none" : names));
+}
+
+renderer::Camera shot_camera(const Shot& shot, const animation::Pose& pose) {
+  const int w = shot.output.width, h = shot.output.height;
+  if (pose.ortho_height > 0.0) return renderer::Camera::orthographic(pose.position, pose.orientation, pose.ortho_height, w, h);
+  return renderer::Camera(pose.position, pose.orientation, pose.fov_y_rad, w, h);
 }
 
 bool parse_aov_names(const std::vector<std::string>& names, std::vector<std::string>& out, std::string& error) {

@@ -13,6 +13,7 @@
 //     tolerance, table_size}};
 //   camera.timing {duration, ease, ease_in, ease_out} | {key_times} | {speed, duration};
 //   camera.look {mode focus + target | tangent}; camera.up {mode world + vector}; camera.fov_y;
+//     camera.projection perspective | orthographic (+ ortho_height, metres, default 10);
 //   output {dir, name, fps, resolution, spp, integrator, frames, aovs}.
 // Validation rules (each violation is an InputError naming the JSON pointer):
 //   - the document and every block are objects; unknown keys are errors (with a suggestion);
@@ -26,7 +27,7 @@
 //     duration; key_times: one per point (bezier: per on-curve point; closed: one more for the
 //     return), finite, >= 0, strictly increasing, not with an approximating bspline; speed: [t, v]
 //     keys, t >= 0 strictly increasing, v >= 0, optional duration > 0;
-//   - fov_y in (0, 180) degrees; up vector non-zero;
+//   - fov_y in (0, 180) degrees; up vector non-zero; ortho_height > 0 and only with orthographic;
 //   - output: fps in (0, 1000]; resolution [w, h] each in [1, 16384]; spp in [1, 65536];
 //     name contains one run of '#' and ends in ".exr"; frames [first, last] with first <= last;
 //     integrator "direct"; aovs: distinct names among depth, normal, albedo, id.
@@ -34,6 +35,7 @@
 #pragma once
 
 #include "animation/camera_rig.h"
+#include "renderer/camera.h"
 #include "renderer/scene_desc.h"
 
 #include <filesystem>
@@ -123,8 +125,8 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
 Shot default_shot();
 
 // For a shot with scene.use_camera: replaces shot.camera by a still camera at that glTF camera
-// node (position, orientation, vertical fov), keeping the shot's duration. Throws InputError
-// when no camera has that name or it is orthographic (not rendered by this version).
+// node (position, orientation, vertical fov, or an orthographic camera's 2 x ymag view
+// height), keeping the shot's duration. Throws InputError when no camera has that name.
 void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras);
 
 // "Just show me my model": a shot that flies once around an already loaded glTF scene in 6 s
@@ -132,6 +134,10 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras);
 // enough that the bounding sphere fits the frame (any scale), looking at that centre with world
 // up. Output to out/<file stem>/.
 Shot model_shot(const std::filesystem::path& model, const glm::dvec3& bounds_min, const glm::dvec3& bounds_max);
+
+// The renderer's camera for a pose of the shot (pinhole, or orthographic when
+// pose.ortho_height > 0) at the shot's output resolution.
+renderer::Camera shot_camera(const Shot& shot, const animation::Pose& pose);
 
 // Replaces the run of '#' in `pattern` by the zero-padded frame number ("frame.####.exr", 7 ->
 // "frame.0007.exr"); numbers wider than the run are written in full.

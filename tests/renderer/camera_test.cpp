@@ -74,5 +74,42 @@ TEST(Camera, ExrMatricesAgreeWithProjection) {
                                     glm::dvec3(cam.direction(320.0f, 180.0f))), 1e-3);  // +z forward
 }
 
+TEST(Camera, OrthographicRaysAreParallelAndStartOnTheImagePlane) {
+  const glm::dquat q = glm::normalize(glm::dquat(0.8, -0.2, 0.5, 0.1));
+  const Camera cam = Camera::orthographic({1, 2, 3}, q, 4.0, 200, 100);  // 4 m tall, 8 m wide
+  ASSERT_TRUE(cam.is_orthographic());
+  EXPECT_FLOAT_EQ(cam.pixel_size(), 0.04f);
+  EXPECT_EQ(cam.pixel_angle(), 0.0f);
+  const glm::dvec3 fwd = q * glm::dvec3(0, 0, -1), right = q * glm::dvec3(1, 0, 0), up = q * glm::dvec3(0, 1, 0);
+  // The image centre is the camera position; the top-left corner is 4 m left and 2 m up.
+  EXPECT_LT(glm::distance(glm::dvec3(cam.origin(100.0f, 50.0f)), glm::dvec3(1, 2, 3)), 1e-5);
+  EXPECT_LT(glm::distance(glm::dvec3(cam.origin(0.0f, 0.0f)), glm::dvec3(1, 2, 3) - 4.0 * right + 2.0 * up), 1e-5);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 100; ++i) {
+    const float x = static_cast<float>(u(rng) * 200), y = static_cast<float>(u(rng) * 100);
+    EXPECT_LT(glm::distance(glm::dvec3(cam.direction(x, y)), fwd), 1e-6);
+    // Every point along the ray projects back to the same pixel, at any depth.
+    for (double t : {0.5, 5.0, 50.0}) {
+      const auto px = cam.project(glm::dvec3(cam.origin(x, y)) + t * fwd);
+      ASSERT_TRUE(px);
+      EXPECT_NEAR(px->x, x, 2e-3);
+      EXPECT_NEAR(px->y, y, 2e-3);
+    }
+  }
+  EXPECT_FALSE(cam.project(glm::dvec3(1, 2, 3) - fwd));  // behind the image plane
+  // The EXR worldToNDC matrix (affine, w = 1) agrees with project().
+  float ndc[4][4];
+  exr_world_to_ndc(cam.ndc_from_world(), ndc);
+  const glm::dvec3 p = glm::dvec3(cam.origin(30.0f, 70.0f)) + 9.0 * fwd;
+  double v[4] = {0, 0, 0, 0};
+  const double in[4] = {p.x, p.y, p.z, 1.0};
+  for (int j = 0; j < 4; ++j)
+    for (int k = 0; k < 4; ++k) v[j] += in[k] * ndc[k][j];
+  EXPECT_NEAR(v[3], 1.0, 1e-6);
+  EXPECT_NEAR(v[0] / v[3] * 200.0, 30.0, 1e-2);
+  EXPECT_NEAR(v[1] / v[3] * 100.0, 70.0, 1e-2);
+}
+
 }  // namespace
 }  // namespace renderer

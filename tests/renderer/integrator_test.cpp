@@ -145,6 +145,35 @@ TEST(Integrator, AovsOfAFloorAtAKnownDistance) {
   EXPECT_TRUE(render_frame(scene, up, {.spp = 1}).depth.empty());
 }
 
+TEST(Integrator, OrthographicCamerasSeeObjectsAtTheSameSizeAtAnyDistance) {
+  // A 2 m wide white square facing +z, seen by orthographic cameras 6 m tall at 5 m and 50 m:
+  // it covers 2 / 6 of the image height either way, and depth is the distance along the axis.
+  SceneDesc d;
+  d.materials.push_back({.base_color = glm::vec3(1.0f)});
+  Mesh m;
+  m.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.meshes.push_back(m);
+  d.sky.type = Sky::Type::kConstant;
+  d.sky.constant = glm::vec3(0.0f);
+  d.sun.irradiance = glm::vec3(0.0f);
+  const RayScene scene(d);
+  RenderSettings s{.integrator = Integrator::kPreview, .spp = 1};
+  s.aovs.depth = true;
+  for (double distance : {5.0, 50.0}) {
+    const Camera cam = Camera::orthographic({0, 0, distance}, glm::dquat(1, 0, 0, 0), 6.0, 60, 60);
+    const Image img = render_frame(scene, cam, s);
+    int covered = 0;
+    for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+      if (!std::isinf(img.depth[i])) {
+        ++covered;
+        EXPECT_NEAR(img.depth[i], distance, 1e-5 * distance);
+      }
+    }
+    EXPECT_EQ(covered, 20 * 20) << "distance " << distance;  // 2 m = 20 pixels of 0.1 m
+  }
+}
+
 TEST(Integrator, PreviewIsAHeadlightWithoutSecondaryRays) {
   const SceneDesc d = floor_scene(glm::vec3(0.5f));
   const RayScene scene(d);

@@ -1,5 +1,7 @@
 #include "renderer/shading.h"
 
+#include "renderer/mesh_ops.h"
+
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
@@ -62,7 +64,7 @@ TEST(Bsdf, SamplingWeightsAgreeWithEvaluationAndConserveEnergy) {
 TEST(Shading, NormalMapTiltsTheShadingNormalAlongTheUvTangent) {
   SceneDesc d;
   Material m;
-  m.normal_texture = 0;
+  m.normal_map.texture = 0;
   d.materials.push_back(m);
   // One texel (0.75, 0.5, 0.75): tangent-space normal (0.5, 0, 0.5), 45 degrees towards +u.
   const std::vector<std::uint8_t> texel = {191, 128, 191, 255};
@@ -84,6 +86,111 @@ TEST(Shading, NormalMapTiltsTheShadingNormalAlongTheUvTangent) {
   const glm::vec3 want = glm::normalize(glm::vec3(1, 1, 0));
   EXPECT_NEAR(glm::dot(sp.ns, want), 1.0f, 2e-2f) << sp.ns.x << " " << sp.ns.y << " " << sp.ns.z;
   EXPECT_EQ(sp.ng, glm::vec3(0, 1, 0));
+}
+
+// The normal-map quad above, hit at uv (0.3 + 0.3, 0.3) = (0.6, 0.3).
+struct NormalMapQuad {
+  SceneDesc d;
+  RayHit r;
+  NormalMapQuad() {
+    Material m;
+    m.normal_map.texture = 0;
+    d.materials.push_back(m);
+    const std::vector<std::uint8_t> texel = {191, 128, 191, 255};
+    d.textures.push_back(Texture::from_8bit(1, 1, 4, texel, false, Wrap::kRepeat, Wrap::kRepeat));
+    Mesh quad;
+    quad.positions = {{0, 0, 0}, {1, 0, 0}, {1, 0, -1}, {0, 0, -1}};
+    quad.normals = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
+    quad.uv0 = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+    d.meshes.push_back(quad);
+    r.ray.origin = {0.6f, 1.0f, -0.3f};
+    r.ray.direction = {0, -1, 0};
+    r.ray.tfar = 1.0f;
+    r.hit.ng = {0, 1, 0};
+    r.hit.geom_id = 0;
+    r.hit.prim_id = 0;
+    r.hit.uv = {0.3f, 0.3f};
+  }
+  glm::vec3 shading_normal() const { return surface_at(d, r, 0.001f, 0.0f).ns; }
+};
+
+TEST(Shading, VertexTangentsOrientTheNormalMap) {
+  // TANGENT-style vertex tangents override the uv frame: +u along -z now.
+  NormalMapQuad q;
+  q.d.meshes[0].tangents.assign(4, glm::vec4(0, 0, -1, 1));
+  EXPECT_NEAR(glm::dot(q.shading_normal(), glm::normalize(glm::vec3(0, 1, -1))), 1.0f, 2e-2f);
+  // Generated tangents of the plain quad agree with the per-triangle uv frame (+x).
+  NormalMapQuad g;
+  ASSERT_TRUE(generate_tangents(g.d.meshes[0], g.d.materials[0].normal_map));
+  for (const glm::vec4& t : g.d.meshes[0].tangents) {
+    EXPECT_NEAR(t.x, 1.0f, 1e-6f);
+    EXPECT_EQ(t.w, -1.0f);  // bitangent (-v, up the image) runs along +z = -cross(+y, +x)
+  }
+  EXPECT_NEAR(glm::dot(g.shading_normal(), glm::normalize(glm::vec3(1, 1, 0))), 1.0f, 2e-2f);
+}
+
+TEST(Shading, NormalMapGreenPointsUpTheImage) {
+  // Texel (0.5, 0.75, 0.75): tangent-space (0, 0.5, 0.5), 45 degrees up the image: towards -v,
+  // which on this quad (v along -z) is +z; with and without generated tangents.
+  for (bool generated : {false, true}) {
+    NormalMapQuad q;
+    q.d.textures[0] = Texture::from_8bit(1, 1, 4, std::vector<std::uint8_t>{128, 191, 191, 255}, false, Wrap::kRepeat, Wrap::kRepeat);
+    if (generated) {
+      ASSERT_TRUE(generate_tangents(q.d.meshes[0], q.d.materials[0].normal_map));
+    }
+    EXPECT_NEAR(glm::dot(q.shading_normal(), glm::normalize(glm::vec3(0, 1, 1))), 1.0f, 2e-2f) << generated;
+  }
+}
+
+TEST(Shading, TextureTransformRotatesTheNormalMapFrame) {
+  // KHR_texture_transform rotation by 90 degrees: u' = v, so +u' runs along -z.
+  for (bool generated : {false, true}) {
+    NormalMapQuad q;
+    const float c = 0.0f, s = 1.0f;  // cos, sin of the rotation
+    q.d.materials[0].normal_map.transform = glm::mat3(c, -s, 0, s, c, 0, 0, 0, 1);
+    if (generated) {
+      ASSERT_TRUE(generate_tangents(q.d.meshes[0], q.d.materials[0].normal_map));
+    }
+    EXPECT_NEAR(glm::dot(q.shading_normal(), glm::normalize(glm::vec3(0, 1, -1))), 1.0f, 2e-2f) << generated;
+  }
+}
+
+TEST(Shading, TextureTransformAppliesToEveryMap) {
+  // A 2 x 1 data texture: texel centres at u = 0.25 (value 0.2) and 0.75 (value 0.8). The hit's
+  // uv is (0.25, 0.5); an offset of 0.5 in u moves every map's lookup to the other texel.
+  SceneDesc d;
+  const std::vector<float> texels = {0.2f, 0.2f, 0.2f, 1.0f, 0.8f, 0.8f, 0.8f, 1.0f};
+  d.textures.push_back(Texture::from_float(2, 1, 4, texels, Wrap::kRepeat, Wrap::kRepeat));
+  Mesh quad;
+  quad.positions = {{0, 0, 0}, {1, 0, 0}, {1, 0, -1}, {0, 0, -1}};
+  quad.uv0 = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.meshes.push_back(quad);
+  RayHit r;
+  r.ray.origin = {0.25f, 1.0f, -0.5f};
+  r.ray.direction = {0, -1, 0};
+  r.ray.tfar = 1.0f;
+  r.hit.geom_id = 0;
+  r.hit.prim_id = 1;            // triangle (0, 2, 3): uv = b1 (1, 1) + b2 (0, 1)
+  r.hit.uv = {0.25f, 0.25f};    // b0 = 0.5: uv = (0.25, 0.5)
+  for (bool shifted : {false, true}) {
+    TextureRef ref;
+    ref.texture = 0;
+    if (shifted) ref.transform = glm::mat3(1, 0, 0, 0, 1, 0, 0.5f, 0, 1);
+    Material m;
+    m.base_color = glm::vec3(1.0f);
+    m.emissive = glm::vec3(1.0f);
+    m.base_color_map = m.metallic_roughness_map = m.occlusion_map = m.emissive_map = ref;
+    d.materials.assign(1, m);
+    const SurfacePoint sp = surface_at(d, r, 1e-4f, 0.0f);
+    const float want = shifted ? 0.8f : 0.2f;
+    EXPECT_NEAR(sp.albedo.g, want, 1e-3f) << shifted;
+    EXPECT_NEAR(sp.roughness, want, 1e-3f) << shifted;
+    EXPECT_NEAR(sp.metallic, 0.0f, 1e-6f);  // factor 0 x texture
+    EXPECT_NEAR(sp.occlusion, want, 1e-3f) << shifted;
+    EXPECT_NEAR(sp.emission.g, want, 1e-3f) << shifted;
+  }
 }
 
 TEST(Bsdf, DefaultMaterialIsLambert) {

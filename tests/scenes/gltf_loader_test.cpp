@@ -1,5 +1,7 @@
 #include "scenes/gltf_loader.h"
 
+#include "renderer/mesh_ops.h"
+
 #include "scenes/error.h"
 
 #include <glm/geometric.hpp>
@@ -102,7 +104,7 @@ TEST(GltfLoader, TexturedModelsCarryTheirBaseColourTextures) {
   EXPECT_GT(g.desc.textures[0].width(), 1);
   ASSERT_FALSE(g.desc.meshes.empty());
   EXPECT_EQ(g.desc.meshes[0].uv0.size(), g.desc.meshes[0].positions.size());
-  EXPECT_EQ(g.desc.materials[g.desc.meshes[0].material].base_color_texture, 0);
+  EXPECT_EQ(g.desc.materials[g.desc.meshes[0].material].base_color_map.texture, 0);
   // The texture has the Cesium logo's green and blue, not just grey.
   bool green = false, blue = false;
   for (float u = 0.0f; u < 1.0f; u += 0.02f)
@@ -134,14 +136,51 @@ TEST(GltfLoader, DamagedHelmetHasAllItsMaps) {
   const GltfScene g = load_gltf(sample("DamagedHelmet/DamagedHelmet.glb"));
   ASSERT_EQ(g.desc.meshes.size(), 1u);
   const renderer::Material& m = g.desc.materials[g.desc.meshes[0].material];
-  EXPECT_GE(m.base_color_texture, 0);
-  EXPECT_GE(m.metallic_roughness_texture, 0);
-  EXPECT_GE(m.normal_texture, 0);
-  EXPECT_GE(m.occlusion_texture, 0);
-  EXPECT_GE(m.emissive_texture, 0);
+  EXPECT_GE(m.base_color_map.texture, 0);
+  EXPECT_GE(m.metallic_roughness_map.texture, 0);
+  EXPECT_GE(m.normal_map.texture, 0);
+  EXPECT_GE(m.occlusion_map.texture, 0);
+  EXPECT_GE(m.emissive_map.texture, 0);
   EXPECT_GT(m.emissive.x + m.emissive.y + m.emissive.z, 0.0f);
   EXPECT_EQ(m.specular, 1.0f);
   EXPECT_EQ(g.desc.textures.size(), 5u);  // each used once, in its own encoding
+}
+
+TEST(GltfLoader, TangentsComeFromTheFileOrAreGeneratedForNormalMaps) {
+  // LightsPunctualLamp has TANGENT attributes; generating them from its uvs should agree with
+  // the file's (MikkTSpace, from the exporter) on almost every vertex.
+  const GltfScene lamp = load_gltf(sample("LightsPunctualLamp/LightsPunctualLamp.gltf"));
+  std::size_t vertices = 0, close = 0, same_hand = 0;
+  for (const renderer::Mesh& m : lamp.desc.meshes) {
+    ASSERT_EQ(m.tangents.size(), m.positions.size()) << m.name;
+    renderer::Mesh regenerated = m;
+    const renderer::Material& mat = lamp.desc.materials[m.material];
+    if (mat.normal_map.texture < 0) continue;
+    ASSERT_TRUE(renderer::generate_tangents(regenerated, mat.normal_map));
+    for (std::size_t i = 0; i < m.tangents.size(); ++i) {
+      EXPECT_NEAR(glm::length(glm::vec3(m.tangents[i])), 1.0f, 1e-4f);
+      EXPECT_TRUE(m.tangents[i].w == 1.0f || m.tangents[i].w == -1.0f);
+      ++vertices;
+      close += glm::dot(glm::vec3(m.tangents[i]), glm::vec3(regenerated.tangents[i])) > std::cos(0.5f);  // within ~29 deg
+      same_hand += m.tangents[i].w == regenerated.tangents[i].w;
+    }
+  }
+  ASSERT_GT(vertices, 1000u);
+  std::printf("generated vs file tangents: %.1f%% within 29 deg, %.1f%% same handedness (%zu vertices)\n",
+              100.0 * close / vertices, 100.0 * same_hand / vertices, vertices);
+  EXPECT_GT(static_cast<double>(close) / vertices, 0.9);
+  EXPECT_GT(static_cast<double>(same_hand) / vertices, 0.95);
+  // DamagedHelmet has a normal map and no TANGENT: tangents are generated, unit and
+  // perpendicular to the normals.
+  const GltfScene helmet = load_gltf(sample("DamagedHelmet/DamagedHelmet.glb"));
+  for (const renderer::Mesh& m : helmet.desc.meshes) {
+    ASSERT_EQ(m.tangents.size(), m.positions.size());
+    for (std::size_t i = 0; i < m.tangents.size(); ++i) {
+      if (glm::length(m.normals[i]) == 0.0f) continue;
+      EXPECT_NEAR(glm::length(glm::vec3(m.tangents[i])), 1.0f, 1e-4f);
+      EXPECT_NEAR(glm::dot(glm::vec3(m.tangents[i]), m.normals[i]), 0.0f, 1e-4f);
+    }
+  }
 }
 
 TEST(GltfLoader, AMissingTextureIsAWarningAndFallsBackToTheFactor) {
@@ -154,7 +193,7 @@ TEST(GltfLoader, AMissingTextureIsAWarningAndFallsBackToTheFactor) {
   EXPECT_EQ(g.warnings.size(), 2u);
   for (const auto& w : g.warnings) EXPECT_NE(w.find("missing or undecodable"), std::string::npos) << w;
   EXPECT_TRUE(g.desc.textures.empty());
-  EXPECT_EQ(g.desc.materials[g.desc.meshes[0].material].base_color_texture, -1);
+  EXPECT_EQ(g.desc.materials[g.desc.meshes[0].material].base_color_map.texture, -1);
   fs::remove_all(dir);
 }
 

@@ -283,6 +283,41 @@ TEST(Shot, UseCameraMakesAGltfCameraTheShotCamera) {
   EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"use_camera\": \"x\" }")).where(), "/scene/use_camera");
 }
 
+TEST(Shot, OrthographicCamerasFromTheShotOrAGltfNode) {
+  // camera.projection: orthographic with ortho_height (metres, > 0, default 10).
+  const auto camera_with = [](const std::string& extra) {
+    return R"({"scene": {"builtin": "city"}, "camera": {"path": {"type": "linear", "points": [[0, 1, 0], [1, 1, 0]]},
+               "timing": {"duration": 1})" + extra + "}}";
+  };
+  EXPECT_EQ(parse_shot(camera_with(""), "s.json", "/").camera.ortho_height, 0.0);
+  EXPECT_EQ(parse_shot(camera_with(R"(, "projection": "orthographic")"), "s.json", "/").camera.ortho_height, 10.0);
+  const Shot o = parse_shot(camera_with(R"(, "projection": "orthographic", "ortho_height": 3.5)"), "s.json", "/");
+  EXPECT_EQ(o.camera.ortho_height, 3.5);
+  const animation::Pose pose = animation::CameraRig(o.camera).pose(0.5);
+  EXPECT_EQ(pose.ortho_height, 3.5);
+  const renderer::Camera cam = shot_camera(o, pose);
+  EXPECT_TRUE(cam.is_orthographic());
+  EXPECT_FLOAT_EQ(cam.pixel_size(), 3.5f / static_cast<float>(o.output.height));
+  const Shot persp = parse_shot(camera_with(""), "s.json", "/");
+  EXPECT_FALSE(shot_camera(persp, animation::CameraRig(persp.camera).pose(0.5)).is_orthographic());
+  EXPECT_EQ(error_of(camera_with(R"(, "projection": "orthographic", "ortho_height": 0)")).where(), "/camera/ortho_height");
+  EXPECT_EQ(error_of(camera_with(R"(, "ortho_height": 2)")).where(), "/camera/ortho_height");
+  EXPECT_EQ(error_of(camera_with(R"(, "projection": "fisheye")")).where(), "/camera/projection");
+  // A glTF orthographic camera (Cameras.gltf: ymag 1 on node 2) becomes a 2 m tall view.
+  const std::filesystem::path file = std::filesystem::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / "Cameras" / "Cameras.gltf";
+  Shot s = parse_shot(R"({"scene": {"gltf": ")" + file.string() + R"(", "use_camera": "nodes[2]"},
+                          "camera": {"timing": {"duration": 0.5}}})", "s.json", "/");
+  std::vector<GltfCamera> cams;
+  load_scene(s.scene, &cams);
+  use_scene_camera(s, cams);
+  EXPECT_EQ(s.camera.ortho_height, 2.0);
+  Shot p = parse_shot(R"({"scene": {"gltf": ")" + file.string() + R"(", "use_camera": "nodes[1]"},
+                          "camera": {"timing": {"duration": 0.5}}})", "s.json", "/");
+  use_scene_camera(p, cams);
+  EXPECT_EQ(p.camera.ortho_height, 0.0);
+  EXPECT_NEAR(p.camera.fov_y_rad, 0.7, 1e-12);
+}
+
 TEST(Shot, ModelShotFramesAnyScale) {
   for (double size : {0.01, 1.0, 50.0}) {
     const Shot s = model_shot("m.glb", glm::dvec3(-size), glm::dvec3(size));
