@@ -7,7 +7,8 @@ add_library(flythrough_animation
   rotation.cpp
   orientation_track.cpp
   frames.cpp
-  camera_rig.cpp)
+  camera_rig.cpp
+  framing_metrics.cpp)
 add_library(flythrough::animation ALIAS flythrough_animation)
 target_include_directories(flythrough_animation PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(flythrough_animation PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)

@@ -12,7 +12,7 @@ endfunction()
 flythrough_test(animation_tests
   SOURCES animation/curve_test.cpp animation/arc_length_test.cpp animation/timing_test.cpp
           animation/rotation_test.cpp animation/camera_rig_test.cpp animation/orientation_track_test.cpp
-          animation/frames_test.cpp
+          animation/frames_test.cpp animation/framing_metrics_test.cpp
   LIBS flythrough::animation)
 
 flythrough_test(renderer_tests
