@@ -7,6 +7,7 @@ add_library(flythrough_renderer
   integrator.cpp
   exr_writer.cpp
   contact_sheet.cpp
+  plot.cpp
   texture.cpp
   shading.cpp
   path_tracer.cpp

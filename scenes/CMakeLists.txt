@@ -5,7 +5,8 @@ add_library(flythrough_scenes
   shot.cpp
   builtin_scenes.cpp
   mesh_builder.cpp
-  gltf_loader.cpp)
+  gltf_loader.cpp
+  framing_variant.cpp)
 add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes

@@ -18,10 +18,12 @@ flythrough_test(animation_tests
 flythrough_test(renderer_tests
   SOURCES renderer/camera_test.cpp renderer/sampler_test.cpp renderer/integrator_test.cpp
           renderer/exr_writer_test.cpp renderer/contact_sheet_test.cpp renderer/texture_test.cpp renderer/shading_test.cpp renderer/sky_test.cpp
+          renderer/plot_test.cpp
   LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO TBB::tbb)
 
 flythrough_test(scenes_tests
   SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
+          scenes/framing_variant_test.cpp
   LIBS flythrough::scenes)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

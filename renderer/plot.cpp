@@ -1,0 +1,192 @@
+#include "renderer/plot.h"
+
+#include "renderer/atomic_file.h"
+#include "renderer/contact_sheet.h"
+#include "renderer/error.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace renderer {
+namespace {
+
+constexpr int kLeft = 72, kRight = 200, kTop = 34, kBottom = 44;  // margins of a panel's plot area
+constexpr int kFont = 13;
+
+std::string format_tick(double v, double step) {
+  char buf[32];
+  const int decimals = step >= 1.0 ? 0 : std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 0, 6);
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::abs(v) < 1e-12 * step ? 0.0 : v);
+  return buf;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::floor(p * static_cast<double>(v.size() - 1))));
+  return v[i];
+}
+
+}  // namespace
+
+glm::vec3 plot_colour(int i) {
+  static const glm::vec3 kPalette[8] = {{0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f},
+                                        {0.84f, 0.15f, 0.16f}, {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f},
+                                        {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f}};
+  return kPalette[((i % 8) + 8) % 8];
+}
+
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  std::vector<double> out;
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi)) return out;
+  const double raw = (hi - lo) / std::max(target, 2);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * mag;
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (m * mag >= raw) {
+      step = m * mag;
+      break;
+    }
+  }
+  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k += 1.0) out.push_back(k * step);
+  return out;
+}
+
+void write_plot(const std::filesystem::path& path, const std::vector<PlotPanel>& panels, const PlotStyle& style) {
+  if (panels.empty()) throw Error(path.string() + ": plot has no panels");
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".png") throw Error(path.string() + ": a plot must be .png");
+  const int width = std::max(style.width, 320), ph = std::max(style.panel_height, 120);
+  const int n = static_cast<int>(panels.size());
+  OIIO::ImageBuf img(OIIO::ImageSpec(width, ph * n, 3, OIIO::TypeDesc::FLOAT));
+  const float white[3] = {1.0f, 1.0f, 1.0f}, black[3] = {0.0f, 0.0f, 0.0f}, grid[3] = {0.88f, 0.88f, 0.88f};
+  OIIO::ImageBufAlgo::fill(img, white);
+  const std::filesystem::path font_path = label_font();
+  const std::string font = font_path.string();
+  const bool text = !font.empty();
+  using OIIO::ImageBufAlgo::TextAlignX;
+  using OIIO::ImageBufAlgo::TextAlignY;
+
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (const PlotPanel& p : panels) {
+    for (const PlotSeries& s : p.series) {
+      if (s.x.size() != s.y.size()) throw Error(path.string() + ": series '" + s.name + "' has x and y of different lengths");
+      for (double x : s.x) {
+        if (std::isfinite(x)) x0 = std::min(x0, x), x1 = std::max(x1, x);
+      }
+    }
+  }
+  if (!(x0 < x1)) x0 = std::isfinite(x0) ? x0 : 0.0, x1 = x0 + 1.0;
+
+  for (int pi = 0; pi < n; ++pi) {
+    const PlotPanel& p = panels[static_cast<std::size_t>(pi)];
+    const int ax0 = kLeft, ax1 = width - kRight, ay0 = pi * ph + kTop, ay1 = (pi + 1) * ph - kBottom;
+    std::vector<double> values;
+    for (const PlotSeries& s : p.series) {
+      for (double y : s.y) {
+        if (std::isfinite(y)) values.push_back(y);
+      }
+    }
+    double y0 = 0.0, y1 = 0.0;
+    for (double v : values) y0 = std::min(y0, v), y1 = std::max(y1, v);
+    std::string title = p.title;
+    const double top = percentile(values, 0.99);
+    if (top > 0.0 && y1 > 2.0 * top) {
+      y1 = 1.2 * top;
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "  (axis clipped at %.4g)", y1);
+      title += buf;
+    }
+    const double bottom = percentile(values, 0.01);
+    if (bottom < 0.0 && y0 < 2.0 * bottom) y0 = 1.2 * bottom;
+    if (!(y1 > y0)) y1 = y0 + 1.0;
+    const double pad = 0.05 * (y1 - y0);
+    y1 += pad;
+    if (y0 < 0.0) y0 -= pad;
+    auto px = [&](double x) { return ax0 + (x - x0) / (x1 - x0) * (ax1 - ax0); };
+    auto py = [&](double y) { return ay1 - (y - y0) / (y1 - y0) * (ay1 - ay0); };
+
+    // Grid and ticks.
+    const std::vector<double> xt = nice_ticks(x0, x1, 10), yt = nice_ticks(y0, y1, 6);
+    const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
+    for (double x : xt) {
+      const int X = static_cast<int>(std::lround(px(x)));
+      OIIO::ImageBufAlgo::render_line(img, X, ay0, X, ay1, grid);
+      OIIO::ImageBufAlgo::render_line(img, X, ay1, X, ay1 + 4, black);
+      if (text) {
+        OIIO::ImageBufAlgo::render_text(img, X, ay1 + 6, format_tick(x, xstep), kFont, font, black, TextAlignX::Center,
+                                        TextAlignY::Top);
+      }
+    }
+    for (double y : yt) {
+      const int Y = static_cast<int>(std::lround(py(y)));
+      OIIO::ImageBufAlgo::render_line(img, ax0, Y, ax1, Y, grid);
+      OIIO::ImageBufAlgo::render_line(img, ax0 - 4, Y, ax0, Y, black);
+      if (text) {
+        OIIO::ImageBufAlgo::render_text(img, ax0 - 7, Y, format_tick(y, ystep), kFont, font, black, TextAlignX::Right,
+                                        TextAlignY::Center);
+      }
+    }
+    if (y0 < 0.0 && y1 > 0.0) {  // the zero line
+      const int Y = static_cast<int>(std::lround(py(0.0)));
+      const float zero[3] = {0.6f, 0.6f, 0.6f};
+      OIIO::ImageBufAlgo::render_line(img, ax0, Y, ax1, Y, zero);
+    }
+
+    // Lines, clipped to the frame, 2 pixels thick.
+    const OIIO::ROI clip(ax0, ax1 + 1, ay0, ay1 + 1, 0, 1, 0, 3);
+    for (std::size_t si = 0; si < p.series.size(); ++si) {
+      const PlotSeries& s = p.series[si];
+      const glm::vec3 c = plot_colour(static_cast<int>(si));
+      const float col[3] = {c.r, c.g, c.b};
+      bool have_prev = false;
+      int prev_x = 0, prev_y = 0;
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+          have_prev = false;
+          continue;
+        }
+        const double yc = std::clamp(py(s.y[i]), ay0 - 2.0, ay1 + 2.0);
+        const int X = static_cast<int>(std::lround(px(s.x[i]))), Y = static_cast<int>(std::lround(yc));
+        if (have_prev) {
+          OIIO::ImageBufAlgo::render_line(img, prev_x, prev_y, X, Y, col, false, clip);
+          OIIO::ImageBufAlgo::render_line(img, prev_x, prev_y + 1, X, Y + 1, col, false, clip);
+        }
+        have_prev = true;
+        prev_x = X;
+        prev_y = Y;
+      }
+    }
+    OIIO::ImageBufAlgo::render_box(img, ax0, ay0, ax1, ay1, black);
+
+    if (text) {
+      OIIO::ImageBufAlgo::render_text(img, ax0, ay0 - 8, title, kFont + 2, font, black);
+      OIIO::ImageBufAlgo::render_text(img, 8, ay0 - 8, p.y_label, kFont, font, black);
+      OIIO::ImageBufAlgo::render_text(img, (ax0 + ax1) / 2, ay1 + 24, style.x_label, kFont, font, black,
+                                      TextAlignX::Center, TextAlignY::Top);
+    }
+    // Legend: a colour swatch and the name per series.
+    for (std::size_t si = 0; si < p.series.size(); ++si) {
+      const glm::vec3 c = plot_colour(static_cast<int>(si));
+      const float col[3] = {c.r, c.g, c.b};
+      const int ly = ay0 + 8 + static_cast<int>(si) * (kFont + 8);
+      OIIO::ImageBufAlgo::render_box(img, ax1 + 14, ly, ax1 + 34, ly + 4, col, true);
+      if (text) {
+        OIIO::ImageBufAlgo::render_text(img, ax1 + 40, ly + 2, p.series[si].name, kFont, font, black, TextAlignX::Left,
+                                        TextAlignY::Center);
+      }
+    }
+  }
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    if (!img.write(tmp.string(), OIIO::TypeDesc::UINT8, "png")) {
+      throw Error(path.string() + ": cannot write plot: " + img.geterror());
+    }
+  });
+}
+
+}  // namespace renderer
