@@ -39,7 +39,22 @@ struct PosesOptions {
   std::string format = "csv";  // csv | json
 };
 
+// flythrough compare: framing variants of one shot side by side (see README, "Comparing framings").
+struct CompareOptions {
+  std::optional<std::filesystem::path> shot;     // empty: the built-in default shot
+  std::string framing;                           // comma-separated variants, VIEW[:PARAM][+UP]
+  std::optional<std::pair<int, int>> frames;     // inclusive range; overrides output.frames
+  int samples = 6;                               // contact sheet columns (evenly spaced frames), >= 1
+  std::optional<std::filesystem::path> out_dir;  // default: <output.dir>/compare
+  int cell_width = 240;                          // contact sheet cell width in pixels
+  std::string integrator = "preview";            // of the contact sheet cells
+  int spp = 4;                                   // of the contact sheet cells
+  int threads = 0;                               // 0: all hardware threads
+  bool quiet = false;
+};
+
 int run_render(const RenderOptions& options);
+int run_compare(const CompareOptions& options);
 int run_poses(const PosesOptions& options);
 
 // Parses "A-B" or "A" (non-negative, A <= B); nullopt when malformed.

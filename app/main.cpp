@@ -49,6 +49,27 @@ int main(int argc, char** argv) {
   p->add_option("--format", poses.format, "Output format: csv (default) or json")
       ->check(CLI::IsMember({"csv", "json"}));
 
+  app::CompareOptions compare;
+  std::string compare_shot, compare_frames, compare_out;
+  CLI::App* c = cli.add_subcommand("compare", "Compare camera framing variants of one shot: contact sheet, metrics, plot.");
+  c->add_option("shot", compare_shot, "Shot file; omitted: the built-in default shot")->check(CLI::ExistingFile);
+  c->add_option("--framing", compare.framing,
+                "Comma-separated variants VIEW[:PARAM][+UP]: VIEW shot, focus, secant[:METRES] or tangent; UP world, "
+                "curve, frenet, rmf or shot (omitted: the shot's up). E.g. focus,secant:2.5,tangent+rmf,tangent+frenet")
+      ->required();
+  c->add_option("--frames", compare_frames, "Frame range A-B (inclusive) or a single frame A; default: the shot's frames");
+  c->add_option("--samples", compare.samples, "Contact sheet columns: evenly spaced frames of the range (default 6)")
+      ->check(CLI::Range(1, 64));
+  c->add_option("--out", compare_out, "Output directory (default: <output.dir>/compare)");
+  c->add_option("--cell-width", compare.cell_width, "Contact sheet cell width in pixels (default 240)")
+      ->check(CLI::Range(16, 4096));
+  c->add_option("--integrator", compare.integrator, "Integrator of the cells: preview (default), direct or path")
+      ->check(CLI::IsMember({"preview", "direct", "path"}));
+  c->add_option("--spp", compare.spp, "Camera samples per pixel of the cells (default 4)")->check(CLI::Range(1, 65536));
+  c->add_option("--threads", compare.threads, "Worker threads; 0 (default) uses every hardware thread")
+      ->check(CLI::Range(0, 4096));
+  c->add_flag("--quiet,-q", compare.quiet, "No progress on stderr");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -79,6 +100,18 @@ int main(int argc, char** argv) {
         }
       }
       return app::run_render(render);
+    }
+    if (c->parsed()) {
+      if (!compare_shot.empty()) compare.shot = compare_shot;
+      if (!compare_out.empty()) compare.out_dir = compare_out;
+      if (!compare_frames.empty()) {
+        compare.frames = app::parse_frame_range(compare_frames);
+        if (!compare.frames) {
+          std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B, got \"%s\"\n", compare_frames.c_str());
+          return app::kExitInput;
+        }
+      }
+      return app::run_compare(compare);
     }
     if (!poses_shot.empty()) poses.shot = poses_shot;
     return app::run_poses(poses);

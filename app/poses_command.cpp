@@ -1,11 +1,11 @@
 // flythrough poses: the camera of every frame as CSV or JSON (docs/shot-format.md, "Poses").
 #include "animation/camera_rig.h"
 #include "app/commands.h"
+#include "app/pose_table.h"
 #include "scenes/gltf_loader.h"
 #include "scenes/shot.h"
 
 #include <cstdio>
-#include <numbers>
 
 namespace app {
 
@@ -18,23 +18,14 @@ int run_poses(const PosesOptions& opt) {
   }
   const animation::CameraRig rig(shot.camera);
   const bool json = opt.format == "json";
-  if (json) std::printf("[\n");
-  else std::printf("frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y\n");
+  std::fputs(json ? "[\n" : kPoseCsvHeader, stdout);
   for (int f = shot.first_frame(); f <= shot.last_frame(); ++f) {
     const animation::Pose p = rig.pose(shot.frame_time(f));
-    const glm::dvec3 fw = p.forward(), up = p.up();
-    const double fov_deg = p.fov_y_rad * 180.0 / std::numbers::pi;
     if (json) {
-      std::printf("  {\"frame\": %d, \"time\": %.17g, \"distance\": %.17g, \"position\": [%.17g, %.17g, %.17g], "
-                  "\"quaternion\": [%.17g, %.17g, %.17g, %.17g], \"forward\": [%.17g, %.17g, %.17g], "
-                  "\"up\": [%.17g, %.17g, %.17g], \"fov_y\": %.17g}%s\n",
-                  f, p.time, p.distance, p.position.x, p.position.y, p.position.z, p.orientation.w, p.orientation.x,
-                  p.orientation.y, p.orientation.z, fw.x, fw.y, fw.z, up.x, up.y, up.z, fov_deg,
-                  f == shot.last_frame() ? "" : ",");
+      write_pose_json(stdout, f, p);
+      std::fputs(f == shot.last_frame() ? "\n" : ",\n", stdout);
     } else {
-      std::printf("%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                  f, p.time, p.distance, p.position.x, p.position.y, p.position.z, p.orientation.w, p.orientation.x,
-                  p.orientation.y, p.orientation.z, fw.x, fw.y, fw.z, up.x, up.y, up.z, fov_deg);
+      write_pose_csv_row(stdout, f, p);
     }
   }
   if (json) std::printf("]\n");

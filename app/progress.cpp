@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace app {
 
@@ -15,16 +16,20 @@ std::string format_duration(double seconds) {
   return buf;
 }
 
-Progress::Progress(int total_frames, bool quiet)
-    : total_(total_frames), quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+Progress::Progress(int total_frames, bool quiet, std::string noun)
+    : total_(total_frames),
+      quiet_(quiet),
+      tty_(::isatty(STDERR_FILENO) != 0),
+      noun_(std::move(noun)),
+      start_(std::chrono::steady_clock::now()) {}
 
 void Progress::update(int done, int frame_number, std::uint64_t samples) {
   if (quiet_) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0.0 ? static_cast<double>(samples) / elapsed : 0.0;
   const double eta = done > 0 ? elapsed / done * (total_ - done) : 0.0;
-  std::fprintf(stderr, "%sflythrough: frame %d/%d (#%d)  %.2f Msamples/s  elapsed %s  ETA %s%s", tty_ ? "\r" : "",
-               done, total_, frame_number, rate * 1e-6, format_duration(elapsed).c_str(), format_duration(eta).c_str(),
+  std::fprintf(stderr, "%sflythrough: %s %d/%d (#%d)  %.2f Msamples/s  elapsed %s  ETA %s%s", tty_ ? "\r" : "",
+               noun_.c_str(), done, total_, frame_number, rate * 1e-6, format_duration(elapsed).c_str(), format_duration(eta).c_str(),
                tty_ ? "\033[K" : "\n");
   std::fflush(stderr);
 }

@@ -1,4 +1,5 @@
-// app/progress.h: one progress line on stderr per frame (frame i/N, samples/s, ETA).
+// app/progress.h: one progress line on stderr per frame (frame i/N, samples/s, ETA); `noun`
+// names the unit of work ("frame" by default, "cell" for compare's contact sheet).
 // On a terminal the line is redrawn in place; otherwise one line per frame is printed.
 // Silent when constructed quiet.
 #pragma once
@@ -11,7 +12,7 @@ namespace app {
 
 class Progress {
  public:
-  Progress(int total_frames, bool quiet);
+  Progress(int total_frames, bool quiet, std::string noun = "frame");
   // Reports that `done` of the total frames are finished; `samples` camera samples so far.
   void update(int done, int frame_number, std::uint64_t samples);
   // Ends the line (terminal mode) and returns elapsed seconds.
@@ -20,6 +21,7 @@ class Progress {
  private:
   int total_;
   bool quiet_, tty_;
+  std::string noun_;
   std::chrono::steady_clock::time_point start_;
 };
 

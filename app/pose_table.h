@@ -1,0 +1,24 @@
+// app/pose_table.h: the rows of `flythrough poses` (docs/shot-format.md, "Poses"), shared by
+// `poses` (stdout) and `compare` (one CSV per framing variant).
+//
+//   std::fputs(app::kPoseCsvHeader, file);
+//   app::write_pose_csv_row(file, frame, rig.pose(t));
+//
+// Columns frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y; numbers with 17
+// significant digits; fov_y in degrees.
+#pragma once
+
+#include "animation/camera_rig.h"
+
+#include <cstdio>
+
+namespace app {
+
+inline constexpr const char* kPoseCsvHeader = "frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y\n";
+
+// One CSV row (with the newline) for frame `frame` at pose `p`.
+void write_pose_csv_row(std::FILE* out, int frame, const animation::Pose& p);
+// One JSON object (no trailing comma or newline) for frame `frame` at pose `p`.
+void write_pose_json(std::FILE* out, int frame, const animation::Pose& p);
+
+}  // namespace app
