@@ -12,22 +12,23 @@ endfunction()
 flythrough_test(animation_tests
   SOURCES animation/curve_test.cpp animation/arc_length_test.cpp animation/timing_test.cpp
           animation/rotation_test.cpp animation/camera_rig_test.cpp animation/orientation_track_test.cpp
-          animation/frames_test.cpp
+          animation/frames_test.cpp animation/framing_metrics_test.cpp
   LIBS flythrough::animation)
 
 flythrough_test(renderer_tests
   SOURCES renderer/camera_test.cpp renderer/sampler_test.cpp renderer/integrator_test.cpp
           renderer/exr_writer_test.cpp renderer/contact_sheet_test.cpp renderer/texture_test.cpp renderer/shading_test.cpp renderer/sky_test.cpp
-          renderer/mesh_ops_test.cpp
+          renderer/mesh_ops_test.cpp renderer/plot_test.cpp
   LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO TBB::tbb)
 
 flythrough_test(scenes_tests
   SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
+          scenes/framing_variant_test.cpp
   LIBS flythrough::scenes)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_tests
-  SOURCES app/cli_test.cpp
+  SOURCES app/cli_test.cpp app/compare_test.cpp
   LIBS OpenImageIO::OpenImageIO)
 add_dependencies(app_tests flythrough)
 target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flythrough>"
