@@ -10,10 +10,12 @@ add_library(flythrough_renderer
   texture.cpp
   shading.cpp
   path_tracer.cpp
-  atomic_file.cpp)
+  atomic_file.cpp
+  sha256.cpp
+  frame_checksum.cpp)
 add_library(flythrough::renderer ALIAS flythrough_renderer)
 target_include_directories(flythrough_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(flythrough_renderer PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(flythrough_renderer
   PUBLIC glm::glm
-  PRIVATE embree OpenEXR::OpenEXR Imath::Imath OpenImageIO::OpenImageIO TBB::tbb flythrough_warnings)
+  PRIVATE embree OpenEXR::OpenEXR OpenSSL::Crypto Imath::Imath OpenImageIO::OpenImageIO TBB::tbb flythrough_warnings)

@@ -12,10 +12,19 @@
 
 #include <filesystem>
 #include <functional>
+#include <string_view>
 
 namespace renderer {
 
 void write_atomically(const std::filesystem::path& final_path,
                       const std::function<void(const std::filesystem::path& tmp)>& writer);
+
+// Creates or truncates `path` and writes all of `bytes`, checking every write and the close:
+// a full disk (ENOSPC, e.g. /dev/full), an exceeded file-size limit or an I/O error throws
+// renderer::Error naming the file and the reason. Not atomic by itself.
+void write_whole_file(const std::filesystem::path& path, std::string_view bytes);
+
+// write_atomically with write_whole_file: `path` holds either its old contents or `bytes`.
+void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
 
 }  // namespace renderer

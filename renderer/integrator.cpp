@@ -82,6 +82,7 @@ glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm::vec3&
 }
 
 Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
+  check_tile_size(settings.tile_size);
   if (settings.integrator == Integrator::kPath) return render_path(scene, camera, settings, stats);
   const SceneDesc& desc = scene.desc();
   const int width = camera.width(), height = camera.height();
@@ -99,9 +100,9 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;
 
-  for_each_tile(width, height, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
+  for_each_tile(width, height, settings.tile_size, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
     TileFilm& film = s.film;
-    film.begin(x0, y0, width, height);
+    film.begin(x0, y0, settings.tile_size, width, height);
     const int n = static_cast<int>(film.pixels.size());
 
     for (int sample = 0; sample < spp; ++sample) {

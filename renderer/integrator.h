@@ -27,10 +27,11 @@ namespace renderer {
 
 inline constexpr int kTileSize = 16;
 
-// Order of pixels inside a tile: 4x4 quads, so that each run of 16 consecutive rays (one
-// Embree packet) covers a compact 4x4 block of the image. k in [0, kTileSize^2).
-constexpr int tile_pixel_x(int k) { return (k & 3) | (((k >> 4) & 3) << 2); }
-constexpr int tile_pixel_y(int k) { return ((k >> 2) & 3) | ((k >> 6) << 2); }
+// Order of pixels inside a tile of `tile` x `tile` pixels (tile a multiple of 4): 4x4 quads,
+// row by row, so that each run of 16 consecutive rays (one Embree packet) covers a compact 4x4
+// block of the image. k in [0, tile^2).
+constexpr int tile_pixel_x(int k, int tile = kTileSize) { return (k & 3) | (((k >> 4) % (tile / 4)) << 2); }
+constexpr int tile_pixel_y(int k, int tile = kTileSize) { return ((k >> 2) & 3) | (((k >> 4) / (tile / 4)) << 2); }
 
 // Which AOVs to fill (see image.h for their definitions).
 struct AovSet {
@@ -51,6 +52,9 @@ struct RenderSettings {
   std::uint32_t frame = 0;    // frame number: seeds the sampler
   int max_bounces = 8;        // kPath: bounces after the camera ray, >= 0
   AovSet aovs{};
+  // Tile edge in pixels: a multiple of 4 in [4, 256] (render_frame throws renderer::Error
+  // otherwise). Pixels do not depend on it: a work-splitting knob, tested bit-identical.
+  int tile_size = kTileSize;
 };
 
 struct FrameStats {
@@ -61,9 +65,13 @@ struct FrameStats {
 };
 
 // Renders with the TBB arena of the caller (limit threads with tbb::global_control or a
-// tbb::task_arena). stats, when given, receives ray counts.
+// tbb::task_arena). stats, when given, receives ray counts. Throws renderer::Error for a bad
+// settings.tile_size.
 Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings,
                    FrameStats* stats = nullptr);
+
+// Throws renderer::Error unless tile is a multiple of 4 in [4, 256] (RenderSettings::tile_size).
+void check_tile_size(int tile);
 
 // Base colour at a surface point with world position p and unit shading normal n (patterns
 // applied). Exposed for tests.

@@ -64,9 +64,9 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;
 
-  for_each_tile(width, height, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
+  for_each_tile(width, height, settings.tile_size, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
     TileFilm& film = s.film;
-    film.begin(x0, y0, width, height);
+    film.begin(x0, y0, settings.tile_size, width, height);
     const auto n = film.pixels.size();
     for (int sample = 0; sample < spp; ++sample) {
       const auto si = static_cast<std::uint32_t>(sample);

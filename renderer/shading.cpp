@@ -1,5 +1,6 @@
 #include "renderer/shading.h"
 
+#include "renderer/error.h"
 #include "renderer/integrator.h"
 
 #include <glm/common.hpp>
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -74,10 +76,16 @@ bool light_incidence(const Light& light, const glm::vec3& origin, glm::vec3& wi,
   return e.x + e.y + e.z > 0.0f;
 }
 
-void TileFilm::begin(int x0, int y0, int width, int height) {
+void check_tile_size(int tile) {
+  if (tile < 4 || tile > 256 || tile % 4 != 0) {
+    throw Error("tile size " + std::to_string(tile) + ": expected a multiple of 4 in [4, 256]");
+  }
+}
+
+void TileFilm::begin(int x0, int y0, int tile, int width, int height) {
   pixels.clear();
-  for (int k = 0; k < kTileSize * kTileSize; ++k) {
-    const int px = x0 + tile_pixel_x(k), py = y0 + tile_pixel_y(k);
+  for (int k = 0; k < tile * tile; ++k) {
+    const int px = x0 + tile_pixel_x(k, tile), py = y0 + tile_pixel_y(k, tile);
     if (px < width && py < height) pixels.push_back({px, py});
   }
   const std::size_t n = pixels.size();

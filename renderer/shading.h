@@ -58,24 +58,24 @@ struct TileFilm {
   std::vector<glm::vec3> sum, normal, albedo;
   std::vector<float> coverage, depth, object_id, material_id;
 
-  void begin(int x0, int y0, int width, int height);
+  void begin(int x0, int y0, int tile, int width, int height);
   // A camera sample of pixel k hit a surface at view-axis depth z: coverage, AOVs.
   void primary_hit(std::size_t k, float z, std::uint32_t geom_id, std::uint32_t material, const glm::vec3& ns,
                    const glm::vec3& albedo_value);
   void write(Image& image, int spp, const AovSet& aovs) const;
 };
 
-// Runs fn(x0, y0, scratch, counts) for every kTileSize tile of a width x height image, tiles in
-// parallel with TBB; scratch and counts are the calling thread's own.
+// Runs fn(x0, y0, scratch, counts) for every tile x tile block of a width x height image, tiles
+// in parallel with TBB; scratch and counts are the calling thread's own.
 template <typename Scratch, typename Fn>
-void for_each_tile(int width, int height, tbb::enumerable_thread_specific<Scratch>& scratch,
+void for_each_tile(int width, int height, int tile, tbb::enumerable_thread_specific<Scratch>& scratch,
                    tbb::combinable<FrameStats>& counts, Fn&& fn) {
-  const int tiles_x = (width + kTileSize - 1) / kTileSize, tiles_y = (height + kTileSize - 1) / kTileSize;
+  const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<int>& range) {
     Scratch& s = scratch.local();
     FrameStats& count = counts.local();
-    for (int tile = range.begin(); tile != range.end(); ++tile) {
-      fn((tile % tiles_x) * kTileSize, (tile / tiles_x) * kTileSize, s, count);
+    for (int t = range.begin(); t != range.end(); ++t) {
+      fn((t % tiles_x) * tile, (t / tiles_x) * tile, s, count);
     }
   });
 }

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
   libtinygltf-dev libstb-dev nlohmann-json3-dev libglm-dev libtbb-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core
+  libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libssl-dev
 )
 
 missing=()
