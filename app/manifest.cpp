@@ -1,0 +1,168 @@
+#include "app/manifest.h"
+
+#include "renderer/atomic_file.h"
+#include "renderer/error.h"
+#include "scenes/error.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr const char* kFormat = "flythrough-manifest";
+constexpr const char* kChecksumMethod = "flythrough-frame-checksum/1 sha256";
+
+std::string short_hash(const std::string& h) { return h.substr(0, 12); }
+
+[[noreturn]] void conflict(const fs::path& dir, const std::string& theirs, const std::string& mine) {
+  throw renderer::Error((dir / kManifestName).string() + ": the frames in this directory belong to another shot (shot hash " +
+                        short_hash(theirs) + "..., this render " + short_hash(mine) +
+                        "...); refusing to overwrite them: pass --overwrite to replace them, or choose another --out directory");
+}
+
+// Typed access with a JSON pointer in every error.
+template <typename T>
+T get(const json& j, const char* key, const std::string& file, const std::string& where) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw scenes::InputError(file, where + "/" + key, "missing in the manifest");
+  try {
+    return it->get<T>();
+  } catch (const json::exception&) {
+    throw scenes::InputError(file, where + "/" + key, "has the wrong type in the manifest");
+  }
+}
+
+}  // namespace
+
+std::string manifest_json(const Manifest& m) {
+  json frames = json::array();
+  for (const auto& [f, e] : m.frames) {
+    frames.push_back({{"frame", e.frame}, {"file", e.file}, {"checksum", e.checksum}, {"render_s", e.render_s},
+                      {"samples", e.samples}, {"rays", e.rays}, {"host", e.host}});
+  }
+  const RenderRecipe& r = m.recipe;
+  json render = {{"shot", r.shot ? json(*r.shot) : json(nullptr)}, {"name", r.name}, {"resolution", {r.width, r.height}},
+                 {"spp", r.spp}, {"integrator", r.integrator}, {"fps", r.fps}, {"aovs", r.aovs}};
+  const json doc = {{"format", kFormat}, {"version", 1},         {"program", m.program}, {"checksum", kChecksumMethod},
+                    {"shot_hash", m.shot_hash}, {"render", render}, {"frames", frames}};
+  return doc.dump(2) + "\n";
+}
+
+std::optional<Manifest> read_manifest_file(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) {
+    std::error_code ec;
+    if (!fs::exists(file, ec)) return std::nullopt;
+    throw scenes::InputError(file.string(), "", std::string("cannot read: ") + std::strerror(errno));
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string name = file.string();
+  json j;
+  try {
+    j = json::parse(ss.str());
+  } catch (const json::parse_error& e) {
+    throw scenes::InputError(name, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != kFormat) {
+    throw scenes::InputError(name, "/format", std::string("expected \"") + kFormat + "\": not a flythrough manifest");
+  }
+  if (get<int>(j, "version", name, "") != 1) throw scenes::InputError(name, "/version", "expected 1 (manifest written by a newer flythrough?)");
+  if (get<std::string>(j, "checksum", name, "") != kChecksumMethod) {
+    throw scenes::InputError(name, "/checksum", std::string("expected \"") + kChecksumMethod + "\"");
+  }
+  Manifest m;
+  m.program = get<std::string>(j, "program", name, "");
+  m.shot_hash = get<std::string>(j, "shot_hash", name, "");
+  const json render = get<json>(j, "render", name, "");
+  if (!render.is_object()) throw scenes::InputError(name, "/render", "expected an object");
+  RenderRecipe& r = m.recipe;
+  if (render.contains("shot") && !render["shot"].is_null()) r.shot = get<std::string>(render, "shot", name, "/render");
+  r.name = get<std::string>(render, "name", name, "/render");
+  const auto res = get<std::vector<int>>(render, "resolution", name, "/render");
+  if (res.size() != 2) throw scenes::InputError(name, "/render/resolution", "expected [width, height]");
+  r.width = res[0];
+  r.height = res[1];
+  r.spp = get<int>(render, "spp", name, "/render");
+  r.integrator = get<std::string>(render, "integrator", name, "/render");
+  r.fps = get<double>(render, "fps", name, "/render");
+  r.aovs = get<std::vector<std::string>>(render, "aovs", name, "/render");
+  const json frames = get<json>(j, "frames", name, "");
+  if (!frames.is_array()) throw scenes::InputError(name, "/frames", "expected an array");
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::string where = "/frames/" + std::to_string(i);
+    const json& e = frames[i];
+    if (!e.is_object()) throw scenes::InputError(name, where, "expected an object");
+    ManifestFrame f;
+    f.frame = get<int>(e, "frame", name, where);
+    f.file = get<std::string>(e, "file", name, where);
+    if (f.file.empty() || f.file.find('/') != std::string::npos) {
+      throw scenes::InputError(name, where + "/file", "expected a file name inside the manifest's directory");
+    }
+    f.checksum = get<std::string>(e, "checksum", name, where);
+    f.render_s = get<double>(e, "render_s", name, where);
+    f.samples = get<std::uint64_t>(e, "samples", name, where);
+    f.rays = get<std::uint64_t>(e, "rays", name, where);
+    f.host = get<std::string>(e, "host", name, where);
+    if (!m.frames.emplace(f.frame, f).second) throw scenes::InputError(name, where + "/frame", "frame listed twice");
+  }
+  return m;
+}
+
+std::optional<Manifest> read_manifest(const fs::path& dir) { return read_manifest_file(dir / kManifestName); }
+
+ManifestLock::ManifestLock(const fs::path& dir) {
+  const fs::path lock = dir / ".manifest.json.lock";
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw renderer::Error(dir.string() + ": cannot write in the output directory (creating " + lock.filename().string() +
+                          "): " + std::strerror(errno));
+  }
+  while (::flock(fd_, LOCK_EX) != 0) {
+    if (errno == EINTR) continue;
+    const int err = errno;
+    ::close(fd_);
+    throw renderer::Error(lock.string() + ": cannot lock: " + std::strerror(err));
+  }
+}
+
+ManifestLock::~ManifestLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
+
+std::optional<Manifest> check_manifest(const fs::path& dir, const std::string& shot_hash, bool overwrite) {
+  const ManifestLock lock(dir);
+  std::optional<Manifest> m = read_manifest(dir);
+  if (m && m->shot_hash != shot_hash) {
+    if (!overwrite) conflict(dir, m->shot_hash, shot_hash);
+    return std::nullopt;
+  }
+  return m;
+}
+
+void record_frame(const fs::path& dir, const Manifest& header, const ManifestFrame& frame, bool overwrite) {
+  const ManifestLock lock(dir);
+  std::optional<Manifest> current = read_manifest(dir);
+  Manifest out = header;
+  out.frames.clear();
+  if (current) {
+    if (current->shot_hash == header.shot_hash) out.frames = std::move(current->frames);
+    else if (!overwrite) conflict(dir, current->shot_hash, header.shot_hash);
+  }
+  out.frames[frame.frame] = frame;
+  renderer::write_file_atomically(dir / kManifestName, manifest_json(out));
+}
+
+}  // namespace app

@@ -1,0 +1,105 @@
+#include "app/render_job.h"
+
+#include "app/shot_hash.h"
+#include "renderer/exr_writer.h"
+#include "scenes/error.h"
+#include "scenes/gltf_loader.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <tuple>
+
+namespace app {
+namespace {
+
+bool is_model(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".gltf" || ext == ".glb";
+}
+
+renderer::Integrator integrator_of(const std::string& name) {
+  return name == "preview" ? renderer::Integrator::kPreview
+         : name == "path"  ? renderer::Integrator::kPath
+                           : renderer::Integrator::kDirect;
+}
+
+}  // namespace
+
+RenderJob prepare_job(const RenderOptions& opt) {
+  RenderJob job;
+  job.source = opt.shot;
+  scenes::Shot& shot = job.shot;
+  if (opt.shot && is_model(*opt.shot)) {
+    // Just show me my model: load it once, frame it from its bounds.
+    scenes::GltfScene g = scenes::load_gltf(*opt.shot);
+    for (const std::string& w : g.warnings) std::fprintf(stderr, "flythrough: warning: %s: %s\n", opt.shot->c_str(), w.c_str());
+    shot = scenes::model_shot(*opt.shot, g.bounds_min, g.bounds_max);
+    job.desc = std::move(g.desc);
+  } else {
+    shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
+    std::vector<scenes::GltfCamera> cameras;
+    std::vector<std::string> warnings;
+    job.desc = scenes::load_scene(shot.scene, &cameras, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
+    scenes::use_scene_camera(shot, cameras);
+  }
+  if (opt.out_dir) shot.output.dir = *opt.out_dir;
+  if (opt.frames) shot.output.frames = opt.frames;
+  if (opt.resolution) std::tie(shot.output.width, shot.output.height) = *opt.resolution;
+  if (opt.spp) shot.output.spp = *opt.spp;
+  if (opt.fps) shot.output.fps = *opt.fps;
+  if (opt.aovs) {
+    std::string error;
+    if (!scenes::parse_aov_names(*opt.aovs, shot.output.aovs, error)) throw scenes::InputError("--aovs", "", error);
+  }
+  if (opt.integrator) {
+    if (*opt.integrator != "direct" && *opt.integrator != "preview" && *opt.integrator != "path") {
+      throw scenes::InputError("--integrator", "", "unknown integrator \"" + *opt.integrator + "\"; expected \"preview\", \"direct\" or \"path\"");
+    }
+    shot.output.integrator = *opt.integrator;
+  }
+  job.hash = shot_hash(job.source, shot);
+  return job;
+}
+
+FrameRenderer::FrameRenderer(const RenderJob& job, int threads, int tile_size)
+    : job_(job), scene_(job.desc, threads > 0 ? "threads=" + std::to_string(threads) : ""), rig_(job.shot.camera) {
+  const scenes::OutputSpec& out = job.shot.output;
+  settings_.integrator = integrator_of(out.integrator);
+  settings_.spp = out.spp;
+  settings_.max_bounces = out.max_bounces;
+  settings_.tile_size = tile_size;
+  for (const std::string& a : out.aovs) {
+    settings_.aovs.depth |= a == "depth";
+    settings_.aovs.normal |= a == "normal";
+    settings_.aovs.albedo |= a == "albedo";
+    settings_.aovs.id |= a == "id";
+  }
+}
+
+RenderedFrame FrameRenderer::render(int frame) const {
+  const scenes::OutputSpec& out = job_.shot.output;
+  RenderedFrame r;
+  r.frame = frame;
+  r.time = job_.shot.frame_time(frame);
+  const animation::Pose pose = rig_.pose(r.time);
+  const renderer::Camera camera(pose.position, pose.orientation, pose.fov_y_rad, out.width, out.height);
+  r.camera_from_world = camera.camera_from_world();
+  r.ndc_from_world = camera.ndc_from_world();
+  renderer::RenderSettings s = settings_;
+  s.frame = static_cast<std::uint32_t>(frame);
+  const auto t0 = std::chrono::steady_clock::now();
+  r.image = renderer::render_frame(scene_, camera, s, &r.stats);
+  r.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.samples = static_cast<std::uint64_t>(out.width) * static_cast<std::uint64_t>(out.height) * static_cast<std::uint64_t>(out.spp);
+  return r;
+}
+
+void FrameRenderer::write(const RenderedFrame& r, const std::filesystem::path& path) const {
+  renderer::write_exr(path, r.image,
+                      {.world_to_camera = r.camera_from_world, .world_to_ndc = r.ndc_from_world, .fps = job_.shot.output.fps, .frame = r.frame});
+}
+
+}  // namespace app

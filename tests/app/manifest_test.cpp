@@ -1,0 +1,218 @@
+// Unit tests of the command line's core: frame selection and shards, the manifest (format,
+// merge, conflicts, concurrent writers), the shot hash.
+#include "app/manifest.h"
+#include "app/sequence.h"
+#include "app/shot_hash.h"
+#include "renderer/error.h"
+#include "scenes/error.h"
+#include "scenes/shot.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+
+namespace app {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("flythrough_core_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Manifest header(const std::string& hash) {
+  Manifest m;
+  m.program = "flythrough test";
+  m.shot_hash = hash;
+  m.recipe = {.shot = "../shot.json", .name = "f.####.exr", .width = 32, .height = 18, .spp = 2, .integrator = "preview", .fps = 24.0, .aovs = {"depth"}};
+  return m;
+}
+
+ManifestFrame entry(int f) {
+  return {.frame = f, .file = "f." + std::to_string(f) + ".exr", .checksum = std::string(64, 'a'), .render_s = 0.5,
+          .samples = 100, .rays = 200, .host = "here"};
+}
+
+}  // namespace
+
+TEST(Sequence, RangeStepAndShards) {
+  EXPECT_EQ(select_frames(0, 9, 1, {}), (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  EXPECT_EQ(select_frames(3, 12, 4, {}), (std::vector<int>{3, 7, 11}));
+  EXPECT_EQ(select_frames(0, 9, 1, {.index = 1, .count = 3}), (std::vector<int>{1, 4, 7}));
+  EXPECT_EQ(select_frames(0, 20, 2, {.index = 2, .count = 4}), (std::vector<int>{4, 12, 20}));
+  EXPECT_TRUE(select_frames(0, 1, 1, {.index = 2, .count = 3}).empty());
+  // Property: for any range, step and shard count the shards partition the range, and their
+  // sizes differ by at most one.
+  for (int first = 0; first < 4; ++first)
+    for (int last = first; last < first + 30; last += 7)
+      for (int step = 1; step <= 5; ++step)
+        for (int n = 1; n <= 6; ++n) {
+          const std::vector<int> all = select_frames(first, last, step, {});
+          std::vector<int> joined;
+          std::size_t lo = all.size(), hi = 0;
+          for (int i = 0; i < n; ++i) {
+            const std::vector<int> part = select_frames(first, last, step, {.index = i, .count = n});
+            lo = std::min(lo, part.size());
+            hi = std::max(hi, part.size());
+            joined.insert(joined.end(), part.begin(), part.end());
+          }
+          std::sort(joined.begin(), joined.end());
+          EXPECT_EQ(joined, all);
+          EXPECT_LE(hi - lo, 1u);
+        }
+}
+
+TEST(Sequence, ParseShard) {
+  ASSERT_TRUE(parse_shard("0/1"));
+  EXPECT_EQ(parse_shard("3/8")->index, 3);
+  EXPECT_EQ(parse_shard("3/8")->count, 8);
+  for (const char* bad : {"", "8/8", "-1/4", "1/0", "1", "1/2/3", "a/b", "1/ 2", "1/2x"}) EXPECT_FALSE(parse_shard(bad)) << bad;
+}
+
+TEST(Manifest, RoundTripsAndMergesFrames) {
+  const fs::path d = fresh_dir("merge");
+  EXPECT_FALSE(read_manifest(d));
+  record_frame(d, header("h1"), entry(2), false);
+  record_frame(d, header("h1"), entry(0), false);
+  ManifestFrame again = entry(2);
+  again.checksum = std::string(64, 'b');
+  record_frame(d, header("h1"), again, false);
+  const std::optional<Manifest> m = read_manifest(d);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->shot_hash, "h1");
+  ASSERT_EQ(m->frames.size(), 2u);
+  EXPECT_EQ(m->frames.at(2).checksum, std::string(64, 'b'));
+  EXPECT_EQ(m->frames.at(0).file, "f.0.exr");
+  EXPECT_EQ(m->frames.at(0).rays, 200u);
+  EXPECT_EQ(m->recipe.shot, "../shot.json");
+  EXPECT_EQ(m->recipe.aovs, std::vector<std::string>{"depth"});
+  EXPECT_EQ(manifest_json(*m), manifest_json([&] { Manifest x = header("h1"); x.frames = m->frames; return x; }()));
+  fs::remove_all(d);
+}
+
+TEST(Manifest, AnotherShotsFramesAreRefusedUnlessOverwrite) {
+  const fs::path d = fresh_dir("conflict");
+  record_frame(d, header("aaaa"), entry(0), false);
+  record_frame(d, header("aaaa"), entry(1), false);
+  EXPECT_TRUE(check_manifest(d, "aaaa", false));
+  try {
+    check_manifest(d, "bbbb", false);
+    ADD_FAILURE() << "no conflict reported";
+  } catch (const renderer::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("another shot"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--overwrite"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(record_frame(d, header("bbbb"), entry(5), false), renderer::Error);
+  EXPECT_EQ(read_manifest(d)->frames.size(), 2u);  // untouched
+  EXPECT_FALSE(check_manifest(d, "bbbb", true));
+  record_frame(d, header("bbbb"), entry(5), true);
+  const std::optional<Manifest> m = read_manifest(d);
+  EXPECT_EQ(m->shot_hash, "bbbb");
+  ASSERT_EQ(m->frames.size(), 1u);  // the other shot's entries are gone
+  EXPECT_EQ(m->frames.begin()->first, 5);
+  fs::remove_all(d);
+}
+
+TEST(Manifest, ConcurrentWritersLoseNoFrame) {
+  const fs::path d = fresh_dir("concurrent");
+  constexpr int kProcesses = 4, kFrames = 15;
+  std::vector<pid_t> children;
+  for (int p = 0; p < kProcesses; ++p) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      int code = 0;
+      try {
+        for (int i = 0; i < kFrames; ++i) record_frame(d, header("h"), entry(i * kProcesses + p), false);
+      } catch (...) {
+        code = 1;
+      }
+      ::_exit(code);
+    }
+    children.push_back(pid);
+  }
+  for (const pid_t pid : children) {
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  const std::optional<Manifest> m = read_manifest(d);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->frames.size(), static_cast<std::size_t>(kProcesses * kFrames));
+  // Only the manifest and its lock file remain: no temporaries.
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(d)) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"manifest.json", ".manifest.json.lock"}));
+  fs::remove_all(d);
+}
+
+TEST(Manifest, MalformedManifestsNameTheProblem) {
+  const fs::path d = fresh_dir("malformed");
+  auto message = [&](const std::string& text) -> std::string {
+    std::ofstream(d / "manifest.json") << text;
+    try {
+      read_manifest(d);
+    } catch (const scenes::InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_NE(message("{").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(message("{\"format\": \"x\"}").find("/format"), std::string::npos);
+  std::string good = manifest_json([] { Manifest m = header("h"); m.frames[0] = entry(0); return m; }());
+  const std::string bad = good.replace(good.find("\"rays\": 200"), 11, "\"rays\": \"x\"");
+  EXPECT_NE(message(bad).find("/frames/0/rays"), std::string::npos) << message(bad);
+  fs::remove_all(d);
+}
+
+TEST(ManifestLock, AnUnwritableDirectoryIsAClearError) {
+  // A directory that cannot hold files even for root: a path below a regular file.
+  const fs::path d = fresh_dir("lock");
+  std::ofstream(d / "plain") << "x";
+  try {
+    ManifestLock lock(d / "plain");
+    ADD_FAILURE() << "no error";
+  } catch (const renderer::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write in the output directory"), std::string::npos) << e.what();
+  }
+  fs::remove_all(d);
+}
+
+TEST(ShotHash, ChangesWithWhatChangesPixelsOnly) {
+  const fs::path d = fresh_dir("hash");
+  auto write = [&](const std::string& name, const std::string& output, double target_y) {
+    std::ofstream(d / name) << R"({"scene": {"builtin": "city"},
+      "camera": {"path": {"points": [[0, 5, 40], [0, 5, 10]]}, "timing": {"duration": 1},
+                 "look": {"mode": "focus", "target": [0, )" << target_y << R"(, 0]}},
+      "output": )" << output << "}";
+    return d / name;
+  };
+  auto hash = [&](const fs::path& p) { return shot_hash(p, scenes::load_shot(p)); };
+  const std::string base = hash(write("a.json", R"({"dir": "x", "spp": 2})", 8));
+  EXPECT_EQ(base.size(), 64u);
+  EXPECT_EQ(hash(write("b.json", R"({"dir": "elsewhere", "spp": 2, "frames": [3, 5], "name": "o.##.exr"})", 8)), base);
+  EXPECT_NE(hash(write("c.json", R"({"dir": "x", "spp": 3})", 8)), base);
+  EXPECT_NE(hash(write("d.json", R"({"dir": "x", "spp": 2})", 8.5)), base);
+  // Command-line overrides act through the effective output values.
+  scenes::Shot s = scenes::load_shot(d / "a.json");
+  s.output.spp = 3;
+  EXPECT_EQ(shot_hash(d / "a.json", s), hash(d / "c.json"));
+  // Scene input files count by content.
+  const fs::path box = fs::path(FLYTHROUGH_SOURCE_DIR) / "../shared/gltf/Box/Box.glb";
+  fs::copy_file(box, d / "m.glb");
+  const scenes::Shot ms = scenes::default_shot();
+  const std::string model = shot_hash(d / "m.glb", ms);
+  std::ofstream(d / "m.glb", std::ios::app) << '\0';
+  EXPECT_NE(shot_hash(d / "m.glb", ms), model);
+  EXPECT_NE(shot_hash(std::nullopt, ms), model);
+  fs::remove_all(d);
+}
+
+}  // namespace app
