@@ -1,6 +1,12 @@
 # The flythrough command line. Thin: parses options, runs scenes/animation/renderer, prints
 # errors as "file: where: message" and maps them to exit codes.
-add_executable(flythrough main.cpp render_command.cpp poses_command.cpp progress.cpp)
-target_link_libraries(flythrough PRIVATE flythrough::scenes flythrough::renderer flythrough::animation
-  CLI11::CLI11 TBB::tbb flythrough_warnings)
+# flythrough_app_core: the parts of the command line with unit tests (manifest, frame
+# selection, shot hash, rendering a job, interrupts).
+add_library(flythrough_app_core STATIC manifest.cpp sequence.cpp shot_hash.cpp render_job.cpp interrupt.cpp)
+target_include_directories(flythrough_app_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flythrough_app_core PUBLIC flythrough::scenes flythrough::renderer flythrough::animation
+  PRIVATE nlohmann_json::nlohmann_json flythrough_warnings)
+add_executable(flythrough main.cpp render_command.cpp poses_command.cpp progress.cpp checksum_command.cpp verify_command.cpp)
+target_link_libraries(flythrough PRIVATE flythrough_app_core flythrough::scenes flythrough::renderer flythrough::animation
+  CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json flythrough_warnings)
 target_compile_definitions(flythrough PRIVATE FLYTHROUGH_VERSION="${PROJECT_VERSION}")

@@ -2,6 +2,8 @@
 // Each returns the process exit code (see kExit*); errors are printed by main().
 #pragma once
 
+#include "app/sequence.h"
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -29,6 +31,13 @@ struct RenderOptions {
   std::optional<std::string> integrator;
   std::optional<double> fps;
   std::optional<std::vector<std::string>> aovs;
+  // Which frames (see sequence.h) and what to do with frames already in the directory.
+  int step = 1;                                  // every step-th frame of the range
+  Shard shard{};                                 // this process's share of the range
+  bool resume = false;                           // skip frames on disk whose checksum matches the manifest
+  bool overwrite = false;                        // replace another shot's frames (default: refuse)
+  std::optional<std::filesystem::path> log_json; // per-frame JSON lines; "-" is stdout
+  int tile_size = 16;                            // renderer tile edge (multiple of 4); pixels do not depend on it
 };
 
 // Parses "WxH" (each 1..16384); nullopt when malformed.
@@ -39,8 +48,29 @@ struct PosesOptions {
   std::string format = "csv";  // csv | json
 };
 
+// `flythrough checksum`: one line "FILE  CHECKSUM" per EXR file (directories: their *.exr files,
+// sorted by name, hidden files left out). Exit 1 when a file cannot be read (after the others).
+struct ChecksumOptions {
+  std::vector<std::filesystem::path> paths;
+};
+
+// `flythrough verify`: frames of a manifest against a fresh render (default) or, with files, the
+// files against the manifest; prints "FILE  OK" / "FILE  MISMATCH ..." / "FILE  MISSING" per
+// frame, writes a difference image for every mismatch with both images at hand. Exit 1 on any
+// mismatch or missing frame, 2 for an unreadable manifest.
+struct VerifyOptions {
+  std::filesystem::path manifest;
+  bool files = false;                            // compare the files only (render only mismatches)
+  std::optional<std::filesystem::path> shot;     // instead of the manifest's render.shot
+  std::optional<std::filesystem::path> diff_dir; // default: MANIFEST_DIR/verify-diff
+  int threads = 0;
+  bool quiet = false;
+};
+
 int run_render(const RenderOptions& options);
 int run_poses(const PosesOptions& options);
+int run_checksum(const ChecksumOptions& options);
+int run_verify(const VerifyOptions& options);
 
 // Parses "A-B" or "A" (non-negative, A <= B); nullopt when malformed.
 std::optional<std::pair<int, int>> parse_frame_range(const std::string& text);

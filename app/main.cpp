@@ -41,6 +41,34 @@ int main(int argc, char** argv) {
   r->add_option("--aovs", aovs, "Override output.aovs: comma-separated subset of depth,normal,albedo,id (channels Z, "
                                 "N.X/Y/Z, albedo.R/G/B, id.object/id.material in the same EXR)")
       ->delimiter(',');
+  std::string step_text, shard_text, log_json;
+  r->add_option("--step", render.step, "Render every K-th frame of the range (A, A+K, ...)")->check(CLI::Range(1, 1000000));
+  r->add_option("--shard", shard_text,
+                "I/N: render only this process's share of the range (0 <= I < N; the i-th frame of the range goes to "
+                "shard i mod N), e.g. one Slurm array task each; shards may share one output directory");
+  r->add_flag("--resume", render.resume,
+              "Keep frames already on disk that are complete (readable, checksum as in manifest.json); render the rest");
+  r->add_flag("--overwrite", render.overwrite,
+              "Replace frames of a different shot in the output directory (default: refuse, exit code 1)");
+  r->add_option("--log-json", log_json,
+                "Append one JSON line per frame (frame, file, status, time_s, samples, rays, checksum) to FILE; - is stdout");
+  r->add_option("--tile-size", render.tile_size, "Renderer tile edge in pixels, a multiple of 4 (default 16); pixels do not depend on it")
+      ->check(CLI::Range(4, 256) & CLI::Validator([](std::string& v) { return std::stoi(v) % 4 == 0 ? "" : "must be a multiple of 4"; }, "MULTIPLE OF 4"));
+
+  app::ChecksumOptions checksum;
+  CLI::App* c = cli.add_subcommand("checksum", "Print the canonical checksum of EXR frames: one line \"FILE  CHECKSUM\" each.");
+  c->add_option("paths", checksum.paths, "EXR files, or directories (their *.exr files)")->required()->check(CLI::ExistingPath);
+
+  app::VerifyOptions verify;
+  std::string verify_shot, diff_dir;
+  CLI::App* v = cli.add_subcommand("verify", "Check a manifest.json: render its frames again (or --files: re-read them) and "
+                                               "report OK / MISMATCH / MISSING per frame; exit code 1 on any difference.");
+  v->add_option("manifest", verify.manifest, "manifest.json written by render")->required()->check(CLI::ExistingFile);
+  v->add_flag("--files", verify.files, "Compare the frame files with the manifest instead of rendering (mismatches are rendered to measure them)");
+  v->add_option("--shot", verify_shot, "Shot file to render instead of the manifest's render.shot")->check(CLI::ExistingFile);
+  v->add_option("--diff-dir", diff_dir, "Where difference images go (default: MANIFEST_DIR/verify-diff)");
+  v->add_option("--threads", verify.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
+  v->add_flag("--quiet,-q", verify.quiet, "No summary on stderr");
 
   app::PosesOptions poses;
   std::string poses_shot;
@@ -71,6 +99,15 @@ int main(int argc, char** argv) {
       if (fps > 0.0) render.fps = fps;
       if (!integrator.empty()) render.integrator = integrator;
       if (!aovs.empty()) render.aovs = aovs;
+      if (!shard_text.empty()) {
+        const auto shard = app::parse_shard(shard_text);
+        if (!shard) {
+          std::fprintf(stderr, "flythrough: --shard: expected I/N with 0 <= I < N, got \"%s\"\n", shard_text.c_str());
+          return app::kExitInput;
+        }
+        render.shard = *shard;
+      }
+      if (!log_json.empty()) render.log_json = log_json;
       if (!frames.empty()) {
         render.frames = app::parse_frame_range(frames);
         if (!render.frames) {
@@ -79,6 +116,12 @@ int main(int argc, char** argv) {
         }
       }
       return app::run_render(render);
+    }
+    if (c->parsed()) return app::run_checksum(checksum);
+    if (v->parsed()) {
+      if (!verify_shot.empty()) verify.shot = verify_shot;
+      if (!diff_dir.empty()) verify.diff_dir = diff_dir;
+      return app::run_verify(verify);
     }
     if (!poses_shot.empty()) poses.shot = poses_shot;
     return app::run_poses(poses);

@@ -1,43 +1,97 @@
-// flythrough render: frames of a shot to EXR files, a contact sheet, progress on stderr.
-#include "animation/camera_rig.h"
+// flythrough render: frames of a shot to EXR files, manifest.json, a contact sheet, progress on
+// stderr; resumable, shardable, interruptible between frames.
 #include "app/commands.h"
+#include "app/interrupt.h"
+#include "app/manifest.h"
 #include "app/progress.h"
-#include "renderer/camera.h"
+#include "app/render_job.h"
+#include "app/sequence.h"
 #include "renderer/contact_sheet.h"
 #include "renderer/error.h"
-#include "renderer/exr_writer.h"
-#include "renderer/integrator.h"
-#include "renderer/ray_scene.h"
-#include "scenes/builtin_scenes.h"
-#include "scenes/error.h"
-#include "scenes/gltf_loader.h"
-#include "scenes/shot.h"
+#include "renderer/frame_checksum.h"
 
 #include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <set>
-#include <tuple>
 
 namespace app {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr int kSheetFrames = 12;
 constexpr int kSheetColumns = 4;
 constexpr int kSheetCellWidth = 320;
 
-// Up to kSheetFrames frame numbers spread evenly over [first, last], both ends included.
-std::set<int> sheet_frames(int first, int last) {
+// Up to kSheetFrames of the frames, spread evenly, both ends included.
+std::set<int> sheet_frames(const std::vector<int>& frames) {
   std::set<int> out;
-  const int n = last - first + 1;
+  const int n = static_cast<int>(frames.size());
   const int k = std::min(n, kSheetFrames);
   for (int i = 0; i < k; ++i) {
-    out.insert(first + (k == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(i) * (n - 1) / (k - 1)))));
+    const int at = k == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(i) * (n - 1) / (k - 1)));
+    out.insert(frames[static_cast<std::size_t>(at)]);
   }
   return out;
 }
+
+std::string host_name() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+// RGBA of a frame read back from disk, for the contact sheet of a resumed render.
+renderer::Image beauty_of(const renderer::FramePixels& p) {
+  renderer::Image img(p.width, p.height);
+  const char* names[4] = {"R", "G", "B", "A"};
+  for (int c = 0; c < 4; ++c) {
+    const renderer::FrameChannel* ch = p.find(names[c]);
+    if (ch == nullptr) continue;
+    for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i][c] = static_cast<float>(ch->value(i));
+  }
+  return img;
+}
+
+// Per-frame JSON lines (--log-json FILE, "-" for stdout), flushed after each line.
+class FrameLog {
+ public:
+  explicit FrameLog(const std::optional<fs::path>& path) {
+    if (!path) return;
+    if (*path == "-") {
+      file_ = stdout;
+      return;
+    }
+    file_ = std::fopen(path->c_str(), "a");
+    owned_ = true;
+    if (file_ == nullptr) throw renderer::Error(path->string() + ": cannot open the log file: " + std::strerror(errno));
+  }
+  ~FrameLog() {
+    if (owned_) std::fclose(file_);
+  }
+  FrameLog(const FrameLog&) = delete;
+  FrameLog& operator=(const FrameLog&) = delete;
+  void line(const nlohmann::json& j) {
+    if (file_ == nullptr) return;
+    const std::string text = j.dump() + "\n";
+    std::fputs(text.c_str(), file_);
+    std::fflush(file_);
+  }
+
+ private:
+  std::FILE* file_ = nullptr;
+  bool owned_ = false;
+};
 
 }  // namespace
 
@@ -59,117 +113,133 @@ std::optional<std::pair<int, int>> parse_resolution(const std::string& text) {
   return std::make_pair(w, h);
 }
 
-namespace {
-
-bool is_model(const std::filesystem::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".gltf" || ext == ".glb";
+RenderRecipe recipe_of(const RenderJob& job, const fs::path& manifest_dir) {
+  const scenes::OutputSpec& out = job.shot.output;
+  RenderRecipe r;
+  if (job.source) {
+    std::error_code ec;
+    const fs::path abs = fs::absolute(*job.source, ec);
+    const fs::path rel = ec ? fs::path() : fs::relative(abs, fs::absolute(manifest_dir, ec), ec);
+    r.shot = (ec || rel.empty() ? abs : rel).generic_string();
+  }
+  r.name = out.name;
+  r.width = out.width;
+  r.height = out.height;
+  r.spp = out.spp;
+  r.integrator = out.integrator;
+  r.fps = out.fps;
+  r.aovs = out.aovs;
+  return r;
 }
-
-}  // namespace
 
 int run_render(const RenderOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  scenes::Shot shot;
-  renderer::SceneDesc desc;
-  if (opt.shot && is_model(*opt.shot)) {
-    // Just show me my model: load it once, frame it from its bounds.
-    scenes::GltfScene g = scenes::load_gltf(*opt.shot);
-    for (const std::string& w : g.warnings) std::fprintf(stderr, "flythrough: warning: %s: %s\n", opt.shot->c_str(), w.c_str());
-    shot = scenes::model_shot(*opt.shot, g.bounds_min, g.bounds_max);
-    desc = std::move(g.desc);
-  } else {
-    shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
-    std::vector<scenes::GltfCamera> cameras;
-    std::vector<std::string> warnings;
-    desc = scenes::load_scene(shot.scene, &cameras, &warnings);
-    for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-    scenes::use_scene_camera(shot, cameras);
-  }
-  if (opt.out_dir) shot.output.dir = *opt.out_dir;
-  if (opt.frames) shot.output.frames = opt.frames;
-  if (opt.resolution) std::tie(shot.output.width, shot.output.height) = *opt.resolution;
-  if (opt.spp) shot.output.spp = *opt.spp;
-  if (opt.fps) shot.output.fps = *opt.fps;
-  if (opt.aovs) {
-    std::string error;
-    if (!scenes::parse_aov_names(*opt.aovs, shot.output.aovs, error)) throw scenes::InputError("--aovs", "", error);
-  }
-  if (opt.integrator) {
-    if (*opt.integrator != "direct" && *opt.integrator != "preview" && *opt.integrator != "path") {
-      throw scenes::InputError("--integrator", "", "unknown integrator \"" + *opt.integrator + "\"; expected \"preview\", \"direct\" or \"path\"");
-    }
-    shot.output.integrator = *opt.integrator;
-  }
+  const RenderJob job = prepare_job(opt);
+  const scenes::Shot& shot = job.shot;
   const scenes::OutputSpec& out = shot.output;
+
+  const std::vector<int> plan = select_frames(shot.first_frame(), shot.last_frame(), opt.step, opt.shard);
+  std::error_code ec;
+  fs::create_directories(out.dir, ec);
+  if (ec) throw renderer::Error(out.dir.string() + ": cannot create output directory: " + ec.message());
+  if (plan.empty()) {
+    std::printf("flythrough: no frames to render in shard %d/%d of frames %d-%d step %d\n", opt.shard.index, opt.shard.count,
+                shot.first_frame(), shot.last_frame(), opt.step);
+    return kExitOk;
+  }
+  // Fails early (before the BVH build) on a read-only directory or another shot's frames.
+  const std::optional<Manifest> previous = check_manifest(out.dir, job.hash, opt.overwrite);
+  Manifest header;
+  header.program = std::string("flythrough ") + FLYTHROUGH_VERSION;
+  header.shot_hash = job.hash;
+  header.recipe = recipe_of(job, out.dir);
+  FrameLog log(opt.log_json);
 
   std::optional<tbb::global_control> thread_limit;
   if (opt.threads > 0) {
     thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(opt.threads));
   }
-
-  std::error_code ec;
-  std::filesystem::create_directories(out.dir, ec);
-  if (ec) throw renderer::Error(out.dir.string() + ": cannot create output directory: " + ec.message());
-
-  const renderer::RayScene scene(desc, opt.threads > 0 ? "threads=" + std::to_string(opt.threads) : "");
-  const animation::CameraRig rig(shot.camera);
+  install_interrupt_handlers();
+  const FrameRenderer renderer(job, opt.threads, opt.tile_size);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!opt.quiet) {
     const std::string scene_name = shot.scene.files.empty() ? shot.scene.builtin : shot.scene.files.front().path.filename().string();
     std::fprintf(stderr, "flythrough: %s, scene \"%s\" (%zu triangles) loaded and built in %.2f s; path %.2f m over %.2f s\n",
-                 shot.source.c_str(), scene_name.c_str(), desc.triangle_count(), build_s, rig.path_length(), rig.duration());
+                 shot.source.c_str(), scene_name.c_str(), job.desc.triangle_count(), build_s, renderer.rig().path_length(),
+                 renderer.rig().duration());
   }
 
-  const renderer::Integrator integrator = out.integrator == "preview" ? renderer::Integrator::kPreview
-                                          : out.integrator == "path"  ? renderer::Integrator::kPath
-                                                                      : renderer::Integrator::kDirect;
-  renderer::AovSet aovs;
-  for (const std::string& a : out.aovs) {
-    aovs.depth |= a == "depth";
-    aovs.normal |= a == "normal";
-    aovs.albedo |= a == "albedo";
-    aovs.id |= a == "id";
-  }
-  const int first = shot.first_frame(), last = shot.last_frame();
-  const std::set<int> on_sheet = opt.contact_sheet ? sheet_frames(first, last) : std::set<int>{};
+  // The contact sheet shows the whole range; off for shards (each process sees only its part).
+  const bool sheet_on = opt.contact_sheet && opt.shard.count == 1;
+  const std::set<int> on_sheet = sheet_on ? sheet_frames(plan) : std::set<int>{};
   renderer::ContactSheet sheet(kSheetColumns, kSheetCellWidth);
-  Progress progress(last - first + 1, opt.quiet);
+  Progress progress(static_cast<int>(plan.size()), opt.quiet);
+  const std::string host = host_name();
   std::uint64_t samples = 0;
-  for (int f = first; f <= last; ++f) {
-    const double t = shot.frame_time(f);
-    const animation::Pose pose = rig.pose(t);
-    const renderer::Camera camera(pose.position, pose.orientation, pose.fov_y_rad, out.width, out.height);
-    const renderer::Image image =
-        renderer::render_frame(scene, camera, {.integrator = integrator, .spp = out.spp, .frame = static_cast<std::uint32_t>(f), .max_bounces = out.max_bounces, .aovs = aovs});
-    renderer::write_exr(out.dir / scenes::frame_file_name(out.name, f), image,
-                        {.world_to_camera = camera.camera_from_world(),
-                         .world_to_ndc = camera.ndc_from_world(),
-                         .fps = out.fps,
-                         .frame = f});
-    if (on_sheet.count(f)) {
-      char label[64];
-      std::snprintf(label, sizeof label, "frame %d  t=%.3f s", f, t);
-      sheet.add(label, image);
+  int rendered = 0, skipped = 0, done = 0;
+  for (const int f : plan) {
+    if (pending_interrupt() != 0) break;
+    const std::string name = scenes::frame_file_name(out.name, f);
+    const fs::path path = out.dir / name;
+    char label[64];
+    std::snprintf(label, sizeof label, "frame %d  t=%.3f s", f, shot.frame_time(f));
+    if (opt.resume && previous) {
+      const auto it = previous->frames.find(f);
+      if (it != previous->frames.end() && it->second.file == name && fs::exists(path, ec)) {
+        try {
+          const renderer::FramePixels pixels = renderer::read_frame_pixels(path);
+          if (renderer::frame_checksum(pixels) == it->second.checksum) {
+            ++skipped;
+            ++done;
+            if (on_sheet.count(f)) sheet.add(label, beauty_of(pixels));
+            log.line({{"frame", f}, {"file", name}, {"status", "skipped"}, {"checksum", it->second.checksum}});
+            progress.update(done, f, samples);
+            continue;
+          }
+        } catch (const renderer::Error&) {
+          // unreadable or truncated: render it again
+        }
+      }
     }
-    samples += static_cast<std::uint64_t>(out.width) * static_cast<std::uint64_t>(out.height) *
-               static_cast<std::uint64_t>(out.spp);
-    progress.update(f - first + 1, f, samples);
+    const RenderedFrame r = renderer.render(f);
+    const auto w0 = std::chrono::steady_clock::now();
+    renderer.write(r, path);
+    const std::string checksum = renderer::file_checksum(path);
+    record_frame(out.dir, header,
+                 {.frame = f, .file = name, .checksum = checksum, .render_s = r.render_s, .samples = r.samples,
+                  .rays = r.stats.total(), .host = host},
+                 opt.overwrite);
+    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    log.line({{"frame", f},           {"file", name},     {"status", "rendered"}, {"time_s", r.render_s + write_s},
+              {"render_s", r.render_s}, {"write_s", write_s}, {"samples", r.samples}, {"rays", r.stats.total()},
+              {"checksum", checksum}});
+    if (on_sheet.count(f)) sheet.add(label, r.image);
+    samples += r.samples;
+    ++rendered;
+    ++done;
+    progress.update(done, f, samples);
   }
   const double seconds = progress.finish();
-  const int count = last - first + 1;
 
-  std::printf("flythrough: wrote %d frame%s (%d-%d) to %s\n", count, count == 1 ? "" : "s", first, last,
+  if (const int sig = pending_interrupt(); sig != 0) {
+    std::fprintf(stderr,
+                 "flythrough: interrupted by %s after %d of %zu frames; every frame file written is complete "
+                 "(continue with --resume)\n",
+                 sig == SIGINT ? "SIGINT" : "SIGTERM", done, plan.size());
+    return 128 + sig;
+  }
+  std::printf("flythrough: wrote %d frame%s (%d-%d) to %s", rendered, rendered == 1 ? "" : "s", plan.front(), plan.back(),
               (out.dir / out.name).string().c_str());
+  if (skipped > 0) std::printf("; %d complete frame%s kept (--resume)", skipped, skipped == 1 ? "" : "s");
+  std::printf("\nflythrough: manifest %s\n", (out.dir / kManifestName).string().c_str());
   if (sheet.size() > 0) {
-    const std::filesystem::path sheet_path = out.dir / "contact_sheet.png";
+    const fs::path sheet_path = out.dir / "contact_sheet.png";
     sheet.write(sheet_path);
     std::printf("flythrough: contact sheet %s\n", sheet_path.string().c_str());
   }
-  if (!opt.quiet) {
-    std::fprintf(stderr, "flythrough: %.2f s for %d frames (%.3f s per frame, %dx%d, %d spp)\n", seconds, count,
-                 seconds / count, out.width, out.height, out.spp);
+  if (!opt.quiet && rendered > 0) {
+    std::fprintf(stderr, "flythrough: %.2f s for %d frames (%.3f s per frame, %dx%d, %d spp)\n", seconds, rendered,
+                 seconds / rendered, out.width, out.height, out.spp);
   }
   return kExitOk;
 }

@@ -18,7 +18,8 @@ flythrough_test(animation_tests
 flythrough_test(renderer_tests
   SOURCES renderer/camera_test.cpp renderer/sampler_test.cpp renderer/integrator_test.cpp
           renderer/exr_writer_test.cpp renderer/contact_sheet_test.cpp renderer/texture_test.cpp renderer/shading_test.cpp renderer/sky_test.cpp
-  LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO TBB::tbb)
+          renderer/frame_checksum_test.cpp
+  LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO OpenEXR::OpenEXR TBB::tbb)
 
 flythrough_test(scenes_tests
   SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
@@ -26,8 +27,13 @@ flythrough_test(scenes_tests
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_tests
-  SOURCES app/cli_test.cpp
-  LIBS OpenImageIO::OpenImageIO)
+  SOURCES app/cli_test.cpp app/sequence_cli_test.cpp
+  LIBS flythrough::renderer OpenImageIO::OpenImageIO)
 add_dependencies(app_tests flythrough)
 target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flythrough>"
                                              FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+flythrough_test(app_core_tests
+  SOURCES app/manifest_test.cpp
+  LIBS flythrough_app_core)
+target_compile_definitions(app_core_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
