@@ -8,6 +8,7 @@ add_library(flythrough_animation
   orientation_track.cpp
   frames.cpp
   camera_rig.cpp
+  keyframes.cpp
   framing_metrics.cpp)
 add_library(flythrough::animation ALIAS flythrough_animation)
 target_include_directories(flythrough_animation PUBLIC ${PROJECT_SOURCE_DIR})

@@ -76,6 +76,12 @@ CameraRig::CameraRig(const RigSpec& spec) : spec_(spec), motion_(spec.path, spec
   }
   roll_ = ScalarTrack(spec_.roll_keys);
   fov_ = spec_.fov_keys.empty() ? ScalarTrack(spec_.fov_y_rad) : ScalarTrack(spec_.fov_keys);
+  if (spec_.samples) {
+    const RigSpec::Samples& m = *spec_.samples;
+    sample_distance_.assign(m.positions.size(), 0.0);
+    for (std::size_t i = 1; i < m.positions.size(); ++i) sample_distance_[i] = sample_distance_[i - 1] + glm::distance(m.positions[i - 1], m.positions[i]);
+    return;
+  }
   if (spec_.look.mode != LookSpec::Mode::kKeys) find_cones();
 }
 
@@ -198,6 +204,29 @@ void CameraRig::find_cones() {
 Pose CameraRig::pose(double t) const {
   Pose p;
   p.time = t;
+  if (spec_.samples && !spec_.samples->times.empty()) {
+    const RigSpec::Samples& m = *spec_.samples;
+    const std::size_t n = std::min({m.times.size(), m.positions.size(), m.orientations.size()});
+    std::size_t k = 0;
+    double w = 0.0;
+    if (n > 1 && t > m.times.front()) {
+      if (t >= m.times[n - 1]) {
+        k = n - 1;
+      } else {
+        k = static_cast<std::size_t>(std::upper_bound(m.times.begin(), m.times.begin() + static_cast<std::ptrdiff_t>(n), t) - m.times.begin()) - 1;
+        w = (t - m.times[k]) / (m.times[k + 1] - m.times[k]);
+      }
+    }
+    const std::size_t k1 = std::min(k + 1, n - 1);
+    p.position = glm::mix(m.positions[k], m.positions[k1], w);
+    p.distance = sample_distance_[k] + w * (sample_distance_[k1] - sample_distance_[k]);
+    glm::dquat b = m.orientations[k1];
+    if (glm::dot(m.orientations[k], b) < 0.0) b = -b;
+    p.orientation = safe_normalize(glm::slerp(m.orientations[k], b, w));
+    p.fov_y_rad = std::clamp(fov_.value(t), 1e-6, 3.14159);
+    p.ortho_height = spec_.ortho_height;
+    return p;
+  }
   p.distance = motion_.distance(t);
   const double u = motion_.param_at(p.distance);
   p.position = motion_.arc_length().curve().position(u);

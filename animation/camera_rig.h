@@ -94,6 +94,16 @@ struct RigSpec {
   // > 0: an orthographic camera seeing this many metres from the bottom to the top of the
   // image (fov unused); 0: perspective.
   double ortho_height = 0.0;
+  // Camera poses sampled over time (e.g. an animated glTF camera node, one sample per frame):
+  // when set, pose(t) interpolates them (position linearly, orientation by slerp along the
+  // shorter arc, distance along the polyline; held outside the sample times) and path, timing,
+  // look, up and roll are not used. Times strictly increasing; orientations unit.
+  struct Samples {
+    std::vector<double> times;
+    std::vector<glm::dvec3> positions;
+    std::vector<glm::dquat> orientations;
+  };
+  std::optional<Samples> samples;
 };
 
 // Camera state at one instant. orientation is camera-to-world; the camera looks down its -z.
@@ -160,6 +170,7 @@ class CameraRig {
   OrientationTrack keys_;
   ScalarTrack roll_, fov_;
   std::vector<Cone> cones_;
+  std::vector<double> sample_distance_;  // polyline distance at each of spec_.samples
 };
 
 }  // namespace animation

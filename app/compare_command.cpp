@@ -16,6 +16,7 @@
 #include "renderer/ray_scene.h"
 #include "scenes/framing_variant.h"
 #include "scenes/gltf_loader.h"
+#include "scenes/scene_animator.h"
 #include "scenes/shot.h"
 
 #include <nlohmann/json.hpp>
@@ -138,12 +139,13 @@ int run_compare(const CompareOptions& opt) {
   scenes::Shot shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
   // The variants are checked before the scene is loaded, unless the camera comes from the scene.
   std::optional<renderer::SceneDesc> loaded;
+  scenes::SceneAnimator animator;
   auto load = [&] {
     std::vector<scenes::GltfCamera> cameras;
     std::vector<std::string> warnings;
-    loaded = scenes::load_scene(shot.scene, &cameras, &warnings);
+    loaded = scenes::load_scene(shot.scene, &cameras, &warnings, &animator);
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-    scenes::use_scene_camera(shot, cameras);
+    scenes::use_scene_camera(shot, cameras, &animator);
   };
   if (shot.scene.use_camera) load();
   if (opt.frames) shot.output.frames = opt.frames;
@@ -203,7 +205,7 @@ int run_compare(const CompareOptions& opt) {
                   sheet_frames[static_cast<std::size_t>(c)]);
     grid.set_column_label(c, label);
   }
-  const renderer::RayScene scene(desc, opt.threads > 0 ? "threads=" + std::to_string(opt.threads) : "");
+  renderer::RayScene scene(desc, opt.threads > 0 ? "threads=" + std::to_string(opt.threads) : "");
   const renderer::Integrator integrator = opt.integrator == "path"     ? renderer::Integrator::kPath
                                           : opt.integrator == "direct" ? renderer::Integrator::kDirect
                                                                        : renderer::Integrator::kPreview;
@@ -214,6 +216,7 @@ int run_compare(const CompareOptions& opt) {
   for (std::size_t r = 0; r < variants.size(); ++r) {
     for (int c = 0; c < columns; ++c) {
       const int f = sheet_frames[static_cast<std::size_t>(c)];
+      if (animator.animated()) animator.apply(shot.frame_time(f), scene);  // the scene at the cell's time
       const animation::Pose pose = rigs[r].pose(shot.frame_time(f));
       const renderer::Camera camera = pose.ortho_height > 0.0
                                           ? renderer::Camera::orthographic(pose.position, pose.orientation, pose.ortho_height, cell_w, cell_h)

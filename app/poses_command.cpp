@@ -3,6 +3,7 @@
 #include "app/commands.h"
 #include "app/pose_table.h"
 #include "scenes/gltf_loader.h"
+#include "scenes/scene_animator.h"
 #include "scenes/shot.h"
 
 #include <cstdio>
@@ -13,8 +14,9 @@ int run_poses(const PosesOptions& opt) {
   scenes::Shot shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
   if (shot.scene.use_camera) {  // the camera lives in the glTF file
     std::vector<scenes::GltfCamera> cameras;
-    scenes::load_scene(shot.scene, &cameras);
-    scenes::use_scene_camera(shot, cameras);
+    scenes::SceneAnimator animator;
+    scenes::load_scene(shot.scene, &cameras, nullptr, &animator);
+    scenes::use_scene_camera(shot, cameras, &animator);
   }
   const animation::CameraRig rig(shot.camera);
   const bool json = opt.format == "json";

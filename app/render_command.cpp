@@ -160,7 +160,7 @@ int run_render(const RenderOptions& opt) {
     thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(opt.threads));
   }
   install_interrupt_handlers();
-  const FrameRenderer renderer(job, opt.threads, opt.tile_size);
+  FrameRenderer renderer(job, opt.threads, opt.tile_size);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!opt.quiet) {
     const std::string scene_name = shot.scene.files.empty() ? shot.scene.builtin : shot.scene.files.front().path.filename().string();
@@ -177,6 +177,7 @@ int run_render(const RenderOptions& opt) {
   const std::string host = host_name();
   std::uint64_t samples = 0;
   int rendered = 0, skipped = 0, done = 0;
+  renderer::UpdateStats updates;  // summed over the frames
   for (const int f : plan) {
     if (pending_interrupt() != 0) break;
     const std::string name = scenes::frame_file_name(out.name, f);
@@ -210,9 +211,20 @@ int run_render(const RenderOptions& opt) {
                   .rays = r.stats.total(), .host = host},
                  opt.overwrite);
     const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    log.line({{"frame", f},           {"file", name},     {"status", "rendered"}, {"time_s", r.render_s + write_s},
-              {"render_s", r.render_s}, {"write_s", write_s}, {"samples", r.samples}, {"rays", r.stats.total()},
-              {"checksum", checksum}});
+    nlohmann::json entry = {{"frame", f},           {"file", name},     {"status", "rendered"}, {"time_s", r.render_s + write_s},
+                            {"render_s", r.render_s}, {"write_s", write_s}, {"samples", r.samples}, {"rays", r.stats.total()},
+                            {"checksum", checksum}};
+    if (job.animator.animated()) {
+      // What the scene update before this frame changed, and its cost.
+      entry["update"] = {{"instances", r.update.instances}, {"refitted", r.update.refitted}, {"rebuilt", r.update.rebuilt},
+                         {"vertices", r.update.vertices},   {"lights", r.update.lights},     {"seconds", r.update.seconds}};
+      updates.instances += r.update.instances;
+      updates.refitted += r.update.refitted;
+      updates.rebuilt += r.update.rebuilt;
+      updates.vertices += r.update.vertices;
+      updates.seconds += r.update.seconds;
+    }
+    log.line(entry);
     if (on_sheet.count(f)) sheet.add(label, r.image);
     samples += r.samples;
     ++rendered;
@@ -240,6 +252,13 @@ int run_render(const RenderOptions& opt) {
   if (!opt.quiet && rendered > 0) {
     std::fprintf(stderr, "flythrough: %.2f s for %d frames (%.3f s per frame, %dx%d, %d spp)\n", seconds, rendered,
                  seconds / rendered, out.width, out.height, out.spp);
+    if (job.animator.animated()) {
+      std::fprintf(stderr,
+                   "flythrough: scene updates (glTF animation %s): %.2f ms per frame; %zu instance transforms, %zu mesh refits, "
+                   "%zu rebuilds, %zu vertices in all (per frame: --log-json)\n",
+                   job.animator.motion().animations.empty() ? "" : job.animator.motion().animations.front().c_str(),
+                   1e3 * updates.seconds / rendered, updates.instances, updates.refitted, updates.rebuilt, updates.vertices);
+    }
   }
   return kExitOk;
 }

@@ -31,19 +31,20 @@ RenderJob prepare_job(const RenderOptions& opt) {
   RenderJob job;
   job.source = opt.shot;
   scenes::Shot& shot = job.shot;
+  std::vector<scenes::GltfCamera> cameras;
   if (opt.shot && is_model(*opt.shot)) {
     // Just show me my model: load it once, frame it from its bounds.
     scenes::GltfScene g = scenes::load_gltf(*opt.shot);
     for (const std::string& w : g.warnings) std::fprintf(stderr, "flythrough: warning: %s: %s\n", opt.shot->c_str(), w.c_str());
     shot = scenes::model_shot(*opt.shot, g.bounds_min, g.bounds_max);
+    job.animator = scenes::SceneAnimator(g.desc, g.motion, g.cameras);
+    job.animator.mark_dynamic(g.desc);
     job.desc = std::move(g.desc);
   } else {
     shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
-    std::vector<scenes::GltfCamera> cameras;
     std::vector<std::string> warnings;
-    job.desc = scenes::load_scene(shot.scene, &cameras, &warnings);
+    job.desc = scenes::load_scene(shot.scene, &cameras, &warnings, &job.animator);
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-    scenes::use_scene_camera(shot, cameras);
   }
   if (opt.out_dir) shot.output.dir = *opt.out_dir;
   if (opt.frames) shot.output.frames = opt.frames;
@@ -60,6 +61,8 @@ RenderJob prepare_job(const RenderOptions& opt) {
     }
     shot.output.integrator = *opt.integrator;
   }
+  // After the fps override: an animated glTF camera is sampled at the frame times.
+  if (!(opt.shot && is_model(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
   job.hash = shot_hash(job.source, shot);
   return job;
 }
@@ -79,11 +82,12 @@ FrameRenderer::FrameRenderer(const RenderJob& job, int threads, int tile_size)
   }
 }
 
-RenderedFrame FrameRenderer::render(int frame) const {
+RenderedFrame FrameRenderer::render(int frame) {
   const scenes::OutputSpec& out = job_.shot.output;
   RenderedFrame r;
   r.frame = frame;
   r.time = job_.shot.frame_time(frame);
+  if (job_.animator.animated()) r.update = job_.animator.apply(r.time, scene_);
   const animation::Pose pose = rig_.pose(r.time);
   const renderer::Camera camera = scenes::shot_camera(job_.shot, pose);
   r.camera_from_world = camera.camera_from_world();

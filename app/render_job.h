@@ -17,6 +17,7 @@
 #include "renderer/integrator.h"
 #include "renderer/ray_scene.h"
 #include "renderer/scene_desc.h"
+#include "scenes/scene_animator.h"
 #include "scenes/shot.h"
 
 #include <filesystem>
@@ -29,7 +30,8 @@ namespace app {
 struct RenderJob {
   std::optional<std::filesystem::path> source;  // the shot or model file; nullopt: default shot
   scenes::Shot shot;                            // command-line overrides applied
-  renderer::SceneDesc desc;
+  renderer::SceneDesc desc;                     // rest state (animated parts marked dynamic)
+  scenes::SceneAnimator animator;               // what moves (glTF animations)
   std::string hash;                             // app::shot_hash of source and shot
 };
 
@@ -46,13 +48,15 @@ struct RenderedFrame {
   double time = 0.0;                                       // seconds
   double render_s = 0.0;
   std::uint64_t samples = 0;  // camera samples: width x height x spp
+  renderer::UpdateStats update{};  // what the scene update before this frame did
 };
 
 class FrameRenderer {
  public:
   // threads: Embree build threads (0: all); the caller limits TBB's parallelism.
   FrameRenderer(const RenderJob& job, int threads, int tile_size = renderer::kTileSize);
-  RenderedFrame render(int frame) const;
+  // Brings the scene to the frame's time (animated scenes), then renders it. Not thread-safe.
+  RenderedFrame render(int frame);
   // Writes the frame's EXR atomically (metadata: camera matrices, fps, frame number).
   void write(const RenderedFrame& frame, const std::filesystem::path& path) const;
   const animation::CameraRig& rig() const { return rig_; }

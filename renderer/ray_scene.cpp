@@ -4,8 +4,12 @@
 #include "renderer/sampler.h"
 
 #include <embree3/rtcore.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <chrono>
+#include <limits>
 #include <cstring>
 #include <mutex>
 #include <vector>
@@ -72,6 +76,15 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
 struct RayScene::Impl {
   std::vector<AlphaData> alpha;  // per mesh that needs an alpha filter (stable addresses)
   std::vector<RTCScene> prototypes;  // per mesh: its own scene when it is a prototype
+  bool two_level = false;
+  // Per mesh: its geometry and vertex buffer (dynamic meshes), the reference positions of the
+  // refit rule and their bounding-box diagonal; pending changes until commit().
+  std::vector<RTCGeometry> geometries;
+  std::vector<float*> vertex_buffers;
+  std::vector<std::vector<glm::vec3>> reference;
+  std::vector<float> reference_diagonal;
+  std::vector<std::size_t> pending_meshes, pending_instances;
+  bool pending_lights = false;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::mutex mutex;
@@ -98,6 +111,8 @@ struct RayScene::Impl {
   }
 
   ~Impl() {
+    for (RTCGeometry g : geometries)
+      if (g) rtcReleaseGeometry(g);
     for (RTCScene p : prototypes)
       if (p) rtcReleaseScene(p);
     if (scene) rtcReleaseScene(scene);
@@ -114,10 +129,16 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
   }
   rtcSetDeviceErrorFunction(impl_->device, &Impl::on_error, impl_.get());
 
+  for (const Mesh& m : desc_.meshes) impl_->two_level |= m.dynamic;
+  for (const Instance& i : desc_.instances) impl_->two_level |= i.dynamic;
   impl_->scene = rtcNewScene(impl_->device);
-  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
-  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_NONE);
+  rtcSetSceneBuildQuality(impl_->scene, impl_->two_level ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(impl_->scene, impl_->two_level ? RTC_SCENE_FLAG_DYNAMIC : RTC_SCENE_FLAG_NONE);
   impl_->check("rtcNewScene");
+  impl_->geometries.assign(desc_.meshes.size(), nullptr);
+  impl_->vertex_buffers.assign(desc_.meshes.size(), nullptr);
+  impl_->reference.resize(desc_.meshes.size());
+  impl_->reference_diagonal.assign(desc_.meshes.size(), 0.0f);
 
   impl_->alpha.reserve(desc_.meshes.size());
   for (std::size_t i = 0; i < desc_.meshes.size(); ++i) {
@@ -132,6 +153,16 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
     impl_->check("rtcSetNewGeometryBuffer");
     std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(glm::vec3));
     std::memcpy(t, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
+    rtcSetGeometryBuildQuality(g, m.dynamic ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_HIGH);
+    if (m.dynamic) {
+      rtcRetainGeometry(g);
+      impl_->geometries[i] = g;
+      impl_->vertex_buffers[i] = v;
+      impl_->reference[i] = m.positions;
+      glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+      for (const glm::vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+      impl_->reference_diagonal[i] = glm::length(hi - lo);
+    }
     if (m.material < desc_.materials.size() && desc_.materials[m.material].alpha_mode != Material::Alpha::kOpaque) {
       const Material& mat = desc_.materials[m.material];
       const int tex = mat.base_color_map.texture;
@@ -146,7 +177,7 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
       // Its own scene, instanced below.
       impl_->prototypes.resize(desc_.meshes.size(), nullptr);
       RTCScene proto = rtcNewScene(impl_->device);
-      rtcSetSceneBuildQuality(proto, RTC_BUILD_QUALITY_HIGH);
+      rtcSetSceneBuildQuality(proto, m.dynamic ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_HIGH);  // LOW: per-geometry quality (refit)
       rtcAttachGeometryByID(proto, g, 0);
       rtcCommitScene(proto);
       impl_->prototypes[i] = proto;
@@ -174,6 +205,93 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
 }
 
 RayScene::~RayScene() = default;
+
+void RayScene::set_instance_transform(std::size_t instance, const glm::mat4& transform) {
+  if (instance >= desc_.instances.size() || !desc_.instances[instance].dynamic) {
+    throw Error("set_instance_transform: instance " + std::to_string(instance) + " is not a dynamic instance");
+  }
+  desc_.instances[instance].transform = transform;
+  impl_->pending_instances.push_back(instance);
+}
+
+void RayScene::set_mesh_vertices(std::size_t mesh, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+                                 std::span<const glm::vec4> tangents) {
+  if (mesh >= desc_.meshes.size() || !desc_.meshes[mesh].dynamic || !impl_->vertex_buffers[mesh]) {
+    throw Error("set_mesh_vertices: mesh " + std::to_string(mesh) + " is not a dynamic mesh");
+  }
+  Mesh& m = desc_.meshes[mesh];
+  if (positions.size() != m.positions.size() || (!normals.empty() && normals.size() != m.positions.size()) ||
+      (!tangents.empty() && tangents.size() != m.positions.size())) {
+    throw Error("set_mesh_vertices: mesh '" + m.name + "': vertex count differs from the mesh's " + std::to_string(m.positions.size()));
+  }
+  std::copy(positions.begin(), positions.end(), m.positions.begin());
+  if (!normals.empty()) m.normals.assign(normals.begin(), normals.end());
+  if (!tangents.empty()) m.tangents.assign(tangents.begin(), tangents.end());
+  impl_->pending_meshes.push_back(mesh);
+}
+
+void RayScene::set_lights(const std::vector<Light>& lights) {
+  desc_.lights = lights;
+  impl_->pending_lights = true;
+}
+
+UpdateStats RayScene::commit() {
+  const auto t0 = std::chrono::steady_clock::now();
+  UpdateStats stats;
+  std::sort(impl_->pending_meshes.begin(), impl_->pending_meshes.end());
+  impl_->pending_meshes.erase(std::unique(impl_->pending_meshes.begin(), impl_->pending_meshes.end()), impl_->pending_meshes.end());
+  for (std::size_t i : impl_->pending_meshes) {
+    const Mesh& m = desc_.meshes[i];
+    RTCGeometry g = impl_->geometries[i];
+    std::memcpy(impl_->vertex_buffers[i], m.positions.data(), m.positions.size() * sizeof(glm::vec3));
+    rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+    // The refit rule: motion relative to the mean motion since the last build.
+    const std::vector<glm::vec3>& ref = impl_->reference[i];
+    glm::dvec3 mean(0.0);
+    for (std::size_t k = 0; k < ref.size(); ++k) mean += glm::dvec3(m.positions[k] - ref[k]);
+    mean /= static_cast<double>(std::max<std::size_t>(ref.size(), 1));
+    const glm::vec3 meanf(mean);
+    const float limit = kRebuildFraction * impl_->reference_diagonal[i];
+    const float limit2 = limit * limit;
+    bool rebuild = false;
+    for (std::size_t k = 0; k < ref.size() && !rebuild; ++k) {
+      const glm::vec3 d = m.positions[k] - ref[k] - meanf;
+      rebuild = glm::dot(d, d) > limit2;
+    }
+    rtcSetGeometryBuildQuality(g, rebuild ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_REFIT);
+    rtcCommitGeometry(g);
+    if (rebuild) {
+      impl_->reference[i] = m.positions;
+      glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+      for (const glm::vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+      impl_->reference_diagonal[i] = glm::length(hi - lo);
+      ++stats.rebuilt;
+    } else {
+      ++stats.refitted;
+    }
+    stats.vertices += m.positions.size();
+    if (m.prototype && i < impl_->prototypes.size() && impl_->prototypes[i]) rtcCommitScene(impl_->prototypes[i]);
+    impl_->check(("update of mesh '" + m.name + "'").c_str());
+  }
+  std::sort(impl_->pending_instances.begin(), impl_->pending_instances.end());
+  impl_->pending_instances.erase(std::unique(impl_->pending_instances.begin(), impl_->pending_instances.end()), impl_->pending_instances.end());
+  for (std::size_t k : impl_->pending_instances) {
+    RTCGeometry g = rtcGetGeometry(impl_->scene, static_cast<unsigned>(desc_.meshes.size() + k));
+    rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &desc_.instances[k].transform[0][0]);
+    rtcCommitGeometry(g);
+  }
+  stats.instances = impl_->pending_instances.size();
+  stats.lights = impl_->pending_lights;
+  if (!impl_->pending_meshes.empty() || !impl_->pending_instances.empty()) {
+    rtcCommitScene(impl_->scene);
+    impl_->check("rtcCommitScene (update)");
+  }
+  impl_->pending_meshes.clear();
+  impl_->pending_instances.clear();
+  impl_->pending_lights = false;
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return stats;
+}
 
 void RayScene::intersect(std::span<RayHit> rays, bool coherent) const {
   if (rays.empty()) return;

@@ -4,14 +4,27 @@
 //   scene.intersect(rays, /*coherent=*/true);  // rtcIntersect1M over a batch
 //
 // Every rtc* call of the project lives in ray_scene.cpp. The device's error callback records
-// the message; the calling function then throws renderer::Error with it. The scene is immutable
-// after construction and may be traced from any number of threads.
+// the message; the calling function then throws renderer::Error with it. Between updates the
+// scene is immutable and may be traced from any number of threads; the set_* / commit calls
+// change it between frames and must not overlap with tracing.
+//
+// Per-frame updates: a scene with dynamic meshes or instances (Mesh::dynamic, Instance::dynamic)
+// is built two-level (Embree scene quality LOW: one BVH per geometry, built at HIGH quality for
+// static meshes and never touched again, plus a small top-level BVH rebuilt on every commit).
+// Moving instances only change their transform. Dynamic meshes get new vertex buffers
+// (rtcUpdateGeometryBuffer) and their BVH is refitted (RTC_BUILD_QUALITY_REFIT) unless the
+// refit would degrade too far, when it is rebuilt. The rule: rebuild when some vertex has moved,
+// relative to the mesh's mean motion, by more than 10% of the diagonal of the mesh's bounding
+// box at its last build (rigid translation alone never forces a rebuild); that build's
+// positions become the new reference.
 #pragma once
 
 #include "renderer/scene_desc.h"
 
 #include <glm/vec2.hpp>
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -48,6 +61,16 @@ struct RayHit {
 
 inline constexpr std::uint32_t kNoHit = 0xffffffffu;
 
+// What one RayScene::commit did.
+struct UpdateStats {
+  std::size_t instances = 0;  // instance transforms changed
+  std::size_t refitted = 0;   // dynamic meshes refitted
+  std::size_t rebuilt = 0;    // dynamic meshes rebuilt (the refit rule said so)
+  std::size_t vertices = 0;   // vertices uploaded
+  bool lights = false;        // lights replaced
+  double seconds = 0.0;       // wall time of the commit (Embree BVH work)
+};
+
 class RayScene {
  public:
   // Builds one Embree geometry per mesh (geometry id = mesh index) at high build quality, and
@@ -73,6 +96,18 @@ class RayScene {
   void occluded1(Ray& ray) const;
 
   const SceneDesc& desc() const { return desc_; }
+
+  // Per-frame changes, applied by commit(). Throw renderer::Error for an index out of range,
+  // a mesh or instance not marked dynamic, or a vertex count that differs from the mesh's.
+  void set_instance_transform(std::size_t instance, const glm::mat4& transform);
+  // New positions (and normals / tangents when not empty) for a dynamic mesh, same counts.
+  void set_mesh_vertices(std::size_t mesh, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals = {},
+                         std::span<const glm::vec4> tangents = {});
+  void set_lights(const std::vector<Light>& lights);
+  UpdateStats commit();
+
+  // The threshold of the refit rule above, as a fraction of the bounding-box diagonal.
+  static constexpr float kRebuildFraction = 0.1f;
 
  private:
   struct Impl;

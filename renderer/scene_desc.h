@@ -91,12 +91,16 @@ struct Mesh {
   // A prototype is not drawn by itself; its positions and normals are in object space and it
   // appears through SceneDesc::instances (an Embree instance each, sharing one BVH).
   bool prototype = false;
+  // Its vertices change between frames (morphs, deformers): built for refitting (see
+  // RayScene::commit). Static meshes are never touched after the first build.
+  bool dynamic = false;
 };
 
 // One placement of a prototype mesh: world = transform x object (affine, column vectors).
 struct Instance {
   std::uint32_t mesh = 0;  // index of a prototype in SceneDesc::meshes
   glm::mat4 transform{1.0f};
+  bool dynamic = false;    // its transform changes between frames
 };
 
 // A distant sun: `direction` points from the scene towards the sun (need not be unit length);

@@ -6,6 +6,8 @@ add_library(flythrough_scenes
   builtin_scenes.cpp
   mesh_builder.cpp
   gltf_loader.cpp
+  gltf_motion.cpp
+  scene_animator.cpp
   framing_variant.cpp)
 add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})

@@ -333,6 +333,109 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     for (std::size_t i = 0; i < model.nodes.size(); ++i) roots.push_back(static_cast<int>(i));  // no scenes: every node
   }
 
+  // Animations: the selected ones' channels, and which nodes they move (directly or through an
+  // ancestor) or morph.
+  GltfMotion& motion = out.motion;
+  motion.root = options.transform;
+  motion.nodes.resize(model.nodes.size());
+  for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+    const tinygltf::Node& n = model.nodes[i];
+    GltfMotion::Node& m = motion.nodes[i];
+    if (n.matrix.size() == 16) {
+      m.has_matrix = true;
+      m.matrix = glm::make_mat4(n.matrix.data());
+    }
+    if (n.translation.size() == 3) m.translation = {n.translation[0], n.translation[1], n.translation[2]};
+    if (n.rotation.size() == 4) m.rotation = glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
+    if (n.scale.size() == 3) m.scale = {n.scale[0], n.scale[1], n.scale[2]};
+    if (!n.weights.empty()) m.weights = n.weights;
+    else if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < model.meshes.size()) m.weights = model.meshes[static_cast<std::size_t>(n.mesh)].weights;
+    for (int c : n.children) {
+      if (c >= 0 && static_cast<std::size_t>(c) < model.nodes.size() && motion.nodes[static_cast<std::size_t>(c)].parent < 0 && c != static_cast<int>(i)) {
+        motion.nodes[static_cast<std::size_t>(c)].parent = static_cast<int>(i);
+      }
+    }
+  }
+  std::vector<char> moves(model.nodes.size(), 0), morphs(model.nodes.size(), 0);
+  {
+    std::vector<std::size_t> selected;
+    const std::string pick = options.animation.value_or("all");
+    if (pick == "all") {
+      for (std::size_t a = 0; a < model.animations.size(); ++a) selected.push_back(a);
+    } else if (pick != "none") {
+      std::string names;
+      for (std::size_t a = 0; a < model.animations.size(); ++a) {
+        const std::string aname = model.animations[a].name.empty() ? "animations[" + std::to_string(a) + "]" : model.animations[a].name;
+        names += (names.empty() ? "" : ", ") + aname;
+        if (model.animations[a].name == pick || std::to_string(a) == pick) selected.push_back(a);
+      }
+      if (selected.empty()) throw InputError(name, "animations", "no animation named or numbered \"" + pick + "\"; the file has: " + (names.empty() ? "none" : names));
+    }
+    bool any = false;
+    for (std::size_t a : selected) {
+      const tinygltf::Animation& anim = model.animations[a];
+      motion.animations.push_back(anim.name.empty() ? "animations[" + std::to_string(a) + "]" : anim.name);
+      for (std::size_t ci = 0; ci < anim.channels.size(); ++ci) {
+        const tinygltf::AnimationChannel& ch = anim.channels[ci];
+        const std::string cwhere = "animations[" + std::to_string(a) + "].channels[" + std::to_string(ci) + "]";
+        if (ch.target_node < 0) continue;  // no target node: ignored, as the specification allows
+        if (static_cast<std::size_t>(ch.target_node) >= model.nodes.size()) throw InputError(name, cwhere + ".target.node", "no such node");
+        if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= anim.samplers.size()) throw InputError(name, cwhere + ".sampler", "no such sampler");
+        const tinygltf::AnimationSampler& sm = anim.samplers[static_cast<std::size_t>(ch.sampler)];
+        const std::string swhere = "animations[" + std::to_string(a) + "].samplers[" + std::to_string(ch.sampler) + "]";
+        GltfMotion::Channel c;
+        c.node = ch.target_node;
+        int components = 3;
+        if (ch.target_path == "translation") c.path = GltfMotion::Path::kTranslation;
+        else if (ch.target_path == "rotation") c.path = GltfMotion::Path::kRotation, components = 4;
+        else if (ch.target_path == "scale") c.path = GltfMotion::Path::kScale;
+        else if (ch.target_path == "weights") {
+          c.path = GltfMotion::Path::kWeights;
+          const tinygltf::Node& tn = model.nodes[static_cast<std::size_t>(ch.target_node)];
+          if (tn.mesh < 0 || static_cast<std::size_t>(tn.mesh) >= model.meshes.size() || model.meshes[static_cast<std::size_t>(tn.mesh)].primitives.empty()) {
+            throw InputError(name, cwhere + ".target", "animates morph weights of a node without a mesh");
+          }
+          components = static_cast<int>(model.meshes[static_cast<std::size_t>(tn.mesh)].primitives[0].targets.size());
+          if (components < 1 || components > 64) throw InputError(name, cwhere + ".target", "expected a mesh with 1 to 64 morph targets");
+        } else {
+          out.warnings.push_back(cwhere + ": target path \"" + ch.target_path + "\" is not animated by this version");
+          continue;
+        }
+        const animation::KeyInterpolation interp = sm.interpolation == "STEP"          ? animation::KeyInterpolation::kStep
+                                                   : sm.interpolation == "CUBICSPLINE" ? animation::KeyInterpolation::kCubicSpline
+                                                                                       : animation::KeyInterpolation::kLinear;
+        const std::vector<float> tin = r.floats(sm.input, 1);
+        if (tin.empty()) throw InputError(name, swhere + ".input", "no key times");
+        for (std::size_t k = 1; k < tin.size(); ++k) {
+          if (!(tin[k] > tin[k - 1])) throw InputError(name, swhere + ".input", "key times must increase strictly (key " + std::to_string(k) + ")");
+        }
+        const std::vector<float> vout = r.floats(sm.output, c.path == GltfMotion::Path::kWeights ? 1 : components);
+        const std::size_t per_key = static_cast<std::size_t>(components) * (interp == animation::KeyInterpolation::kCubicSpline ? 3 : 1);
+        if (vout.size() != tin.size() * per_key) {
+          throw InputError(name, swhere + ".output", "expected " + std::to_string(tin.size() * per_key) + " values for " + std::to_string(tin.size()) + " keys, got " + std::to_string(vout.size()));
+        }
+        c.curve = animation::KeyframeCurve(interp, std::vector<double>(tin.begin(), tin.end()), std::vector<double>(vout.begin(), vout.end()),
+                                           components, c.path == GltfMotion::Path::kRotation);
+        motion.start = any ? std::min(motion.start, c.curve.start()) : c.curve.start();
+        motion.end = any ? std::max(motion.end, c.curve.end()) : c.curve.end();
+        any = true;
+        (c.path == GltfMotion::Path::kWeights ? morphs : moves)[static_cast<std::size_t>(c.node)] = 1;
+        motion.channels.push_back(std::move(c));
+      }
+    }
+  }
+  // A node moves when it or an ancestor is animated.
+  std::vector<char> dynamic(model.nodes.size(), 0);
+  for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+    std::size_t guard = 0;
+    for (int j = static_cast<int>(i); j >= 0 && guard++ <= model.nodes.size(); j = motion.nodes[static_cast<std::size_t>(j)].parent) {
+      if (moves[static_cast<std::size_t>(j)]) {
+        dynamic[i] = 1;
+        break;
+      }
+    }
+  }
+
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   // Depth-first walk with an explicit stack (cycles are rejected).
   struct Item {
@@ -379,6 +482,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       c.perspective = cam.type != "orthographic";
       c.yfov_rad = cam.perspective.yfov > 0 ? cam.perspective.yfov : 0.8;
       c.ymag = cam.orthographic.ymag > 0 ? cam.orthographic.ymag : 1.0;
+      if (dynamic[static_cast<std::size_t>(item.node)]) motion.cameras.push_back({static_cast<std::uint32_t>(out.cameras.size()), item.node});
       out.cameras.push_back(c);
     }
     if (const auto le = node.extensions.find("KHR_lights_punctual"); le != node.extensions.end() && le->second.Has("light")) {
@@ -399,6 +503,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       l.direction = glm::vec3(glm::normalize(glm::dvec3(world * glm::dvec4(0.0, 0.0, -1.0, 0.0))));
       l.inner_cone = static_cast<float>(src.spot.innerConeAngle);
       l.outer_cone = static_cast<float>(src.spot.outerConeAngle);
+      if (dynamic[static_cast<std::size_t>(item.node)]) motion.lights.push_back({static_cast<std::uint32_t>(out.desc.lights.size()), item.node});
       out.desc.lights.push_back(l);
     }
     if (node.mesh < 0) continue;
@@ -407,9 +512,19 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     const std::vector<double>& weights = !node.weights.empty() ? node.weights : mesh.weights;
     // A mesh used by several nodes becomes prototypes in object space (one per primitive),
     // placed by Embree instances; a mesh used once is baked into world space.
-    const bool instanced = use_count[static_cast<std::size_t>(node.mesh)] > 1 && node.weights.empty();
-    if (instanced && prototype_built[static_cast<std::size_t>(node.mesh)]) {
-      for (std::uint32_t proto : prototypes[static_cast<std::size_t>(node.mesh)]) out.desc.instances.push_back({proto, glm::mat4(world)});
+    // Nodes that move or morph over time are instances too (transform updates only), with a
+    // prototype of their own when their weights are animated.
+    const bool node_moves = dynamic[static_cast<std::size_t>(item.node)] != 0;
+    const bool node_morphs = morphs[static_cast<std::size_t>(item.node)] != 0;
+    const bool instanced = (use_count[static_cast<std::size_t>(node.mesh)] > 1 && node.weights.empty()) || node_moves || node_morphs;
+    auto bind_instance = [&] {
+      if (node_moves || node_morphs) motion.instances.push_back({static_cast<std::uint32_t>(out.desc.instances.size() - 1), item.node});
+    };
+    if (instanced && !node_morphs && prototype_built[static_cast<std::size_t>(node.mesh)]) {
+      for (std::uint32_t proto : prototypes[static_cast<std::size_t>(node.mesh)]) {
+        out.desc.instances.push_back({proto, glm::mat4(world)});
+        bind_instance();
+      }
       continue;
     }
     const glm::dmat4 xf = instanced ? glm::dmat4(1.0) : world;
@@ -444,7 +559,32 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
         if (r.count(t_it->second) != nv) throw InputError(name, pwhere + ".attributes.TEXCOORD_" + std::to_string(set), "count differs from POSITION's");
         uv[set] = r.floats(t_it->second, 2);
       }
-      // Default morph weights.
+      // Morph targets: the default weights are baked into the rest state; animated nodes also
+      // keep base and deltas (evaluated per frame).
+      GltfMotion::Morph morph;
+      if (node_morphs) {
+        morph.node = item.node;
+        // Object space (the prototype's): the accessor values as they are.
+        morph.base_positions.resize(nv);
+        for (std::size_t k = 0; k < nv; ++k) morph.base_positions[k] = glm::vec3(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]);
+        if (!nrm.empty()) {
+          morph.base_normals.resize(nv);
+          for (std::size_t k = 0; k < nv; ++k) morph.base_normals[k] = glm::vec3(nrm[3 * k], nrm[3 * k + 1], nrm[3 * k + 2]);
+        }
+        morph.position_deltas.resize(prim.targets.size());
+        morph.normal_deltas.resize(prim.targets.size());
+        for (std::size_t ti = 0; ti < prim.targets.size(); ++ti) {
+          for (const char* attr : {"POSITION", "NORMAL"}) {
+            const auto t_it = prim.targets[ti].find(attr);
+            if (t_it == prim.targets[ti].end()) continue;
+            const std::vector<float> d = r.floats(t_it->second, 3);
+            if (d.size() != 3 * nv) throw InputError(name, pwhere + ".targets[" + std::to_string(ti) + "]." + attr, "count differs from the base's");
+            std::vector<glm::vec3>& dst = std::string(attr) == "POSITION" ? morph.position_deltas[ti] : morph.normal_deltas[ti];
+            dst.resize(nv);
+            for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec3(d[3 * k], d[3 * k + 1], d[3 * k + 2]);
+          }
+        }
+      }
       for (std::size_t ti = 0; ti < prim.targets.size() && ti < weights.size(); ++ti) {
         const double w = weights[ti];
         if (w == 0.0) continue;
@@ -520,13 +660,18 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       const renderer::TextureRef& nmap = out.desc.materials[m.material].normal_map;
       if (m.tangents.empty() && nmap.texture >= 0) renderer::generate_tangents(m, nmap);
       m.prototype = instanced;
+      if (node_morphs) {
+        morph.mesh = static_cast<std::uint32_t>(out.desc.meshes.size());
+        motion.morphs.push_back(std::move(morph));
+      }
       if (instanced) {
-        prototypes[static_cast<std::size_t>(node.mesh)].push_back(static_cast<std::uint32_t>(out.desc.meshes.size()));
+        if (!node_morphs) prototypes[static_cast<std::size_t>(node.mesh)].push_back(static_cast<std::uint32_t>(out.desc.meshes.size()));
         out.desc.instances.push_back({static_cast<std::uint32_t>(out.desc.meshes.size()), glm::mat4(world)});
+        bind_instance();
       }
       out.desc.meshes.push_back(std::move(m));
     }
-    if (instanced) prototype_built[static_cast<std::size_t>(node.mesh)] = true;
+    if (instanced && !node_morphs) prototype_built[static_cast<std::size_t>(node.mesh)] = true;
   }
   // World bounds: baked meshes as they are, prototypes through each of their instances.
   for (const renderer::Mesh& m : out.desc.meshes) {

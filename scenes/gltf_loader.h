@@ -12,12 +12,16 @@
 // several nodes (without node morph weights) becomes object-space prototype meshes placed by
 // renderer::Instance entries (Embree instances, one BVH shared); a mesh used once is baked into
 // world space. The mesh's default morph weights (or the node's) are applied to POSITION and
-// NORMAL. Normals are transformed by the inverse transpose; primitives without NORMAL are shaded
+// NORMAL. Animations (GltfOptions::animation): nodes moved by translation / rotation / scale
+// channels (or below one that is) place their meshes as instances whose transforms change per
+// frame; nodes with animated weights get a prototype of their own holding base and targets;
+// their cameras and lights are bound to them (GltfMotion). Channels on unsupported paths add a
+// warning; bad samplers (times not increasing, wrong value counts) are InputErrors. Normals are transformed by the inverse transpose; primitives without NORMAL are shaded
 // flat.
 // Materials: metallic-roughness with baseColor (sRGB) and metallicRoughness (linear) textures,
 // normal (scale), occlusion (strength) and emissive (sRGB, with KHR_materials_emissive_strength)
-// maps; MIP-mapped, the sampler's wrap modes, TEXCOORD_0 or _1; KHR_texture_transform of the
-// base colour texture is baked into the uvs (the other maps use the same uvs). Alpha modes:
+// maps; MIP-mapped, the sampler's wrap modes, TEXCOORD_0 or _1; KHR_texture_transform per map
+// (renderer::TextureRef); TANGENT attributes, else generated tangents for normal maps. Alpha modes:
 // OPAQUE, MASK (alphaCutoff) and BLEND (stochastic transparency) on base colour alpha x
 // texture alpha (see renderer::Material); every surface is double-sided. A primitive without
 // material gets glTF's default (white rough metal). A texture whose image is missing or cannot
@@ -32,6 +36,7 @@
 #pragma once
 
 #include "renderer/scene_desc.h"
+#include "scenes/gltf_motion.h"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat4x4.hpp>
@@ -47,6 +52,8 @@ namespace scenes {
 struct GltfOptions {
   std::optional<std::string> scene;  // a scene name or index ("0"); default: the file's default scene (or 0)
   glm::dmat4 transform{1.0};         // applied on top of the file's root nodes
+  // Which animations play: "all" (default, on one timeline), "none", or one by name or index.
+  std::optional<std::string> animation;
 };
 
 struct GltfCamera {
@@ -63,7 +70,8 @@ struct GltfScene {
   std::vector<GltfCamera> cameras;
   std::size_t skipped_primitives = 0;
   std::vector<std::string> warnings;  // e.g. a missing texture image (the factor alone is used)
-  glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // world-space bounds of all positions
+  glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // world-space bounds of all positions (at rest)
+  GltfMotion motion;  // the selected animations and what they move (see gltf_motion.h)
 };
 
 GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options = {});

@@ -2,6 +2,7 @@
 
 #include "scenes/builtin_scenes.h"
 #include "scenes/gltf_loader.h"
+#include "scenes/scene_animator.h"
 #include "animation/rotation.h"
 #include "renderer/error.h"
 #include "scenes/json_reader.h"
@@ -78,8 +79,14 @@ SkySpec parse_sky(const JsonObject& o, const std::filesystem::path& base_dir) {
 }
 
 SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir) {
-  reject_unsupported(o, {"animation"});
   SceneRef s;
+  if (o.has("animation")) {
+    if (!o.has("gltf") && !o.has("files")) o.fail("animation", "animation needs a glTF scene ('gltf' or 'files')");
+    const nlohmann::json& a = o.raw("animation");
+    if (a.is_number_integer() && a.get<long long>() >= 0) s.animation = std::to_string(a.get<long long>());
+    else if (a.is_string() && !a.get<std::string>().empty()) s.animation = a.get<std::string>();
+    else o.fail("animation", "expected \"all\", \"none\", an animation name or an index >= 0");
+  }
   if (o.has("use_camera")) {
     if (!o.has("gltf") && !o.has("files")) o.fail("use_camera", "use_camera needs a glTF scene ('gltf' or 'files')");
     s.use_camera = o.string("use_camera");
@@ -547,17 +554,20 @@ void apply_sky(const SkySpec& k, renderer::SceneDesc& desc) {
   if (!k.sun) desc.sun.irradiance = glm::vec3(0.0f);
 }
 
-renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* cameras, std::vector<std::string>* warnings) {
+renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* cameras, std::vector<std::string>* warnings,
+                                  SceneAnimator* animator) {
   if (ref.files.empty()) return builtin_scene(ref.builtin);
   renderer::SceneDesc desc;
   for (const GltfFile& f : ref.files) {
     GltfOptions opt;
     opt.scene = f.scene;
+    opt.animation = ref.files.size() == 1 ? ref.animation : std::string("none");
     const glm::dvec3 r = glm::radians(f.rotate_deg);
     opt.transform = glm::translate(glm::dmat4(1.0), f.translate) * glm::rotate(glm::dmat4(1.0), r.z, glm::dvec3(0, 0, 1)) *
                     glm::rotate(glm::dmat4(1.0), r.y, glm::dvec3(0, 1, 0)) * glm::rotate(glm::dmat4(1.0), r.x, glm::dvec3(1, 0, 0)) *
                     glm::scale(glm::dmat4(1.0), glm::dvec3(f.scale));
     GltfScene g = load_gltf(f.path, opt);
+    if (animator && ref.files.size() == 1) *animator = SceneAnimator(g.desc, g.motion, g.cameras);
     append_scene(desc, g.desc);
     if (cameras) cameras->insert(cameras->end(), g.cameras.begin(), g.cameras.end());
     if (warnings) {
@@ -571,13 +581,15 @@ renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* 
 
 }  // namespace
 
-renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras, std::vector<std::string>* warnings) {
-  renderer::SceneDesc desc = load_geometry(ref, cameras, warnings);
+renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras, std::vector<std::string>* warnings,
+                               SceneAnimator* animator) {
+  renderer::SceneDesc desc = load_geometry(ref, cameras, warnings, animator);
   if (ref.sky) apply_sky(*ref.sky, desc);
+  if (animator) animator->mark_dynamic(desc);
   return desc;
 }
 
-void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras) {
+void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras, const SceneAnimator* animator) {
   if (!shot.scene.use_camera) return;
   const std::string& name = *shot.scene.use_camera;
   std::string names;
@@ -596,6 +608,22 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras) {
     r.ortho_height = c.perspective ? 0.0 : 2.0 * c.ymag;  // glTF ymag is the half height
     r.fov_keys.clear();
     r.roll_keys.clear();
+    r.samples.reset();
+    bool animated = false;
+    if (animator) {
+      for (const GltfMotion::Binding& b : animator->motion().cameras) animated |= cameras[b.index].name == name;
+    }
+    if (animated) {
+      animation::RigSpec::Samples samples;
+      for (int f = 0; f < shot.frame_count(); ++f) {
+        const double t = shot.frame_time(f);
+        const std::optional<GltfCamera> at = animator->camera(name, t);
+        samples.times.push_back(t);
+        samples.positions.push_back(at->position);
+        samples.orientations.push_back(at->orientation);
+      }
+      r.samples = std::move(samples);
+    }
     return;
   }
   throw InputError(shot.source, "/scene/use_camera", "no camera node named \"" + name + "\"; the scene has: " + (names.empty() ? "none" : names));

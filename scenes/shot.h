@@ -71,15 +71,21 @@ struct SceneRef {
   std::vector<GltfFile> files;
   std::optional<SkySpec> sky;
   std::optional<std::string> use_camera;  // a glTF camera node's name: the shot camera
+  // Which of the glTF file's animations play: "all" (default), "none", a name or an index
+  // (as text). Only with one file (scene.gltf, or files with one entry); otherwise static.
+  std::string animation = "all";
 };
 
 // The renderer's scene for a SceneRef: the built-in scene, or the glTF files composed (each
 // with its placement) under the default sun and sky. `cameras`, when given, receives the
 // files' camera nodes (in world space); `warnings` the loader's warnings ("FILE: message", e.g.
 // a missing texture image). Throws InputError.
+// `animator`, when given, receives what the file animates (see scene_animator.h); the returned
+// scene is the rest state with the animated meshes and instances marked dynamic.
 struct GltfCamera;
+class SceneAnimator;
 renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras = nullptr,
-                               std::vector<std::string>* warnings = nullptr);
+                               std::vector<std::string>* warnings = nullptr, SceneAnimator* animator = nullptr);
 
 struct OutputSpec {
   std::filesystem::path dir = "out/default";
@@ -127,7 +133,9 @@ Shot default_shot();
 // For a shot with scene.use_camera: replaces shot.camera by a still camera at that glTF camera
 // node (position, orientation, vertical fov, or an orthographic camera's 2 x ymag view
 // height), keeping the shot's duration. Throws InputError when no camera has that name.
-void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras);
+// An animated camera node (animator given and animating it) is sampled at every frame time of
+// the shot's duration (RigSpec::samples), so poses are exact at frame times.
+void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras, const SceneAnimator* animator = nullptr);
 
 // "Just show me my model": a shot that flies once around an already loaded glTF scene in 6 s
 // at constant speed, on a circle at 20 degrees elevation around the centre of its bounds, far

@@ -100,7 +100,7 @@ TEST(Shot, WrongTypesAndRangesNameTheValue) {
 TEST(Shot, FeaturesOfLaterVersionsAreRejectedExplicitly) {
   const InputError e = error_of(with("{ \"builtin\": \"city\" }", "{ \"builtin\": \"city\", \"animation\": \"all\" }"));
   EXPECT_EQ(e.where(), "/scene/animation");
-  EXPECT_NE(std::string(e.what()).find("not supported by this version"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("needs a glTF scene"), std::string::npos);
   EXPECT_EQ(error_of(with("{ \"builtin\": \"city\" }", "{ \"gltf\": \"a.glb\" }")).where(), "/scene/gltf");  // missing file
   EXPECT_EQ(error_of(with("\"direct\"", "\"photon\"")).where(), "/output/integrator");
   EXPECT_EQ(error_of(with("\"direct\"", "\"path\", \"max_bounces\": -1")).where(), "/output/max_bounces");

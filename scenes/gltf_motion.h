@@ -1,0 +1,70 @@
+// scenes/gltf_motion.h: what moves in a loaded glTF scene, and where it is at time t.
+//
+//   scenes::GltfScene g = scenes::load_gltf("BoxAnimated.glb");        // g.motion: channels etc.
+//   std::vector<glm::dmat4> world = g.motion.world_transforms(1.5);   // every node at t = 1.5 s
+//
+// The loader (gltf_loader.h) fills a GltfMotion with the node hierarchy (rest TRS or matrix),
+// the channels of the selected animations (node translation / rotation / scale / morph
+// weights, sampled as animation/keyframes.h defines: STEP, LINEAR with slerp, CUBICSPLINE;
+// clamped outside each channel's keys) and the bindings from the renderer::SceneDesc it built
+// back to nodes: instances placed by animated nodes, meshes whose morph weights are animated,
+// lights and cameras on animated nodes. Everything not listed is static and baked at rest.
+// All animations selected play on one timeline in seconds from 0 (glTF key times as given).
+#pragma once
+
+#include "animation/keyframes.h"
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace scenes {
+
+struct GltfMotion {
+  struct Node {
+    int parent = -1;
+    glm::dvec3 translation{0.0};
+    glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+    glm::dvec3 scale{1.0};
+    bool has_matrix = false;  // a matrix node (never animated, glTF forbids it)
+    glm::dmat4 matrix{1.0};
+    std::vector<double> weights;  // rest morph weights (the node's, else its mesh's)
+  };
+  enum class Path : std::uint8_t { kTranslation, kRotation, kScale, kWeights };
+  struct Channel {
+    int node = 0;
+    Path path = Path::kTranslation;
+    animation::KeyframeCurve curve;  // 3, 4 (x y z w) or one per morph target components
+  };
+  // A mesh (index into SceneDesc::meshes, a prototype in object space) whose vertices are its
+  // base plus the node's morph weights times the target deltas.
+  struct Morph {
+    std::uint32_t mesh = 0;
+    int node = 0;
+    std::vector<glm::vec3> base_positions, base_normals;
+    std::vector<std::vector<glm::vec3>> position_deltas, normal_deltas;  // per target (may be empty)
+  };
+  struct Binding {
+    std::uint32_t index = 0;  // instance, light or camera index
+    int node = 0;
+  };
+
+  glm::dmat4 root{1.0};  // GltfOptions::transform, on top of the root nodes
+  std::vector<Node> nodes;
+  std::vector<Channel> channels;
+  std::vector<std::string> animations;  // names of the selected animations ("animations[i]" when unnamed)
+  double start = 0.0, end = 0.0;        // earliest and latest key time of the selected channels
+  std::vector<Binding> instances, lights, cameras;
+  std::vector<Morph> morphs;
+  // For lights: the light's own direction in its node's frame is -z.
+
+  bool animated() const { return !channels.empty(); }
+  // World matrix of every node at time t; weights (if non-null) gets every node's morph weights.
+  std::vector<glm::dmat4> world_transforms(double t, std::vector<std::vector<double>>* weights = nullptr) const;
+};
+
+}  // namespace scenes

@@ -1,0 +1,62 @@
+// scenes/scene_animator.h: the scene at time t, for rendering (RayScene updates) and export.
+//
+//   scenes::GltfScene g = scenes::load_gltf(file);
+//   scenes::SceneAnimator anim(g.desc, g.motion, g.cameras);
+//   anim.mark_dynamic(g.desc);                 // before building the RayScene
+//   renderer::RayScene scene(g.desc);
+//   renderer::UpdateStats u = anim.apply(shot.frame_time(f), scene);   // every frame
+//
+// What changes per frame: instance transforms of animated nodes, the vertices of meshes whose
+// morph weights are animated (base + sum_i w_i delta_i; normals likewise, then normalised;
+// tangents keep their rest values), the positions and directions of lights on animated nodes,
+// and animated cameras (camera()). Everything else is never touched. Evaluation is a pure
+// function of t: rendering frames in any order or process gives the same scene.
+#pragma once
+
+#include "renderer/ray_scene.h"
+#include "renderer/scene_desc.h"
+#include "scenes/gltf_loader.h"
+#include "scenes/gltf_motion.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace scenes {
+
+class SceneAnimator {
+ public:
+  SceneAnimator() = default;
+  // rest: the scene as loaded; motion and cameras from the same load (indices refer to rest).
+  SceneAnimator(const renderer::SceneDesc& rest, GltfMotion motion, std::vector<GltfCamera> cameras);
+
+  bool animated() const { return motion_.animated(); }
+  const GltfMotion& motion() const { return motion_; }
+  // Marks the meshes and instances that change as dynamic (Mesh::dynamic, Instance::dynamic).
+  void mark_dynamic(renderer::SceneDesc& desc) const;
+  // Writes the state at time t into `desc` (a copy of rest, e.g. for export).
+  void evaluate(double t, renderer::SceneDesc& desc) const;
+  // Sends the state at time t to `scene` (built from mark_dynamic'ed rest) and commits it.
+  renderer::UpdateStats apply(double t, renderer::RayScene& scene) const;
+  // The file's camera `name` at time t (its rest pose when it is not animated).
+  std::optional<GltfCamera> camera(const std::string& name, double t) const;
+
+ private:
+  struct State {
+    std::vector<std::pair<std::size_t, glm::mat4>> instances;
+    struct Vertices {
+      std::size_t mesh = 0;
+      std::vector<glm::vec3> positions, normals;
+    };
+    std::vector<Vertices> meshes;
+    std::vector<renderer::Light> lights;
+    bool lights_changed = false;
+  };
+  State state_at(double t) const;
+
+  GltfMotion motion_;
+  std::vector<renderer::Light> rest_lights_;
+  std::vector<GltfCamera> cameras_;
+};
+
+}  // namespace scenes
