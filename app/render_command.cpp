@@ -256,7 +256,7 @@ int run_render(const RenderOptions& opt) {
       std::fprintf(stderr,
                    "flythrough: scene updates (glTF animation %s): %.2f ms per frame; %zu instance transforms, %zu mesh refits, "
                    "%zu rebuilds, %zu vertices in all (per frame: --log-json)\n",
-                   job.animator.motion().animations.empty() ? "" : job.animator.motion().animations.front().c_str(),
+                   job.animator.animation_names().empty() ? "" : job.animator.animation_names().front().c_str(),
                    1e3 * updates.seconds / rendered, updates.instances, updates.refitted, updates.rebuilt, updates.vertices);
     }
   }

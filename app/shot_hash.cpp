@@ -79,7 +79,9 @@ std::string shot_hash(const std::optional<fs::path>& file, const scenes::Shot& s
     j.erase("output");
     doc["shot"] = std::move(j);
   }
-  for (const scenes::GltfFile& g : shot.scene.files) add_gltf(g.path, inputs);
+  for (const scenes::GltfFile& g : shot.scene.files) {
+    if (!g.builtin) add_gltf(g.path, inputs);
+  }
   if (shot.scene.sky && shot.scene.sky->type == renderer::Sky::Type::kEnvironment) {
     inputs.push_back(renderer::sha256_file(shot.scene.sky->file));
   }

@@ -157,12 +157,62 @@ class CityBuilder {
   renderer::SceneDesc d_;
 };
 
+// The side walls of a square prism from y0 to y1 around the y axis, half width h, as a grid of
+// `across` x `up` quads per side with per-face normals (so deformers have vertices to bend).
+void add_tower_band(renderer::Mesh& m, float h, float y0, float y1, int across, int up) {
+  const glm::vec3 corners[4] = {{-h, 0, h}, {h, 0, h}, {h, 0, -h}, {-h, 0, -h}};
+  for (int side = 0; side < 4; ++side) {
+    const glm::vec3 a = corners[side], b = corners[(side + 1) % 4];
+    const glm::vec3 n = glm::normalize(glm::cross(b - a, glm::vec3(0, 1, 0)));
+    const auto base = static_cast<std::uint32_t>(m.positions.size());
+    for (int j = 0; j <= up; ++j)
+      for (int i = 0; i <= across; ++i) {
+        const float u = static_cast<float>(i) / static_cast<float>(across), v = static_cast<float>(j) / static_cast<float>(up);
+        m.positions.push_back(a + u * (b - a) + glm::vec3(0, y0 + v * (y1 - y0), 0));
+        m.normals.push_back(n);
+      }
+    const auto row = static_cast<std::uint32_t>(across + 1);
+    for (std::uint32_t j = 0; j < static_cast<std::uint32_t>(up); ++j)
+      for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(across); ++i) {
+        const std::uint32_t q = base + j * row + i;
+        m.triangles.push_back({q, q + 1, q + row + 1});
+        m.triangles.push_back({q, q + row + 1, q + row});
+      }
+  }
+}
+
+// "tower": a 4 m square, 24 m tall tower of alternating concrete and glass storeys on a paved
+// square, finely subdivided so that deformers (twist, taper, bend) curve it smoothly.
+renderer::SceneDesc tower_scene() {
+  renderer::SceneDesc d;
+  d.materials.push_back({.base_color = {0.55f, 0.55f, 0.52f}, .pattern = renderer::Pattern::kGrid, .secondary_color = {0.35f, 0.35f, 0.33f},
+                         .scale = 2.0f, .line_width = 0.05f});
+  d.materials.push_back({.base_color = {0.85f, 0.83f, 0.78f}});                                           // concrete
+  d.materials.push_back({.base_color = {0.20f, 0.32f, 0.45f}, .metallic = 0.0f, .roughness = 0.15f, .specular = 1.0f});  // glass
+  renderer::Mesh ground = named_mesh("ground", 0);
+  add_box(ground, {-40.0f, -1.0f, -40.0f}, {40.0f, 0.0f, 40.0f});
+  d.meshes.push_back(std::move(ground));
+  renderer::Mesh concrete = named_mesh("tower/concrete", 1), glass = named_mesh("tower/glass", 2);
+  constexpr int kStoreys = 8;
+  constexpr float kStorey = 3.0f;
+  for (int k = 0; k < kStoreys; ++k) {
+    const float y = static_cast<float>(k) * kStorey;
+    add_tower_band(concrete, 2.0f, y, y + 0.9f, 24, 6);
+    add_tower_band(glass, 1.95f, y + 0.9f, y + kStorey, 24, 18);
+  }
+  add_box(concrete, {-2.1f, kStoreys * kStorey, -2.1f}, {2.1f, kStoreys * kStorey + 0.6f, 2.1f});  // roof
+  d.meshes.push_back(std::move(concrete));
+  d.meshes.push_back(std::move(glass));
+  return d;
+}
+
 }  // namespace
 
-std::vector<std::string> builtin_scene_names() { return {"city"}; }
+std::vector<std::string> builtin_scene_names() { return {"city", "tower"}; }
 
 renderer::SceneDesc builtin_scene(const std::string& name) {
   if (name == "city") return CityBuilder().build();
+  if (name == "tower") return tower_scene();
   std::string list;
   for (const auto& n : builtin_scene_names()) list += (list.empty() ? "\"" : ", \"") + n + "\"";
   throw InputError("<builtin>", "", "unknown built-in scene \"" + name + "\"; expected one of " + list);

@@ -7,6 +7,8 @@
 // with a 7 m dome (centre (0, 8.5, 0)) in a ring of 16 columns and four spheres on pedestals,
 // asphalt streets with lane lines, a late-afternoon sun and a blue sky. About 300k triangles;
 // deterministic (a fixed integer hash, no RNG state).
+// "tower": a 4 m square, 24.6 m tall tower at the origin (meshes "tower/concrete" and
+// "tower/glass", finely subdivided for deformers) on an 80 m paved square ("ground").
 #pragma once
 
 #include "renderer/scene_desc.h"

@@ -16,21 +16,57 @@ GltfCamera camera_from(const GltfCamera& rest, const glm::dmat4& world) {
 
 }  // namespace
 
-SceneAnimator::SceneAnimator(const renderer::SceneDesc& rest, GltfMotion motion, std::vector<GltfCamera> cameras)
-    : motion_(std::move(motion)), rest_lights_(rest.lights), cameras_(std::move(cameras)) {}
+SceneAnimator::SceneAnimator(const renderer::SceneDesc& rest, GltfMotion motion, std::vector<GltfCamera> cameras) : rest_lights_(rest.lights) {
+  add_file(std::move(motion), std::move(cameras), 0, 0, 0);
+}
+
+void SceneAnimator::add_file(GltfMotion motion, std::vector<GltfCamera> cameras, std::uint32_t mesh_base, std::uint32_t instance_base,
+                             std::uint32_t light_base) {
+  for (GltfMotion::Binding& b : motion.instances) b.index += instance_base;
+  for (GltfMotion::Binding& b : motion.lights) b.index += light_base;
+  for (GltfMotion::Morph& m : motion.morphs) m.mesh += mesh_base;
+  parts_.push_back({std::move(motion), std::move(cameras)});
+}
+
+bool SceneAnimator::animated() const {
+  for (const Part& p : parts_)
+    if (p.motion.animated()) return true;
+  return false;
+}
+
+std::vector<std::string> SceneAnimator::animation_names() const {
+  std::vector<std::string> out;
+  for (const Part& p : parts_) out.insert(out.end(), p.motion.animations.begin(), p.motion.animations.end());
+  return out;
+}
+
+bool SceneAnimator::camera_animated(const std::string& name) const {
+  for (const Part& p : parts_)
+    for (const GltfMotion::Binding& b : p.motion.cameras)
+      if (b.index < p.cameras.size() && p.cameras[b.index].name == name) return true;
+  return false;
+}
 
 void SceneAnimator::mark_dynamic(renderer::SceneDesc& desc) const {
-  for (const GltfMotion::Binding& b : motion_.instances) {
-    if (b.index < desc.instances.size()) desc.instances[b.index].dynamic = true;
-  }
-  for (const GltfMotion::Morph& m : motion_.morphs) {
-    if (m.mesh < desc.meshes.size()) desc.meshes[m.mesh].dynamic = true;
+  for (const Part& p : parts_) {
+    for (const GltfMotion::Binding& b : p.motion.instances) {
+      if (b.index < desc.instances.size()) desc.instances[b.index].dynamic = true;
+    }
+    for (const GltfMotion::Morph& m : p.motion.morphs) {
+      if (m.mesh < desc.meshes.size()) desc.meshes[m.mesh].dynamic = true;
+    }
   }
 }
 
 SceneAnimator::State SceneAnimator::state_at(double t) const {
   State s;
-  if (!motion_.animated()) return s;
+  for (const Part& p : parts_) {
+    if (p.motion.animated()) add_state(p.motion, t, s);
+  }
+  return s;
+}
+
+void SceneAnimator::add_state(const GltfMotion& motion_, double t, State& s) const {
   std::vector<std::vector<double>> weights;
   const std::vector<glm::dmat4> world = motion_.world_transforms(t, &weights);
   for (const GltfMotion::Binding& b : motion_.instances) {
@@ -55,7 +91,7 @@ SceneAnimator::State SceneAnimator::state_at(double t) const {
     s.meshes.push_back(std::move(v));
   }
   if (!motion_.lights.empty()) {
-    s.lights = rest_lights_;
+    if (!s.lights_changed) s.lights = rest_lights_;
     for (const GltfMotion::Binding& b : motion_.lights) {
       if (b.index >= s.lights.size()) continue;
       const glm::dmat4& m = world[static_cast<std::size_t>(b.node)];
@@ -64,7 +100,6 @@ SceneAnimator::State SceneAnimator::state_at(double t) const {
     }
     s.lights_changed = true;
   }
-  return s;
 }
 
 void SceneAnimator::evaluate(double t, renderer::SceneDesc& desc) const {
@@ -89,12 +124,14 @@ renderer::UpdateStats SceneAnimator::apply(double t, renderer::RayScene& scene) 
 }
 
 std::optional<GltfCamera> SceneAnimator::camera(const std::string& name, double t) const {
-  for (std::size_t i = 0; i < cameras_.size(); ++i) {
-    if (cameras_[i].name != name) continue;
-    for (const GltfMotion::Binding& b : motion_.cameras) {
-      if (b.index == i) return camera_from(cameras_[i], motion_.world_transforms(t)[static_cast<std::size_t>(b.node)]);
+  for (const Part& p : parts_) {
+    for (std::size_t i = 0; i < p.cameras.size(); ++i) {
+      if (p.cameras[i].name != name) continue;
+      for (const GltfMotion::Binding& b : p.motion.cameras) {
+        if (b.index == i) return camera_from(p.cameras[i], p.motion.world_transforms(t)[static_cast<std::size_t>(b.node)]);
+      }
+      return p.cameras[i];
     }
-    return cameras_[i];
   }
   return std::nullopt;
 }

@@ -29,9 +29,18 @@ class SceneAnimator {
   SceneAnimator() = default;
   // rest: the scene as loaded; motion and cameras from the same load (indices refer to rest).
   SceneAnimator(const renderer::SceneDesc& rest, GltfMotion motion, std::vector<GltfCamera> cameras);
+  // Adds one file of a composed scene: its motion's mesh, instance and light indices are shifted
+  // by the bases (where its parts start in the composed SceneDesc); `lights` is the composed
+  // scene's rest lights (call again with the final list after the last file).
+  void add_file(GltfMotion motion, std::vector<GltfCamera> cameras, std::uint32_t mesh_base, std::uint32_t instance_base,
+                std::uint32_t light_base);
+  void set_rest_lights(const std::vector<renderer::Light>& lights) { rest_lights_ = lights; }
 
-  bool animated() const { return motion_.animated(); }
-  const GltfMotion& motion() const { return motion_; }
+  bool animated() const;
+  // Names of the animations that play (all files).
+  std::vector<std::string> animation_names() const;
+  // Whether the camera named `name` is on an animated node.
+  bool camera_animated(const std::string& name) const;
   // Marks the meshes and instances that change as dynamic (Mesh::dynamic, Instance::dynamic).
   void mark_dynamic(renderer::SceneDesc& desc) const;
   // Writes the state at time t into `desc` (a copy of rest, e.g. for export).
@@ -53,10 +62,14 @@ class SceneAnimator {
     bool lights_changed = false;
   };
   State state_at(double t) const;
+  void add_state(const GltfMotion& motion, double t, State& s) const;
 
-  GltfMotion motion_;
+  struct Part {
+    GltfMotion motion;  // indices already shifted to the composed scene
+    std::vector<GltfCamera> cameras;
+  };
+  std::vector<Part> parts_;
   std::vector<renderer::Light> rest_lights_;
-  std::vector<GltfCamera> cameras_;
 };
 
 }  // namespace scenes

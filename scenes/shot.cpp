@@ -101,7 +101,21 @@ SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir)
     if (!list.is_array() || list.empty()) o.fail("files", "expected a non-empty array of {\"gltf\": PATH, ...}");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const JsonObject f(list[i], json_pointer(o.at("files"), i), o.file());
-      GltfFile g = parse_gltf_file(f, "gltf", base_dir);
+      GltfFile g;
+      if (f.has("builtin") && !f.has("gltf")) {
+        g.builtin = f.string("builtin");
+        const auto names = builtin_scene_names();
+        if (std::find(names.begin(), names.end(), *g.builtin) == names.end()) f.fail("builtin", "unknown built-in scene \"" + *g.builtin + "\"");
+      } else {
+        if (f.has("builtin")) f.fail("builtin", "expected one of 'gltf' or 'builtin' per entry");
+        g = parse_gltf_file(f, "gltf", base_dir);
+        if (f.has("animation")) {
+          const nlohmann::json& a = f.raw("animation");
+          if (a.is_number_integer() && a.get<long long>() >= 0) g.animation = std::to_string(a.get<long long>());
+          else if (a.is_string() && !a.get<std::string>().empty()) g.animation = a.get<std::string>();
+          else f.fail("animation", "expected \"all\", \"none\", an animation name or an index >= 0");
+        }
+      }
       g.translate = f.vec3("translate", g.translate);
       g.rotate_deg = f.vec3("rotate_deg", g.rotate_deg);
       g.scale = f.number("scale", 1.0);
@@ -561,13 +575,27 @@ renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* 
   for (const GltfFile& f : ref.files) {
     GltfOptions opt;
     opt.scene = f.scene;
-    opt.animation = ref.files.size() == 1 ? ref.animation : std::string("none");
+    opt.animation = f.animation.value_or(ref.animation);
     const glm::dvec3 r = glm::radians(f.rotate_deg);
     opt.transform = glm::translate(glm::dmat4(1.0), f.translate) * glm::rotate(glm::dmat4(1.0), r.z, glm::dvec3(0, 0, 1)) *
                     glm::rotate(glm::dmat4(1.0), r.y, glm::dvec3(0, 1, 0)) * glm::rotate(glm::dmat4(1.0), r.x, glm::dvec3(1, 0, 0)) *
                     glm::scale(glm::dmat4(1.0), glm::dvec3(f.scale));
+    if (f.builtin) {
+      // A built-in scene placed like a file: positions by the transform, normals by its inverse transpose.
+      renderer::SceneDesc b = builtin_scene(*f.builtin);
+      const glm::dmat3 nm = glm::transpose(glm::inverse(glm::dmat3(opt.transform)));
+      for (renderer::Mesh& m : b.meshes) {
+        for (glm::vec3& p : m.positions) p = glm::vec3(opt.transform * glm::dvec4(glm::dvec3(p), 1.0));
+        for (glm::vec3& n : m.normals) n = glm::vec3(glm::normalize(nm * glm::dvec3(n)));
+      }
+      append_scene(desc, b);
+      continue;
+    }
     GltfScene g = load_gltf(f.path, opt);
-    if (animator && ref.files.size() == 1) *animator = SceneAnimator(g.desc, g.motion, g.cameras);
+    if (animator) {
+      animator->add_file(std::move(g.motion), g.cameras, static_cast<std::uint32_t>(desc.meshes.size()),
+                         static_cast<std::uint32_t>(desc.instances.size()), static_cast<std::uint32_t>(desc.lights.size()));
+    }
     append_scene(desc, g.desc);
     if (cameras) cameras->insert(cameras->end(), g.cameras.begin(), g.cameras.end());
     if (warnings) {
@@ -585,7 +613,10 @@ renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cam
                                SceneAnimator* animator) {
   renderer::SceneDesc desc = load_geometry(ref, cameras, warnings, animator);
   if (ref.sky) apply_sky(*ref.sky, desc);
-  if (animator) animator->mark_dynamic(desc);
+  if (animator) {
+    animator->set_rest_lights(desc.lights);
+    animator->mark_dynamic(desc);
+  }
   return desc;
 }
 
@@ -609,11 +640,7 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras, const 
     r.fov_keys.clear();
     r.roll_keys.clear();
     r.samples.reset();
-    bool animated = false;
-    if (animator) {
-      for (const GltfMotion::Binding& b : animator->motion().cameras) animated |= cameras[b.index].name == name;
-    }
-    if (animated) {
+    if (animator && animator->camera_animated(name)) {
       animation::RigSpec::Samples samples;
       for (int f = 0; f < shot.frame_count(); ++f) {
         const double t = shot.frame_time(f);

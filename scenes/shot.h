@@ -49,7 +49,9 @@ namespace scenes {
 // R = Rz Ry Rx), then translate.
 struct GltfFile {
   std::filesystem::path path;        // absolute, or relative to the working directory
+  std::optional<std::string> builtin;  // instead of a file: a built-in scene, placed like one
   std::optional<std::string> scene;  // the file's scene by name or index; default: its default scene
+  std::optional<std::string> animation;  // overrides SceneRef::animation for this file
   glm::dvec3 translate{0.0};
   glm::dvec3 rotate_deg{0.0};
   double scale = 1.0;
@@ -71,8 +73,8 @@ struct SceneRef {
   std::vector<GltfFile> files;
   std::optional<SkySpec> sky;
   std::optional<std::string> use_camera;  // a glTF camera node's name: the shot camera
-  // Which of the glTF file's animations play: "all" (default), "none", a name or an index
-  // (as text). Only with one file (scene.gltf, or files with one entry); otherwise static.
+  // Which of the glTF files' animations play: "all" (default), "none", a name or an index
+  // (as text); a files entry may override it with its own "animation".
   std::string animation = "all";
 };
 
