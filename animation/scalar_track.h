@@ -36,6 +36,7 @@ class ScalarTrack {
   }
 
   bool empty() const { return t_.empty(); }
+  std::size_t size() const { return t_.size(); }  // number of keys (1 for a constant)
   double value(double t) const {
     if (t_.empty()) return 0.0;
     if (!(t > t_.front())) return v_.front();
@@ -44,6 +45,15 @@ class ScalarTrack {
     const double h = t_[i + 1] - t_[i], w = (t - t_[i]) / h, w2 = w * w, w3 = w2 * w;
     return (2 * w3 - 3 * w2 + 1) * v_[i] + (w3 - 2 * w2 + w) * h * m_[i] + (-2 * w3 + 3 * w2) * v_[i + 1] +
            (w3 - w2) * h * m_[i + 1];
+  }
+  // d value / dt: the Hermite derivative between keys, 0 outside the keys (clamped) and for
+  // fewer than two keys.
+  double derivative(double t) const {
+    if (t_.size() < 2 || !(t > t_.front()) || t >= t_.back()) return 0.0;
+    const std::size_t i = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+    const double h = t_[i + 1] - t_[i], w = (t - t_[i]) / h, w2 = w * w;
+    return ((6 * w2 - 6 * w) * v_[i] + (-6 * w2 + 6 * w) * v_[i + 1]) / h + (3 * w2 - 4 * w + 1) * m_[i] +
+           (3 * w2 - 2 * w) * m_[i + 1];
   }
 
  private:

@@ -1,0 +1,431 @@
+#include "animation/deform.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace animation {
+namespace {
+
+double flat_tolerance(double lo, double hi) { return 1e-12 * std::max({1.0, std::abs(lo), std::abs(hi)}); }
+
+double binomial(int n, int k) {
+  double c = 1.0;
+  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
+  return c;
+}
+
+// Bernstein basis of degree n at s (and, with kDerivative, d/ds), from precomputed binomials.
+template <bool kDerivative>
+inline void bernstein(int n, double s, const double* binom, const double* binom_low, double* b, double* db) {
+  double ps[kMaxFfdDegree + 1], pt[kMaxFfdDegree + 1];
+  const double t = 1.0 - s;
+  ps[0] = 1.0;
+  pt[0] = 1.0;
+  for (int i = 1; i <= n; ++i) {
+    ps[i] = ps[i - 1] * s;
+    pt[i] = pt[i - 1] * t;
+  }
+  for (int i = 0; i <= n; ++i) b[i] = binom[i] * ps[i] * pt[n - i];
+  if constexpr (kDerivative) {
+    // B_i^n' = n (B_{i-1}^{n-1} - B_i^{n-1}).
+    double prev = 0.0;
+    for (int i = 0; i <= n; ++i) {
+      const double low = i < n ? binom_low[i] * ps[i] * pt[n - 1 - i] : 0.0;
+      db[i] = n * (prev - low);
+      prev = low;
+    }
+  }
+}
+
+// Rotates the normal by cof(J) (columns j1 x j2, j2 x j0, j0 x j1) and renormalises; a zero or
+// non-finite image leaves the normal as it was.
+inline glm::dvec3 transform_normal(const glm::dmat3& j, const glm::dvec3& n) {
+  const glm::dvec3 r = n.x * glm::cross(j[1], j[2]) + n.y * glm::cross(j[2], j[0]) + n.z * glm::cross(j[0], j[1]);
+  const double len2 = glm::dot(r, r);
+  if (!(len2 > 0.0) || !std::isfinite(len2)) return n;
+  return r / std::sqrt(len2);
+}
+
+}  // namespace
+
+bool is_flat(const Box& box, int a) { return box.max[a] - box.min[a] <= flat_tolerance(box.min[a], box.max[a]); }
+
+glm::dvec3 to_normalised(const Box& box, const glm::dvec3& x) {
+  glm::dvec3 u(0.0);
+  for (int a = 0; a < 3; ++a) {
+    if (!is_flat(box, a)) u[a] = (2.0 * x[a] - (box.min[a] + box.max[a])) / (box.max[a] - box.min[a]);
+  }
+  return u;
+}
+
+glm::dvec3 from_normalised(const Box& box, const glm::dvec3& u) {
+  glm::dvec3 x(0.0);
+  for (int a = 0; a < 3; ++a) {
+    x[a] = is_flat(box, a) ? 0.5 * (box.min[a] + box.max[a]) : 0.5 * ((1.0 - u[a]) * box.min[a] + (1.0 + u[a]) * box.max[a]);
+  }
+  return x;
+}
+
+namespace {
+template <class V>
+Box bounds_impl(std::span<const V> points) {
+  if (points.empty()) return Box{glm::dvec3(0.0), glm::dvec3(0.0)};
+  Box b{glm::dvec3(points[0]), glm::dvec3(points[0])};
+  for (const V& p : points) {
+    b.min = glm::min(b.min, glm::dvec3(p));
+    b.max = glm::max(b.max, glm::dvec3(p));
+  }
+  return b;
+}
+}  // namespace
+
+Box bounds_of(std::span<const glm::vec3> points) { return bounds_impl(points); }
+Box bounds_of(std::span<const glm::dvec3> points) { return bounds_impl(points); }
+
+bool DeformSpec::animated() const {
+  switch (type) {
+    case DeformType::kTwist: return angle.size() > 1;
+    case DeformType::kTaper:
+      return (profile == TaperProfile::kQuadratic && amount.size() > 1) || (profile == TaperProfile::kLinear && end_scale.size() > 1);
+    case DeformType::kBend: return angle.size() > 1 || angle_min.size() > 1 || neutral.size() > 1;
+    case DeformType::kFfd:
+      for (const FfdOffset& o : offsets) {
+        for (const ScalarTrack& d : o.delta) {
+          if (d.size() > 1) return true;
+        }
+      }
+      return false;
+  }
+  return false;
+}
+
+FfdLattice FfdLattice::identity(const Box& box, std::array<int, 3> degree) {
+  FfdLattice f;
+  f.box = box;
+  for (int a = 0; a < 3; ++a) f.degree[a] = std::clamp(degree[a], 1, kMaxFfdDegree);
+  const auto& d = f.degree;
+  f.points.resize(static_cast<std::size_t>(d[0] + 1) * (d[1] + 1) * (d[2] + 1));
+  for (int i = 0; i <= d[0]; ++i) {
+    for (int j = 0; j <= d[1]; ++j) {
+      for (int k = 0; k <= d[2]; ++k) {
+        const glm::dvec3 f3(static_cast<double>(i) / d[0], static_cast<double>(j) / d[1], static_cast<double>(k) / d[2]);
+        f.at(i, j, k) = (1.0 - f3) * box.min + f3 * box.max;
+      }
+    }
+  }
+  return f;
+}
+
+glm::dvec3 FfdLattice::evaluate(const glm::dvec3& x) const {
+  // (s, t, r) in [0, 1]^3 inside the box; 0.5 on a flat axis.
+  const glm::dvec3 s = 0.5 * (to_normalised(box, x) + 1.0);
+  auto basis = [&](int n, int i, double v) { return binomial(n, i) * std::pow(v, i) * std::pow(1.0 - v, n - i); };
+  glm::dvec3 sum(0.0);
+  for (int i = 0; i <= degree[0]; ++i) {
+    for (int j = 0; j <= degree[1]; ++j) {
+      for (int k = 0; k <= degree[2]; ++k) {
+        sum += points[index(i, j, k)] * (basis(degree[0], i, s.x) * basis(degree[1], j, s.y) * basis(degree[2], k, s.z));
+      }
+    }
+  }
+  return sum;
+}
+
+Deformation::Deformation(const DeformSpec& spec, const Box& box, double t) : type_(spec.type), box_(box) {
+  for (int c = 0; c < 3; ++c) {
+    if (box_.min[c] > box_.max[c]) std::swap(box_.min[c], box_.max[c]);
+    centre_[c] = 0.5 * (box_.min[c] + box_.max[c]);
+    inv_half_[c] = is_flat(box_, c) ? 0.0 : 2.0 / (box_.max[c] - box_.min[c]);
+  }
+  a_ = static_cast<int>(spec.axis);
+  p_ = (a_ + 1) % 3;
+  q_ = (a_ + 2) % 3;
+  switch (type_) {
+    case DeformType::kTwist: alpha_ = spec.angle.value(t); break;
+    case DeformType::kTaper:
+      profile_ = spec.profile;
+      if (profile_ == TaperProfile::kQuadratic) taper_c_ = spec.amount.value(t);
+      else if (profile_ == TaperProfile::kLinear) taper_c_ = 0.5 * (spec.end_scale.value(t) - 1.0);
+      else profile_track_ = spec.profile_points.empty() ? ScalarTrack(1.0) : ScalarTrack(std::span<const glm::dvec2>(spec.profile_points));
+      break;
+    case DeformType::kBend: {
+      p_ = static_cast<int>(spec.toward);  // b: the toward axis
+      if (p_ == a_) p_ = (a_ + 1) % 3;
+      q_ = 3 - a_ - p_;
+      phi_min_ = spec.angle_min.value(t);
+      phi_max_ = spec.angle.value(t);
+      b0_ = centre_[p_] + spec.neutral.value(t) * (is_flat(box_, p_) ? 0.0 : 0.5 * (box_.max[p_] - box_.min[p_]));
+      if (is_flat(box_, a_)) {
+        // Nothing to bend along: a rigid rotation by phi(0) about the neutral line at the centre.
+        amin_ = amax_ = a_fixed_ = centre_[a_];
+        kappa_ = 0.0;
+        alpha_ = 0.5 * (phi_min_ + phi_max_);
+      } else {
+        amin_ = box_.min[a_];
+        amax_ = box_.max[a_];
+        kappa_ = (phi_max_ - phi_min_) / (amax_ - amin_);
+        if (phi_min_ * phi_max_ <= 0.0) {
+          // The pivot is where phi = 0: that cross-section stays put (Barr's y0).
+          a_fixed_ = kappa_ != 0.0 ? amin_ - phi_min_ / kappa_ : amin_;
+          alpha_ = 0.0;
+        } else if (std::abs(phi_min_) <= std::abs(phi_max_)) {
+          a_fixed_ = amin_;  // phi never 0 in the box: pivot at the end nearest to 0, rotated by phi there
+          alpha_ = phi_min_;
+        } else {
+          a_fixed_ = amax_;
+          alpha_ = phi_max_;
+        }
+      }
+      break;
+    }
+    case DeformType::kFfd: {
+      for (int c = 0; c < 3; ++c) {
+        degree_[c] = std::clamp(spec.degree[c], 1, kMaxFfdDegree);
+        for (int i = 0; i <= degree_[c]; ++i) {
+          binom_[c][i] = binomial(degree_[c], i);
+          binom_low_[c][i] = i < degree_[c] ? binomial(degree_[c] - 1, i) : 0.0;
+        }
+      }
+      const std::size_t size = static_cast<std::size_t>(degree_[0] + 1) * (degree_[1] + 1) * (degree_[2] + 1);
+      delta_.assign(size, glm::dvec3(0.0));
+      for (const FfdOffset& o : spec.offsets) {
+        const auto& ix = o.index;
+        if (ix[0] < 0 || ix[1] < 0 || ix[2] < 0 || ix[0] > degree_[0] || ix[1] > degree_[1] || ix[2] > degree_[2]) continue;
+        const glm::dvec3 d(o.delta[0].value(t), o.delta[1].value(t), o.delta[2].value(t));
+        moved_.push_back({ix[0], ix[1], ix[2], d});
+        delta_[(static_cast<std::size_t>(ix[0]) * (degree_[1] + 1) + ix[1]) * (degree_[2] + 1) + ix[2]] += d;
+      }
+      // Per point, the sparse sum costs ~25 flops per moved point, the lattice contraction ~9 per
+      // lattice point: sum the moved points while they are under a third of the lattice.
+      sparse_ = moved_.size() * 3 <= size;
+      if (sparse_) delta_.clear();
+      else moved_.clear();
+      break;
+    }
+  }
+}
+
+template <bool kJacobian>
+glm::dvec3 Deformation::eval_ffd(const glm::dvec3& x, glm::dmat3* jac) const {
+  double bu[kMaxFfdDegree + 1], bv[kMaxFfdDegree + 1], bw[kMaxFfdDegree + 1];
+  double du[kMaxFfdDegree + 1], dv[kMaxFfdDegree + 1], dw[kMaxFfdDegree + 1];
+  glm::dvec3 s;
+  for (int c = 0; c < 3; ++c) s[c] = 0.5 * ((x[c] - centre_[c]) * inv_half_[c] + 1.0);
+  bernstein<kJacobian>(degree_[0], s.x, binom_[0].data(), binom_low_[0].data(), bu, du);
+  bernstein<kJacobian>(degree_[1], s.y, binom_[1].data(), binom_low_[1].data(), bv, dv);
+  bernstein<kJacobian>(degree_[2], s.z, binom_[2].data(), binom_low_[2].data(), bw, dw);
+  glm::dvec3 d(0.0), gx(0.0), gy(0.0), gz(0.0);  // displacement and its derivatives in s, t, r
+  if (sparse_) {
+    for (const Moved& m : moved_) {
+      const double vw = bv[m.j] * bw[m.k];
+      d += (bu[m.i] * vw) * m.delta;
+      if constexpr (kJacobian) {
+        gx += (du[m.i] * vw) * m.delta;
+        gy += (bu[m.i] * dv[m.j] * bw[m.k]) * m.delta;
+        gz += (bu[m.i] * bv[m.j] * dw[m.k]) * m.delta;
+      }
+    }
+  } else {
+    const int l = degree_[0], mm = degree_[1], n = degree_[2];
+    const glm::dvec3* c = delta_.data();
+    for (int i = 0; i <= l; ++i) {
+      glm::dvec3 ui(0.0), uvi(0.0), uwi(0.0);
+      for (int j = 0; j <= mm; ++j, c += n + 1) {
+        glm::dvec3 tk(0.0), twk(0.0);
+        for (int k = 0; k <= n; ++k) {
+          tk += bw[k] * c[k];
+          if constexpr (kJacobian) twk += dw[k] * c[k];
+        }
+        ui += bv[j] * tk;
+        if constexpr (kJacobian) {
+          uvi += dv[j] * tk;
+          uwi += bv[j] * twk;
+        }
+      }
+      d += bu[i] * ui;
+      if constexpr (kJacobian) {
+        gx += du[i] * ui;
+        gy += bu[i] * uvi;
+        gz += bu[i] * uwi;
+      }
+    }
+  }
+  if constexpr (kJacobian) {
+    // ds/dx = inv_half / 2 (0 on a flat axis).
+    *jac = glm::dmat3(1.0);
+    (*jac)[0] += gx * (0.5 * inv_half_.x);
+    (*jac)[1] += gy * (0.5 * inv_half_.y);
+    (*jac)[2] += gz * (0.5 * inv_half_.z);
+  }
+  return x + d;
+}
+
+template <bool kJacobian>
+glm::dvec3 Deformation::eval(const glm::dvec3& x, glm::dmat3* jac) const {
+  const int a = a_, p = p_, q = q_;
+  glm::dvec3 y = x;
+  switch (type_) {
+    case DeformType::kTwist: {
+      const double w = (x[a] - centre_[a]) * inv_half_[a];
+      const double phi = 0.5 * alpha_ * (w + 1.0);
+      const double c = std::cos(phi), s = std::sin(phi);
+      const double dp = x[p] - centre_[p], dq = x[q] - centre_[q];
+      y[p] = centre_[p] + c * dp - s * dq;
+      y[q] = centre_[q] + s * dp + c * dq;
+      if constexpr (kJacobian) {
+        const double dphi = 0.5 * alpha_ * inv_half_[a];
+        glm::dmat3& j = *jac;
+        j = glm::dmat3(0.0);
+        j[a][a] = 1.0;
+        j[a][p] = (-s * dp - c * dq) * dphi;
+        j[a][q] = (c * dp - s * dq) * dphi;
+        j[p][p] = c;
+        j[p][q] = s;
+        j[q][p] = -s;
+        j[q][q] = c;
+      }
+      return y;
+    }
+    case DeformType::kTaper: {
+      const double u = (x[a] - centre_[a]) * inv_half_[a];
+      double r, dr;
+      if (profile_ == TaperProfile::kQuadratic) {
+        r = 1.0 + taper_c_ * (1.0 - u * u);
+        dr = -2.0 * taper_c_ * u;
+      } else if (profile_ == TaperProfile::kLinear) {
+        r = 1.0 + taper_c_ * (u + 1.0);
+        dr = taper_c_;
+      } else {
+        r = profile_track_.value(u);
+        dr = profile_track_.derivative(u);
+      }
+      const double dp = x[p] - centre_[p], dq = x[q] - centre_[q];
+      y[p] = centre_[p] + r * dp;
+      y[q] = centre_[q] + r * dq;
+      if constexpr (kJacobian) {
+        glm::dmat3& j = *jac;
+        j = glm::dmat3(0.0);
+        j[a][a] = 1.0;
+        j[a][p] = dr * inv_half_[a] * dp;
+        j[a][q] = dr * inv_half_[a] * dq;
+        j[p][p] = r;
+        j[q][q] = r;
+      }
+      return y;
+    }
+    case DeformType::kBend: {
+      // Barr's bend relative to the pivot a_fixed_ (where the local angle is 0), then the rigid
+      // rotation by alpha_ (the pivot's own angle; 0 unless phi keeps one sign over the box).
+      // p = toward (b), q = the third axis (unchanged).
+      const double ab = std::clamp(x[a], amin_, amax_);
+      const double s = ab - a_fixed_;
+      const double th = kappa_ * s;
+      const double cs = std::cos(th), sn = std::sin(th);
+      // X = sin(th) / kappa, Y = (1 - cos th) / kappa, without cancellation near th = 0.
+      double bx = s, by = 0.0;
+      if (kappa_ != 0.0) {
+        bx = sn / kappa_;
+        by = (cs > 0.0 ? sn * sn / (1.0 + cs) : 1.0 - cs) / kappa_;
+      }
+      const double db = x[p] - b0_, out = x[a] - ab;
+      const double la = bx - db * sn + out * cs;
+      const double lb = by + db * cs + out * sn;
+      const double cp = std::cos(alpha_), sp = std::sin(alpha_);
+      y[a] = a_fixed_ + cp * la - sp * lb;
+      y[p] = b0_ + sp * la + cp * lb;
+      if constexpr (kJacobian) {
+        const bool inside = x[a] > amin_ && x[a] < amax_;
+        const double f = inside ? 1.0 - kappa_ * db : 1.0;
+        const double laa = f * cs, lba = f * sn, lab = -sn, lbb = cs;  // d(la, lb) / d(a, b)
+        glm::dmat3& j = *jac;
+        j = glm::dmat3(0.0);
+        j[q][q] = 1.0;
+        j[a][a] = cp * laa - sp * lba;
+        j[a][p] = sp * laa + cp * lba;
+        j[p][a] = cp * lab - sp * lbb;
+        j[p][p] = sp * lab + cp * lbb;
+      }
+      return y;
+    }
+    case DeformType::kFfd: return eval_ffd<kJacobian>(x, jac);
+  }
+  if constexpr (kJacobian) *jac = glm::dmat3(1.0);
+  return y;
+}
+
+glm::dvec3 Deformation::apply(const glm::dvec3& p) const { return eval<false>(p, nullptr); }
+
+glm::dmat3 Deformation::jacobian(const glm::dvec3& p) const {
+  glm::dmat3 j(1.0);
+  eval<true>(p, &j);
+  return j;
+}
+
+template <bool kNormals>
+void Deformation::apply_batch(std::span<glm::vec3> positions, std::span<glm::vec3> normals) const {
+  glm::dmat3 j(1.0);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    if constexpr (kNormals) {
+      positions[i] = glm::vec3(eval<true>(glm::dvec3(positions[i]), &j));
+      normals[i] = glm::vec3(transform_normal(j, glm::dvec3(normals[i])));
+    } else {
+      positions[i] = glm::vec3(eval<false>(glm::dvec3(positions[i]), nullptr));
+    }
+  }
+}
+
+void Deformation::apply(std::span<glm::vec3> positions, std::span<glm::vec3> normals) const {
+  if (normals.size() == positions.size() && !normals.empty()) apply_batch<true>(positions, normals);
+  else apply_batch<false>(positions, {});
+}
+
+template <bool kNormals>
+void DeformStack::apply_batch(std::span<glm::vec3> positions, std::span<glm::vec3> normals) const {
+  glm::dmat3 j(1.0);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    glm::dvec3 x(positions[i]), n(0.0);
+    if constexpr (kNormals) n = glm::dvec3(normals[i]);
+    for (const Deformation& d : steps_) {
+      if constexpr (kNormals) {
+        x = d.eval<true>(x, &j);
+        n = transform_normal(j, n);
+      } else {
+        x = d.eval<false>(x, nullptr);
+      }
+    }
+    positions[i] = glm::vec3(x);
+    if constexpr (kNormals) normals[i] = glm::vec3(n);
+  }
+}
+
+DeformStack::DeformStack(std::span<const DeformSpec> specs, const Box& rest_bounds, double t) {
+  steps_.reserve(specs.size());
+  for (const DeformSpec& s : specs) steps_.emplace_back(s, s.box ? *s.box : rest_bounds, t);
+}
+
+glm::dvec3 DeformStack::apply(const glm::dvec3& p) const {
+  glm::dvec3 x = p;
+  for (const Deformation& d : steps_) x = d.apply(x);
+  return x;
+}
+
+glm::dmat3 DeformStack::jacobian(const glm::dvec3& p) const {
+  glm::dvec3 x = p;
+  glm::dmat3 j(1.0);
+  for (const Deformation& d : steps_) {
+    j = d.jacobian(x) * j;
+    x = d.apply(x);
+  }
+  return j;
+}
+
+void DeformStack::apply(std::span<glm::vec3> positions, std::span<glm::vec3> normals) const {
+  if (steps_.size() == 1) return steps_[0].apply(positions, normals);
+  if (normals.size() == positions.size() && !normals.empty()) apply_batch<true>(positions, normals);
+  else apply_batch<false>(positions, {});
+}
+
+}  // namespace animation
