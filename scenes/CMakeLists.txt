@@ -6,7 +6,8 @@ add_library(flythrough_scenes
   builtin_scenes.cpp
   mesh_builder.cpp
   gltf_loader.cpp
-  framing_variant.cpp)
+  framing_variant.cpp
+  deform_parse.cpp)
 add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes

@@ -1,6 +1,7 @@
 #include "scenes/shot.h"
 
 #include "scenes/builtin_scenes.h"
+#include "scenes/deform_parse.h"
 #include "scenes/gltf_loader.h"
 #include "animation/rotation.h"
 #include "renderer/error.h"
@@ -481,7 +482,7 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
   }
   if (auto out = root.optional_object("output")) shot.output = parse_output(*out, base_dir);
   else shot.output.dir = base_dir / shot.output.dir;
-  reject_unsupported(root, {"deform"});
+  shot.deform = parse_deform(root);
   root.finish();
   shot.duration = animation::CameraRig(shot.camera).duration();
   return shot;

@@ -14,7 +14,8 @@
 //   camera.timing {duration, ease, ease_in, ease_out} | {key_times} | {speed, duration};
 //   camera.look {mode focus + target | tangent}; camera.up {mode world + vector}; camera.fov_y;
 //     camera.projection perspective | orthographic (+ ortho_height, metres, default 10);
-//   output {dir, name, fps, resolution, spp, integrator, frames, aovs}.
+//   output {dir, name, fps, resolution, spp, integrator, frames, aovs};
+//   deform [{type twist | taper | bend | ffd | blend, target, ...}] (rules in deform_parse.h).
 // Validation rules (each violation is an InputError naming the JSON pointer):
 //   - the document and every block are objects; unknown keys are errors (with a suggestion);
 //     keys that shot-format.md defines but this version does not support yet are errors that
@@ -37,6 +38,7 @@
 #include "animation/camera_rig.h"
 #include "renderer/camera.h"
 #include "renderer/scene_desc.h"
+#include "scenes/deform_parse.h"
 
 #include <filesystem>
 #include <optional>
@@ -103,6 +105,7 @@ struct Shot {
   SceneRef scene;
   animation::RigSpec camera;
   OutputSpec output;
+  std::vector<DeformEntry> deform;  // in file order (see deform_parse.h)
   double duration = 1.0;  // seconds, from the camera's timing (derived for key_times / speed)
 
   // Frames of the duration: ceil(duration * fps) (at least 1).

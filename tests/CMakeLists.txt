@@ -24,7 +24,7 @@ flythrough_test(renderer_tests
 
 flythrough_test(scenes_tests
   SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
-          scenes/framing_variant_test.cpp
+          scenes/framing_variant_test.cpp scenes/deform_parse_test.cpp
   LIBS flythrough::scenes)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
