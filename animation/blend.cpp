@@ -56,7 +56,7 @@ void combine(std::span<const glm::vec3> base, std::span<const std::span<const gl
     }
     if constexpr (kNormalise) {
       const double len2 = glm::dot(p, p);
-      p = len2 > 0.0 && std::isfinite(len2) ? p / std::sqrt(len2) : b;
+      p = len2 > 0.0 && std::isfinite(len2) ? p * (1.0 / std::sqrt(len2)) : b;
     }
     out[i] = glm::vec3(p);
   }

@@ -20,8 +20,22 @@ double binomial(int n, int k) {
 // Bernstein basis of degree n at s (and, with kDerivative, d/ds), from precomputed binomials.
 template <bool kDerivative>
 inline void bernstein(int n, double s, const double* binom, const double* binom_low, double* b, double* db) {
-  double ps[kMaxFfdDegree + 1], pt[kMaxFfdDegree + 1];
   const double t = 1.0 - s;
+  if (n == 3) {  // the lecture's cubic lattice, in closed form
+    const double s2 = s * s, t2 = t * t, st = s * t;
+    b[0] = t2 * t;
+    b[1] = 3.0 * st * t;
+    b[2] = 3.0 * st * s;
+    b[3] = s2 * s;
+    if constexpr (kDerivative) {
+      db[0] = -3.0 * t2;
+      db[1] = 3.0 * t2 - 6.0 * st;
+      db[2] = 6.0 * st - 3.0 * s2;
+      db[3] = 3.0 * s2;
+    }
+    return;
+  }
+  double ps[kMaxFfdDegree + 1], pt[kMaxFfdDegree + 1];
   ps[0] = 1.0;
   pt[0] = 1.0;
   for (int i = 1; i <= n; ++i) {
@@ -46,7 +60,7 @@ inline glm::dvec3 transform_normal(const glm::dmat3& j, const glm::dvec3& n) {
   const glm::dvec3 r = n.x * glm::cross(j[1], j[2]) + n.y * glm::cross(j[2], j[0]) + n.z * glm::cross(j[0], j[1]);
   const double len2 = glm::dot(r, r);
   if (!(len2 > 0.0) || !std::isfinite(len2)) return n;
-  return r / std::sqrt(len2);
+  return r * (1.0 / std::sqrt(len2));
 }
 
 }  // namespace
@@ -179,6 +193,8 @@ Deformation::Deformation(const DeformSpec& spec, const Box& box, double t) : typ
           alpha_ = phi_max_;
         }
       }
+      cos_alpha_ = std::cos(alpha_);
+      sin_alpha_ = std::sin(alpha_);
       break;
     }
     case DeformType::kFfd: {
@@ -263,12 +279,12 @@ glm::dvec3 Deformation::eval_ffd(const glm::dvec3& x, glm::dmat3* jac) const {
   return x + d;
 }
 
-template <bool kJacobian>
-glm::dvec3 Deformation::eval(const glm::dvec3& x, glm::dmat3* jac) const {
-  const int a = a_, p = p_, q = q_;
+template <DeformType kType, bool kJacobian, int kA, int kP>
+inline glm::dvec3 Deformation::eval_as(const glm::dvec3& x, glm::dmat3* jac) const {
+  // Axes fixed at compile time in the batch loops (kA >= 0), read from the object otherwise.
+  const int a = kA < 0 ? a_ : kA, p = kA < 0 ? p_ : kP, q = kA < 0 ? q_ : 3 - kA - kP;
   glm::dvec3 y = x;
-  switch (type_) {
-    case DeformType::kTwist: {
+  if constexpr (kType == DeformType::kTwist) {
       const double w = (x[a] - centre_[a]) * inv_half_[a];
       const double phi = 0.5 * alpha_ * (w + 1.0);
       const double c = std::cos(phi), s = std::sin(phi);
@@ -288,8 +304,7 @@ glm::dvec3 Deformation::eval(const glm::dvec3& x, glm::dmat3* jac) const {
         j[q][q] = c;
       }
       return y;
-    }
-    case DeformType::kTaper: {
+  } else if constexpr (kType == DeformType::kTaper) {
       const double u = (x[a] - centre_[a]) * inv_half_[a];
       double r, dr;
       if (profile_ == TaperProfile::kQuadratic) {
@@ -315,8 +330,7 @@ glm::dvec3 Deformation::eval(const glm::dvec3& x, glm::dmat3* jac) const {
         j[q][q] = r;
       }
       return y;
-    }
-    case DeformType::kBend: {
+  } else if constexpr (kType == DeformType::kBend) {
       // Barr's bend relative to the pivot a_fixed_ (where the local angle is 0), then the rigid
       // rotation by alpha_ (the pivot's own angle; 0 unless phi keeps one sign over the box).
       // p = toward (b), q = the third axis (unchanged).
@@ -333,7 +347,7 @@ glm::dvec3 Deformation::eval(const glm::dvec3& x, glm::dmat3* jac) const {
       const double db = x[p] - b0_, out = x[a] - ab;
       const double la = bx - db * sn + out * cs;
       const double lb = by + db * cs + out * sn;
-      const double cp = std::cos(alpha_), sp = std::sin(alpha_);
+      const double cp = cos_alpha_, sp = sin_alpha_;
       y[a] = a_fixed_ + cp * la - sp * lb;
       y[p] = b0_ + sp * la + cp * lb;
       if constexpr (kJacobian) {
@@ -349,12 +363,22 @@ glm::dvec3 Deformation::eval(const glm::dvec3& x, glm::dmat3* jac) const {
         j[p][p] = sp * lab + cp * lbb;
       }
       return y;
-    }
-    case DeformType::kFfd: return eval_ffd<kJacobian>(x, jac);
+  } else {
+    return eval_ffd<kJacobian>(x, jac);
   }
-  if constexpr (kJacobian) *jac = glm::dmat3(1.0);
-  return y;
 }
+
+template <bool kJacobian>
+glm::dvec3 Deformation::eval(const glm::dvec3& x, glm::dmat3* jac) const {
+  switch (type_) {
+    case DeformType::kTwist: return eval_as<DeformType::kTwist, kJacobian, -1, -1>(x, jac);
+    case DeformType::kTaper: return eval_as<DeformType::kTaper, kJacobian, -1, -1>(x, jac);
+    case DeformType::kBend: return eval_as<DeformType::kBend, kJacobian, -1, -1>(x, jac);
+    case DeformType::kFfd: break;
+  }
+  return eval_ffd<kJacobian>(x, jac);
+}
+
 
 glm::dvec3 Deformation::apply(const glm::dvec3& p) const { return eval<false>(p, nullptr); }
 
@@ -364,40 +388,64 @@ glm::dmat3 Deformation::jacobian(const glm::dvec3& p) const {
   return j;
 }
 
-template <bool kNormals>
-void Deformation::apply_batch(std::span<glm::vec3> positions, std::span<glm::vec3> normals) const {
+template <DeformType kType, bool kNormals, class V, int kA, int kP>
+void Deformation::apply_batch(std::span<V> positions, std::span<V> normals) const {
   glm::dmat3 j(1.0);
   for (std::size_t i = 0; i < positions.size(); ++i) {
     if constexpr (kNormals) {
-      positions[i] = glm::vec3(eval<true>(glm::dvec3(positions[i]), &j));
-      normals[i] = glm::vec3(transform_normal(j, glm::dvec3(normals[i])));
+      positions[i] = V(eval_as<kType, true, kA, kP>(glm::dvec3(positions[i]), &j));
+      normals[i] = V(transform_normal(j, glm::dvec3(normals[i])));
     } else {
-      positions[i] = glm::vec3(eval<false>(glm::dvec3(positions[i]), nullptr));
+      positions[i] = V(eval_as<kType, false, kA, kP>(glm::dvec3(positions[i]), nullptr));
     }
   }
 }
 
+template <DeformType kType, bool kNormals, class V>
+void Deformation::apply_axes(std::span<V> positions, std::span<V> normals) const {
+  switch (a_ * 3 + p_) {
+    case 1: return apply_batch<kType, kNormals, V, 0, 1>(positions, normals);
+    case 2: return apply_batch<kType, kNormals, V, 0, 2>(positions, normals);
+    case 3: return apply_batch<kType, kNormals, V, 1, 0>(positions, normals);
+    case 5: return apply_batch<kType, kNormals, V, 1, 2>(positions, normals);
+    case 6: return apply_batch<kType, kNormals, V, 2, 0>(positions, normals);
+    case 7: return apply_batch<kType, kNormals, V, 2, 1>(positions, normals);
+    default: return apply_batch<kType, kNormals, V, -1, -1>(positions, normals);
+  }
+}
+
+template <bool kNormals, class V>
+void Deformation::apply_typed(std::span<V> positions, std::span<V> normals) const {
+  switch (type_) {
+    case DeformType::kTwist: return apply_axes<DeformType::kTwist, kNormals, V>(positions, normals);
+    case DeformType::kTaper: return apply_axes<DeformType::kTaper, kNormals, V>(positions, normals);
+    case DeformType::kBend: return apply_axes<DeformType::kBend, kNormals, V>(positions, normals);
+    case DeformType::kFfd: return apply_batch<DeformType::kFfd, kNormals, V, -1, -1>(positions, normals);
+  }
+}
+
 void Deformation::apply(std::span<glm::vec3> positions, std::span<glm::vec3> normals) const {
-  if (normals.size() == positions.size() && !normals.empty()) apply_batch<true>(positions, normals);
-  else apply_batch<false>(positions, {});
+  if (normals.size() == positions.size() && !normals.empty()) apply_typed<true, glm::vec3>(positions, normals);
+  else apply_typed<false, glm::vec3>(positions, {});
 }
 
 template <bool kNormals>
 void DeformStack::apply_batch(std::span<glm::vec3> positions, std::span<glm::vec3> normals) const {
-  glm::dmat3 j(1.0);
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    glm::dvec3 x(positions[i]), n(0.0);
-    if constexpr (kNormals) n = glm::dvec3(normals[i]);
-    for (const Deformation& d : steps_) {
-      if constexpr (kNormals) {
-        x = d.eval<true>(x, &j);
-        n = transform_normal(j, n);
-      } else {
-        x = d.eval<false>(x, nullptr);
-      }
+  // Blocks of points in double precision go through every step (each step's own tight loop).
+  constexpr std::size_t kBlock = 256;
+  std::array<glm::dvec3, kBlock> p, n;
+  for (std::size_t at = 0; at < positions.size(); at += kBlock) {
+    const std::size_t len = std::min(kBlock, positions.size() - at);
+    for (std::size_t i = 0; i < len; ++i) p[i] = glm::dvec3(positions[at + i]);
+    if constexpr (kNormals) {
+      for (std::size_t i = 0; i < len; ++i) n[i] = glm::dvec3(normals[at + i]);
     }
-    positions[i] = glm::vec3(x);
-    if constexpr (kNormals) normals[i] = glm::vec3(n);
+    const std::span<glm::dvec3> ps(p.data(), len), ns(n.data(), kNormals ? len : 0);
+    for (const Deformation& d : steps_) d.apply_typed<kNormals, glm::dvec3>(ps, ns);
+    for (std::size_t i = 0; i < len; ++i) positions[at + i] = glm::vec3(p[i]);
+    if constexpr (kNormals) {
+      for (std::size_t i = 0; i < len; ++i) normals[at + i] = glm::vec3(n[i]);
+    }
   }
 }
 

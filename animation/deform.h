@@ -142,17 +142,24 @@ class Deformation {
  private:
   template <bool kJacobian>
   glm::dvec3 eval(const glm::dvec3& p, glm::dmat3* jac) const;
+  template <DeformType kType, bool kJacobian, int kA, int kP>
+  glm::dvec3 eval_as(const glm::dvec3& p, glm::dmat3* jac) const;
   template <bool kJacobian>
   glm::dvec3 eval_ffd(const glm::dvec3& p, glm::dmat3* jac) const;
-  template <bool kNormals>
-  void apply_batch(std::span<glm::vec3> positions, std::span<glm::vec3> normals) const;
+  template <DeformType kType, bool kNormals, class V, int kA, int kP>
+  void apply_batch(std::span<V> positions, std::span<V> normals) const;
+  template <DeformType kType, bool kNormals, class V>
+  void apply_axes(std::span<V> positions, std::span<V> normals) const;
+  template <bool kNormals, class V>
+  void apply_typed(std::span<V> positions, std::span<V> normals) const;
 
   DeformType type_;
   Box box_;
   int a_ = 1, p_ = 2, q_ = 0;           // axis, and the (p, q) pair: p -> q is +rotation about a
   glm::dvec3 centre_{0.0};              // box centre
   glm::dvec3 inv_half_{0.0};            // du/dx per axis (0 on a flat axis)
-  double alpha_ = 0.0;                  // twist total angle
+  double alpha_ = 0.0;                  // twist total angle; bend: the pivot's angle
+  double cos_alpha_ = 1.0, sin_alpha_ = 0.0;
   TaperProfile profile_ = TaperProfile::kQuadratic;
   double taper_c_ = 0.0;                // quadratic: amount; linear: (end_scale - 1) / 2
   ScalarTrack profile_track_;           // keyed profile r(u)

@@ -7,3 +7,6 @@ target_compile_definitions(flythrough_bench PRIVATE FLYTHROUGH_SOURCE_DIR="${PRO
 find_package(benchmark CONFIG REQUIRED)
 add_executable(flythrough_animation_bench animation_bench.cpp)
 target_link_libraries(flythrough_animation_bench PRIVATE flythrough::animation benchmark::benchmark flythrough_warnings)
+
+add_executable(flythrough_deform_bench deform_bench.cpp)
+target_link_libraries(flythrough_deform_bench PRIVATE flythrough::animation benchmark::benchmark TBB::tbb flythrough_warnings)
