@@ -8,7 +8,8 @@ add_library(flythrough_scenes
   gltf_loader.cpp
   gltf_motion.cpp
   scene_animator.cpp
-  framing_variant.cpp)
+  framing_variant.cpp
+  deform_parse.cpp)
 add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes
