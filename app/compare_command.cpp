@@ -144,6 +144,10 @@ int run_compare(const CompareOptions& opt) {
     std::vector<scenes::GltfCamera> cameras;
     std::vector<std::string> warnings;
     loaded = scenes::load_scene(shot.scene, &cameras, &warnings, &animator);
+    if (!shot.deform.empty()) {
+      animator.set_deformers(shot.deform, *loaded, shot.source);
+      animator.mark_dynamic(*loaded);
+    }
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
     scenes::use_scene_camera(shot, cameras, &animator);
   };

@@ -44,6 +44,10 @@ RenderJob prepare_job(const RenderOptions& opt) {
     shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
     std::vector<std::string> warnings;
     job.desc = scenes::load_scene(shot.scene, &cameras, &warnings, &job.animator);
+    if (!shot.deform.empty()) {
+      job.animator.set_deformers(shot.deform, job.desc, shot.source);
+      job.animator.mark_dynamic(job.desc);
+    }
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
   }
   if (opt.out_dir) shot.output.dir = *opt.out_dir;

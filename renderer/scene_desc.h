@@ -77,6 +77,7 @@ struct Material {
 // normal); when given they have one entry per position. Triangles index positions.
 struct Mesh {
   std::string name;
+  std::string node;  // the scene node it belongs to (glTF node name, else "nodes[i]"), may be empty
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<glm::uvec3> triangles;

@@ -14,4 +14,4 @@ add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes
   PUBLIC flythrough::animation flythrough::renderer
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF flythrough_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF TBB::tbb flythrough_warnings)

@@ -562,14 +562,17 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       // Morph targets: the default weights are baked into the rest state; animated nodes also
       // keep base and deltas (evaluated per frame).
       GltfMotion::Morph morph;
-      if (node_morphs) {
+      const bool keep_morph = node_morphs || (!instanced && !prim.targets.empty());
+      if (keep_morph) {
         morph.node = item.node;
-        // Object space (the prototype's): the accessor values as they are.
+        morph.animated = node_morphs;
+        // Prototypes: object space, the accessor values as they are; baked meshes: world space.
+        const glm::dmat3 lin(xf);
         morph.base_positions.resize(nv);
-        for (std::size_t k = 0; k < nv; ++k) morph.base_positions[k] = glm::vec3(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]);
+        for (std::size_t k = 0; k < nv; ++k) morph.base_positions[k] = glm::vec3(xf * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0));
         if (!nrm.empty()) {
           morph.base_normals.resize(nv);
-          for (std::size_t k = 0; k < nv; ++k) morph.base_normals[k] = glm::vec3(nrm[3 * k], nrm[3 * k + 1], nrm[3 * k + 2]);
+          for (std::size_t k = 0; k < nv; ++k) morph.base_normals[k] = glm::vec3(normal_matrix * glm::dvec3(nrm[3 * k], nrm[3 * k + 1], nrm[3 * k + 2]));
         }
         morph.position_deltas.resize(prim.targets.size());
         morph.normal_deltas.resize(prim.targets.size());
@@ -579,9 +582,10 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
             if (t_it == prim.targets[ti].end()) continue;
             const std::vector<float> d = r.floats(t_it->second, 3);
             if (d.size() != 3 * nv) throw InputError(name, pwhere + ".targets[" + std::to_string(ti) + "]." + attr, "count differs from the base's");
-            std::vector<glm::vec3>& dst = std::string(attr) == "POSITION" ? morph.position_deltas[ti] : morph.normal_deltas[ti];
+            const bool is_pos = std::string(attr) == "POSITION";
+            std::vector<glm::vec3>& dst = is_pos ? morph.position_deltas[ti] : morph.normal_deltas[ti];
             dst.resize(nv);
-            for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec3(d[3 * k], d[3 * k + 1], d[3 * k + 2]);
+            for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec3((is_pos ? lin : normal_matrix) * glm::dvec3(d[3 * k], d[3 * k + 1], d[3 * k + 2]));
           }
         }
       }
@@ -610,6 +614,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       }
       renderer::Mesh m;
       m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
+      m.node = node.name.empty() ? nwhere : node.name;
       m.material = prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size()
                        ? static_cast<std::uint32_t>(prim.material)
                        : default_material;
@@ -660,7 +665,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       const renderer::TextureRef& nmap = out.desc.materials[m.material].normal_map;
       if (m.tangents.empty() && nmap.texture >= 0) renderer::generate_tangents(m, nmap);
       m.prototype = instanced;
-      if (node_morphs) {
+      if (keep_morph) {
         morph.mesh = static_cast<std::uint32_t>(out.desc.meshes.size());
         motion.morphs.push_back(std::move(morph));
       }

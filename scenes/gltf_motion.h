@@ -42,9 +42,12 @@ struct GltfMotion {
   };
   // A mesh (index into SceneDesc::meshes, a prototype in object space) whose vertices are its
   // base plus the node's morph weights times the target deltas.
+  // Meshes with morph targets that are not animated are listed too (animated false; baked
+  // meshes in world space: base, deltas and mesh all world space), for shot-file blends.
   struct Morph {
     std::uint32_t mesh = 0;
     int node = 0;
+    bool animated = true;  // the node's weights are animated (the mesh is an object-space prototype)
     std::vector<glm::vec3> base_positions, base_normals;
     std::vector<std::vector<glm::vec3>> position_deltas, normal_deltas;  // per target (may be empty)
   };

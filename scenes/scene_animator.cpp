@@ -1,6 +1,11 @@
 #include "scenes/scene_animator.h"
 
+#include "scenes/error.h"
+
 #include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <glm/gtc/quaternion.hpp>
 
 namespace scenes {
@@ -29,6 +34,7 @@ void SceneAnimator::add_file(GltfMotion motion, std::vector<GltfCamera> cameras,
 }
 
 bool SceneAnimator::animated() const {
+  if (!deformed_.empty()) return true;
   for (const Part& p : parts_)
     if (p.motion.animated()) return true;
   return false;
@@ -53,8 +59,11 @@ void SceneAnimator::mark_dynamic(renderer::SceneDesc& desc) const {
       if (b.index < desc.instances.size()) desc.instances[b.index].dynamic = true;
     }
     for (const GltfMotion::Morph& m : p.motion.morphs) {
-      if (m.mesh < desc.meshes.size()) desc.meshes[m.mesh].dynamic = true;
+      if (m.animated && m.mesh < desc.meshes.size()) desc.meshes[m.mesh].dynamic = true;
     }
+  }
+  for (const Deformed& d : deformed_) {
+    if (d.mesh < desc.meshes.size()) desc.meshes[d.mesh].dynamic = true;
   }
 }
 
@@ -63,7 +72,137 @@ SceneAnimator::State SceneAnimator::state_at(double t) const {
   for (const Part& p : parts_) {
     if (p.motion.animated()) add_state(p.motion, t, s);
   }
+  for (const Deformed& d : deformed_) s.meshes.push_back(deform_at(d, t));
   return s;
+}
+
+namespace {
+
+bool matches(const renderer::Mesh& m, const std::string& target) {
+  if (target == "*") return true;
+  if (m.name == target || m.node == target) return true;
+  return m.name.size() > target.size() && m.name.compare(0, target.size(), target) == 0 && m.name[target.size()] == '/';
+}
+
+}  // namespace
+
+void SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest, const std::string& file) {
+  deformed_.clear();
+  entries_ = entries;
+  boxes_.assign(entries.size(), animation::Box{});
+  std::vector<std::vector<std::size_t>> per_mesh(rest.meshes.size());  // entry indices, in order
+  std::vector<const GltfMotion::Morph*> morph_of(rest.meshes.size(), nullptr);
+  for (const Part& p : parts_)
+    for (const GltfMotion::Morph& m : p.motion.morphs)
+      if (!m.animated && m.mesh < morph_of.size()) morph_of[m.mesh] = &m;
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    const DeformEntry& d = entries[e];
+    std::vector<std::size_t> hit;
+    bool instanced = false;
+    for (std::size_t i = 0; i < rest.meshes.size(); ++i) {
+      if (!matches(rest.meshes[i], d.target)) continue;
+      if (rest.meshes[i].prototype || rest.meshes[i].dynamic) {
+        instanced |= d.target != "*";
+        continue;
+      }
+      hit.push_back(i);
+    }
+    if (hit.empty()) {
+      if (instanced) {
+        throw InputError(file, d.where + "/target", "\"" + d.target + "\" is an instanced or animated mesh; deformers and blends apply to meshes baked in world space (static nodes used once)");
+      }
+      std::string names;
+      std::size_t listed = 0;
+      for (const renderer::Mesh& m : rest.meshes) {
+        if (m.prototype || listed >= 12) continue;
+        names += (names.empty() ? "" : ", ") + m.name + (m.node.empty() ? "" : " (node " + m.node + ")");
+        ++listed;
+      }
+      throw InputError(file, d.where + "/target", "no node or mesh named \"" + d.target + "\"; the scene has: " + (names.empty() ? "none" : names));
+    }
+    if (d.is_blend) {
+      for (std::size_t i : hit) {
+        const GltfMotion::Morph* m = morph_of[i];
+        int max_shape = -1;
+        for (int sh : d.shapes) max_shape = std::max(max_shape, sh);
+        if (!m || static_cast<int>(m->position_deltas.size()) <= max_shape) {
+          throw InputError(file, d.where + "/shapes", "mesh \"" + rest.meshes[i].name + "\" has " + std::to_string(m ? m->position_deltas.size() : 0) +
+                                                        " morph targets; shape " + std::to_string(max_shape) + " does not exist");
+        }
+      }
+    }
+    // The box: given, or the target's world bounds at rest (all its meshes together).
+    if (d.spec.box) {
+      boxes_[e] = *d.spec.box;
+    } else {
+      std::vector<glm::vec3> pts;
+      for (std::size_t i : hit) pts.insert(pts.end(), rest.meshes[i].positions.begin(), rest.meshes[i].positions.end());
+      boxes_[e] = animation::bounds_of(std::span<const glm::vec3>(pts));
+    }
+    for (std::size_t i : hit) per_mesh[i].push_back(e);
+  }
+  for (std::size_t i = 0; i < rest.meshes.size(); ++i) {
+    if (per_mesh[i].empty()) continue;
+    Deformed d;
+    d.mesh = i;
+    d.entries = per_mesh[i];
+    d.rest_positions = rest.meshes[i].positions;
+    d.rest_normals = rest.meshes[i].normals;
+    if (morph_of[i]) d.morph = std::make_shared<const GltfMotion::Morph>(*morph_of[i]);
+    bool animated = false;
+    for (std::size_t e : d.entries) animated |= entries_[e].is_blend ? entries_[e].weights.animated() : entries_[e].spec.animated();
+    if (animated) {
+      deformed_.push_back(std::move(d));
+    } else {
+      // Constant in time: deform once; the mesh stays static.
+      State::Vertices v = deform_at(d, 0.0);
+      rest.meshes[i].positions = std::move(v.positions);
+      if (!v.normals.empty()) rest.meshes[i].normals = std::move(v.normals);
+    }
+  }
+}
+
+SceneAnimator::State::Vertices SceneAnimator::deform_at(const Deformed& d, double t) const {
+  State::Vertices v;
+  v.mesh = d.mesh;
+  v.positions = d.rest_positions;
+  v.normals = d.rest_normals;
+  // Blends first (on the base shape: the affine combination of base and targets), then the
+  // deformers in list order, in world space.
+  for (std::size_t e : d.entries) {
+    const DeformEntry& entry = entries_[e];
+    if (!entry.is_blend || !d.morph) continue;
+    const std::vector<double> w = entry.weights.value(t);
+    v.positions = d.morph->base_positions;
+    if (!d.morph->base_normals.empty()) v.normals = d.morph->base_normals;
+    for (std::size_t j = 0; j < entry.shapes.size() && j < w.size(); ++j) {
+      const auto wj = static_cast<float>(w[j]);
+      const auto sh = static_cast<std::size_t>(entry.shapes[j]);
+      for (std::size_t k = 0; k < v.positions.size() && k < d.morph->position_deltas[sh].size(); ++k) v.positions[k] += wj * d.morph->position_deltas[sh][k];
+      if (sh < d.morph->normal_deltas.size())
+        for (std::size_t k = 0; k < v.normals.size() && k < d.morph->normal_deltas[sh].size(); ++k) v.normals[k] += wj * d.morph->normal_deltas[sh][k];
+    }
+    for (glm::vec3& n : v.normals) {
+      const float l = glm::length(n);
+      n = l > 0.0f ? n / l : n;
+    }
+  }
+  animation::DeformStack stack;
+  for (std::size_t e : d.entries) {
+    if (!entries_[e].is_blend) stack.push_back(animation::Deformation(entries_[e].spec, boxes_[e], t));
+  }
+  if (!stack.empty()) {
+    const bool normals = v.normals.size() == v.positions.size();
+    // Chunks in parallel; every vertex is a pure function of its rest position: bit-identical
+    // for any thread count.
+    constexpr std::size_t kChunk = 4096;
+    tbb::parallel_for(std::size_t{0}, (v.positions.size() + kChunk - 1) / kChunk, [&](std::size_t c) {
+      const std::size_t a = c * kChunk, n = std::min(kChunk, v.positions.size() - a);
+      stack.apply(std::span<glm::vec3>(v.positions.data() + a, n),
+                  normals ? std::span<glm::vec3>(v.normals.data() + a, n) : std::span<glm::vec3>());
+    });
+  }
+  return v;
 }
 
 void SceneAnimator::add_state(const GltfMotion& motion_, double t, State& s) const {
@@ -73,6 +212,7 @@ void SceneAnimator::add_state(const GltfMotion& motion_, double t, State& s) con
     if (b.node >= 0 && static_cast<std::size_t>(b.node) < world.size()) s.instances.emplace_back(b.index, glm::mat4(world[static_cast<std::size_t>(b.node)]));
   }
   for (const GltfMotion::Morph& m : motion_.morphs) {
+    if (!m.animated) continue;
     State::Vertices v;
     v.mesh = m.mesh;
     v.positions = m.base_positions;

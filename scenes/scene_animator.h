@@ -16,8 +16,10 @@
 #include "renderer/ray_scene.h"
 #include "renderer/scene_desc.h"
 #include "scenes/gltf_loader.h"
+#include "scenes/deform_parse.h"
 #include "scenes/gltf_motion.h"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,7 +38,7 @@ class SceneAnimator {
                 std::uint32_t light_base);
   void set_rest_lights(const std::vector<renderer::Light>& lights) { rest_lights_ = lights; }
 
-  bool animated() const;
+  bool animated() const;  // anything changes over time (glTF animation or deformers)
   // Names of the animations that play (all files).
   std::vector<std::string> animation_names() const;
   // Whether the camera named `name` is on an animated node.
@@ -47,6 +49,18 @@ class SceneAnimator {
   void evaluate(double t, renderer::SceneDesc& desc) const;
   // Sends the state at time t to `scene` (built from mark_dynamic'ed rest) and commits it.
   renderer::UpdateStats apply(double t, renderer::RayScene& scene) const;
+  // The shot's `deform` entries (scenes/deform_parse.h), resolved against `rest`: targets are
+  // meshes baked in world space matching by mesh name, its prefix before "/primitive", or node
+  // name ("*": every baked mesh). Each entry's default box is its target's rest world bounds.
+  // Per mesh: blends first (base + sum_j w_j(t) target_j, the affine combination with weights
+  // summing to 1 with the base), then the deformers in list order, normals by the cofactor of
+  // the Jacobian (animation/deform.h). Meshes whose entries are all constant in time are
+  // deformed once here and stay static; the others become dynamic (updated every frame).
+  // Throws InputError (file, /deform/i/target or /shapes) for unknown targets, instanced or
+  // animated targets, and morph indices the mesh does not have.
+  void set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest, const std::string& file);
+  std::size_t deformed_meshes() const { return deformed_.size(); }
+
   // The file's camera `name` at time t (its rest pose when it is not animated).
   std::optional<GltfCamera> camera(const std::string& name, double t) const;
 
@@ -61,7 +75,14 @@ class SceneAnimator {
     std::vector<renderer::Light> lights;
     bool lights_changed = false;
   };
+  struct Deformed {
+    std::size_t mesh = 0;
+    std::vector<std::size_t> entries;  // into entries_, in order
+    std::vector<glm::vec3> rest_positions, rest_normals;
+    std::shared_ptr<const GltfMotion::Morph> morph;  // for blends (a copy of the mesh's targets)
+  };
   State state_at(double t) const;
+  State::Vertices deform_at(const Deformed& d, double t) const;
   void add_state(const GltfMotion& motion, double t, State& s) const;
 
   struct Part {
@@ -69,6 +90,9 @@ class SceneAnimator {
     std::vector<GltfCamera> cameras;
   };
   std::vector<Part> parts_;
+  std::vector<DeformEntry> entries_;
+  std::vector<animation::Box> boxes_;  // per entry
+  std::vector<Deformed> deformed_;
   std::vector<renderer::Light> rest_lights_;
 };
 

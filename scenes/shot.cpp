@@ -23,14 +23,6 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-// Keys that docs/shot-format.md defines but this version cannot honour yet: an explicit error
-// instead of a silent ignore or a misleading "unknown key".
-void reject_unsupported(const JsonObject& o, std::initializer_list<const char*> keys) {
-  for (const char* k : keys) {
-    if (o.has(k)) o.fail(k, std::string("'") + k + "' is defined by the shot format but not supported by this version of flythrough");
-  }
-}
-
 
 GltfFile parse_gltf_file(const JsonObject& o, const std::string& key, const std::filesystem::path& base_dir) {
   GltfFile f;

@@ -214,6 +214,7 @@ TEST(GltfAnimation, MorphedVerticesAreBasePlusWeightedTargets) {
     std::vector<std::vector<double>> w;
     g.motion.world_transforms(t, &w);
     for (const GltfMotion::Morph& m : g.motion.morphs) {
+      if (!m.animated) continue;
       const std::vector<double>& wn = w[static_cast<std::size_t>(m.node)];
       for (std::size_t k = 0; k < m.base_positions.size(); k += 7) {
         glm::dvec3 want(m.base_positions[k]);
