@@ -8,7 +8,9 @@ add_library(flythrough_animation
   orientation_track.cpp
   frames.cpp
   camera_rig.cpp
-  framing_metrics.cpp)
+  framing_metrics.cpp
+  ffd2d.cpp
+  image_morph.cpp)
 add_library(flythrough::animation ALIAS flythrough_animation)
 target_include_directories(flythrough_animation PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(flythrough_animation PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)

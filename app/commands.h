@@ -53,7 +53,21 @@ struct CompareOptions {
   bool quiet = false;
 };
 
+// flythrough morph: image morphing of A into B by a 2D FFD (see README, "Image morphing").
+struct MorphOptions {
+  std::filesystem::path a, b;                   // EXR (any OpenImageIO format) images of equal size
+  std::filesystem::path lattice;                // lattice JSON (scenes/morph_lattice.h)
+  int frames = 9;                               // >= 2: frame 0 is A (t = 0), frame frames-1 is B (t = 1)
+  std::filesystem::path out_dir = "out/morph";
+  std::string name = "morph.####.exr";          // one run of '#', ends in .exr
+  std::string ease = "linear";                  // linear | sine: the schedule of t (lattice and colours)
+  int threads = 0;                              // 0: all hardware threads
+  bool contact_sheet = true;
+  bool quiet = false;
+};
+
 int run_render(const RenderOptions& options);
+int run_morph(const MorphOptions& options);
 int run_compare(const CompareOptions& options);
 int run_poses(const PosesOptions& options);
 

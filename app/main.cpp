@@ -70,6 +70,23 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   c->add_flag("--quiet,-q", compare.quiet, "No progress on stderr");
 
+  app::MorphOptions morph;
+  std::string morph_a, morph_b, morph_lattice, morph_out;
+  CLI::App* m = cli.add_subcommand("morph", "Morph image A into image B by a 2D free-form deformation: in-between EXR frames.");
+  m->add_option("a", morph_a, "Start image (EXR)")->required()->check(CLI::ExistingFile);
+  m->add_option("b", morph_b, "End image (EXR, the same size as A)")->required()->check(CLI::ExistingFile);
+  m->add_option("--lattice", morph_lattice, "Lattice JSON: degree, start and end control points (see the README)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  m->add_option("--frames", morph.frames, "Number of frames, A and B included (default 9)")->check(CLI::Range(2, 100000));
+  m->add_option("--out", morph_out, "Output directory (default out/morph)");
+  m->add_option("--name", morph.name, "Frame file name with one run of '#' (default morph.####.exr)");
+  m->add_option("--ease", morph.ease, "Schedule of t over the frames, for the lattice and the colours: linear (default) or sine")
+      ->check(CLI::IsMember({"linear", "sine"}));
+  m->add_option("--threads", morph.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
+  m->add_flag("!--no-contact-sheet", morph.contact_sheet, "Do not write contact_sheet.png (up to 6 frames per row)");
+  m->add_flag("--quiet,-q", morph.quiet, "No progress or summary on stderr");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -112,6 +129,13 @@ int main(int argc, char** argv) {
         }
       }
       return app::run_compare(compare);
+    }
+    if (m->parsed()) {
+      morph.a = morph_a;
+      morph.b = morph_b;
+      morph.lattice = morph_lattice;
+      if (!morph_out.empty()) morph.out_dir = morph_out;
+      return app::run_morph(morph);
     }
     if (!poses_shot.empty()) poses.shot = poses_shot;
     return app::run_poses(poses);

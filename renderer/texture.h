@@ -39,6 +39,11 @@ class Texture {
   int height() const { return levels_.empty() ? 0 : levels_[0].height; }
   int level_count() const { return static_cast<int>(levels_.size()); }
   bool empty() const { return levels_.empty(); }
+  // The full-resolution texels (linear RGBA; row-major, top row first; width() x height()) and
+  // the wrap modes, e.g. to write the texture back out. Empty when empty().
+  std::span<const glm::vec4> texels() const { return levels_.empty() ? std::span<const glm::vec4>() : std::span<const glm::vec4>(levels_[0].texels); }
+  Wrap wrap_s() const { return wrap_s_; }
+  Wrap wrap_t() const { return wrap_t_; }
 
   // uv in texture space (glTF: (0, 0) top-left of the image, v down); lod in levels, clamped.
   glm::vec4 sample(const glm::vec2& uv, float lod) const;

@@ -6,9 +6,11 @@ add_library(flythrough_scenes
   builtin_scenes.cpp
   mesh_builder.cpp
   gltf_loader.cpp
-  framing_variant.cpp)
+  framing_variant.cpp
+  morph_lattice.cpp
+  gltf_writer.cpp)
 add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes
   PUBLIC flythrough::animation flythrough::renderer
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF flythrough_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO flythrough_warnings)

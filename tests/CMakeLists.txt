@@ -13,6 +13,7 @@ flythrough_test(animation_tests
   SOURCES animation/curve_test.cpp animation/arc_length_test.cpp animation/timing_test.cpp
           animation/rotation_test.cpp animation/camera_rig_test.cpp animation/orientation_track_test.cpp
           animation/frames_test.cpp animation/framing_metrics_test.cpp
+          animation/ffd2d_test.cpp animation/image_morph_test.cpp
   LIBS flythrough::animation)
 
 flythrough_test(renderer_tests
@@ -23,12 +24,12 @@ flythrough_test(renderer_tests
 
 flythrough_test(scenes_tests
   SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
-          scenes/framing_variant_test.cpp
-  LIBS flythrough::scenes)
+          scenes/framing_variant_test.cpp scenes/gltf_writer_test.cpp scenes/morph_lattice_test.cpp
+  LIBS flythrough::scenes TinyGLTF::TinyGLTF)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_tests
-  SOURCES app/cli_test.cpp app/compare_test.cpp
+  SOURCES app/cli_test.cpp app/compare_test.cpp app/morph_test.cpp
   LIBS OpenImageIO::OpenImageIO)
 add_dependencies(app_tests flythrough)
 target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flythrough>"

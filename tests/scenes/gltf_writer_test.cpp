@@ -1,0 +1,409 @@
+#include "scenes/gltf_writer.h"
+
+#include "renderer/error.h"
+#include "scenes/error.h"
+#include "scenes/gltf_loader.h"
+#include "scenes/mesh_builder.h"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+
+namespace scenes {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kPos = 1e-6;
+
+fs::path sample(const std::string& rel) { return fs::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / rel; }
+
+class GltfWriter : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("flythrough_gltfw_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+// A small scene: a box and an icosphere in world space, a prototype placed twice (once
+// mirrored), a textured material with a uv transform, an emissive one, a point and a spot light.
+renderer::SceneDesc small_scene() {
+  renderer::SceneDesc d;
+  renderer::Material plain;
+  plain.base_color = {0.2f, 0.4f, 0.6f};
+  plain.metallic = 0.25f;
+  plain.roughness = 0.75f;
+  d.materials.push_back(plain);
+  renderer::Material glow;
+  glow.base_color = {0.9f, 0.1f, 0.1f};
+  glow.emissive = {4.0f, 2.0f, 1.0f};
+  glow.alpha_mode = renderer::Material::Alpha::kMask;
+  glow.alpha_cutoff = 0.3f;
+  glow.base_alpha = 0.8f;
+  d.materials.push_back(glow);
+  renderer::Material textured;
+  textured.base_color = {1.0f, 1.0f, 1.0f};
+  textured.base_color_map.texture = 0;
+  const double rot = 0.3;
+  const glm::dmat3 T(1, 0, 0, 0, 1, 0, 0.25, -0.5, 1);
+  const glm::dmat3 R(std::cos(rot), -std::sin(rot), 0, std::sin(rot), std::cos(rot), 0, 0, 0, 1);
+  const glm::dmat3 S(2.0, 0, 0, 0, 0.5, 0, 0, 0, 1);
+  textured.base_color_map.transform = glm::mat3(T * R * S);
+  textured.occlusion_map.texture = 0;  // the same texture as data: a second, linear image
+  textured.occlusion_strength = 0.5f;
+  textured.alpha_mode = renderer::Material::Alpha::kBlend;
+  d.materials.push_back(textured);
+  std::mt19937 rng(4);
+  std::vector<std::uint8_t> bytes(5 * 3 * 4);
+  for (auto& b : bytes) b = static_cast<std::uint8_t>(rng() & 0xff);
+  d.textures.push_back(renderer::Texture::from_8bit(5, 3, 4, bytes, true, renderer::Wrap::kClamp, renderer::Wrap::kMirror));
+
+  renderer::Mesh box;
+  box.name = "box";
+  add_box(box, {-1, 0, -1}, {1, 2, 1}, true);
+  box.material = 0;
+  d.meshes.push_back(box);
+  renderer::Mesh ball;
+  ball.name = "ball";
+  add_icosphere(ball, {3, 1, 0}, 0.5f, 1);
+  ball.material = 1;
+  ball.uv0.resize(ball.positions.size());
+  for (std::size_t i = 0; i < ball.positions.size(); ++i) ball.uv0[i] = glm::vec2(ball.positions[i].x, ball.positions[i].z);
+  ball.tangents.assign(ball.positions.size(), glm::vec4(1, 0, 0, -1));
+  d.meshes.push_back(ball);
+  renderer::Mesh proto;
+  proto.name = "proto";
+  add_cylinder(proto, {0, 0, 0}, 0.3f, 1.0f, 8);
+  proto.material = 2;
+  proto.prototype = true;
+  proto.uv0.assign(proto.positions.size(), glm::vec2(0.5f, 0.25f));
+  d.meshes.push_back(proto);
+  d.instances.push_back({2, glm::mat4(glm::translate(glm::dmat4(1.0), {5, 0, 0}) * glm::rotate(glm::dmat4(1.0), 0.7, {0, 1, 0}))});
+  d.instances.push_back({2, glm::mat4(glm::translate(glm::dmat4(1.0), {-5, 0, 2}) * glm::scale(glm::dmat4(1.0), {-1, 2, 1}))});
+
+  renderer::Light point;
+  point.position = {1, 4, 2};
+  point.intensity = {30, 20, 10};
+  point.range = 12;
+  d.lights.push_back(point);
+  renderer::Light spot;
+  spot.type = renderer::Light::Type::kSpot;
+  spot.position = {0, 5, 0};
+  spot.direction = glm::normalize(glm::vec3(0.2f, -1.0f, 0.1f));
+  spot.intensity = {50, 50, 50};
+  spot.inner_cone = 0.2f;
+  spot.outer_cone = 0.5f;
+  d.lights.push_back(spot);
+  d.sun.irradiance = glm::vec3(0.0f);
+  return d;
+}
+
+ExportCamera test_camera() {
+  ExportCamera c;
+  c.position = {2.0, 3.0, 9.0};
+  c.orientation = glm::normalize(glm::dquat(0.95, -0.1, 0.2, 0.05));
+  c.fov_y_rad = 0.7;
+  c.aspect = 16.0 / 9.0;
+  return c;
+}
+
+// The meshes as they are drawn, in the writer's order: world meshes, then instances baked.
+std::vector<renderer::Mesh> drawn(const renderer::SceneDesc& d) {
+  std::vector<renderer::Mesh> out;
+  for (const auto& m : d.meshes) {
+    if (!m.prototype) out.push_back(m);
+  }
+  for (const auto& inst : d.instances) {
+    renderer::Mesh m = d.meshes[inst.mesh];
+    const glm::dmat4 xf(inst.transform);
+    const glm::dmat3 nm = glm::inverseTranspose(glm::dmat3(xf));
+    for (auto& p : m.positions) p = glm::vec3(xf * glm::dvec4(glm::dvec3(p), 1.0));
+    for (auto& n : m.normals) n = glm::vec3(glm::normalize(nm * glm::dvec3(n)));
+    if (glm::determinant(glm::dmat3(xf)) < 0.0) {
+      for (auto& t : m.triangles) std::swap(t.y, t.z);
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+void expect_same_geometry(const renderer::SceneDesc& expected, const renderer::SceneDesc& got) {
+  const std::vector<renderer::Mesh> want = drawn(expected);
+  ASSERT_EQ(got.meshes.size(), want.size());
+  EXPECT_TRUE(got.instances.empty());
+  EXPECT_EQ(got.triangle_count(), expected.triangle_count());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    SCOPED_TRACE("mesh " + std::to_string(i));
+    const renderer::Mesh& a = want[i];
+    const renderer::Mesh& b = got.meshes[i];
+    ASSERT_EQ(b.positions.size(), a.positions.size());
+    ASSERT_EQ(b.triangles.size(), a.triangles.size());
+    EXPECT_EQ(b.triangles, a.triangles);
+    EXPECT_EQ(b.material, a.material);
+    for (std::size_t k = 0; k < a.positions.size(); ++k) {
+      EXPECT_LT(glm::length(b.positions[k] - a.positions[k]), kPos * (1.0 + glm::length(a.positions[k])));
+    }
+    ASSERT_EQ(b.normals.size(), a.normals.size());
+    for (std::size_t k = 0; k < a.normals.size(); ++k) EXPECT_LT(glm::length(b.normals[k] - a.normals[k]), 1e-6);
+    ASSERT_EQ(b.uv0.size(), a.uv0.size());
+    for (std::size_t k = 0; k < a.uv0.size(); ++k) EXPECT_EQ(b.uv0[k], a.uv0[k]);
+  }
+}
+
+TEST_F(GltfWriter, SmallSceneLoadsBackWithTheSameGeometryMaterialsLightsAndCamera) {
+  const renderer::SceneDesc d = small_scene();
+  for (const char* name : {"scene.glb", "scene.gltf"}) {
+    SCOPED_TRACE(name);
+    const fs::path file = dir_ / name;
+    write_gltf(file, d, test_camera(), nullptr);
+    const GltfScene g = load_gltf(file);
+    EXPECT_TRUE(g.warnings.empty());
+    expect_same_geometry(d, g.desc);
+    // Tangents of the ball (world space, identity) come back; the mesh without TANGENT gets none
+    // unless it has a normal map.
+    ASSERT_EQ(g.desc.meshes[1].tangents.size(), d.meshes[1].tangents.size());
+    EXPECT_EQ(g.desc.meshes[1].tangents[0], glm::vec4(1, 0, 0, -1));
+
+    // Materials (the loader appends glTF's default material at the end).
+    ASSERT_EQ(g.desc.materials.size(), d.materials.size() + 1);
+    for (std::size_t i = 0; i < d.materials.size(); ++i) {
+      SCOPED_TRACE("material " + std::to_string(i));
+      const renderer::Material& a = d.materials[i];
+      const renderer::Material& b = g.desc.materials[i];
+      EXPECT_LT(glm::length(b.base_color - a.base_color), 1e-6);
+      EXPECT_NEAR(b.base_alpha, a.base_alpha, 1e-6);
+      EXPECT_NEAR(b.metallic, a.metallic, 1e-6);
+      EXPECT_NEAR(b.roughness, a.roughness, 1e-6);
+      EXPECT_LT(glm::length(b.emissive - a.emissive), 1e-5);
+      EXPECT_EQ(b.alpha_mode, a.alpha_mode);
+      if (a.alpha_mode == renderer::Material::Alpha::kMask) {
+        EXPECT_NEAR(b.alpha_cutoff, a.alpha_cutoff, 1e-6);
+      }
+    }
+    // The texture: same texels after the 8-bit round trip, wrap modes, uv transform.
+    const renderer::Material& tm = g.desc.materials[2];
+    ASSERT_GE(tm.base_color_map.texture, 0);
+    ASSERT_GE(tm.occlusion_map.texture, 0);
+    EXPECT_NE(tm.base_color_map.texture, tm.occlusion_map.texture);  // sRGB and linear images
+    EXPECT_NEAR(tm.occlusion_strength, 0.5f, 1e-6);
+    for (int t : {tm.base_color_map.texture, tm.occlusion_map.texture}) {
+      const renderer::Texture& tex = g.desc.textures[static_cast<std::size_t>(t)];
+      ASSERT_EQ(tex.width(), 5);
+      ASSERT_EQ(tex.height(), 3);
+      EXPECT_EQ(tex.wrap_s(), renderer::Wrap::kClamp);
+      EXPECT_EQ(tex.wrap_t(), renderer::Wrap::kMirror);
+      const auto want = d.textures[0].texels();
+      const auto got = tex.texels();
+      // The occlusion image holds the same linear values, quantised linearly to 8 bits.
+      const float tol = t == tm.base_color_map.texture ? 1e-6f : 0.5f / 255.0f + 1e-6f;
+      for (std::size_t k = 0; k < want.size(); ++k) EXPECT_LE(glm::length(got[k] - want[k]), tol * 2) << k;
+    }
+    for (int c = 0; c < 3; ++c) {
+      for (int r = 0; r < 3; ++r) EXPECT_NEAR(tm.base_color_map.transform[c][r], d.materials[2].base_color_map.transform[c][r], 1e-6);
+    }
+    EXPECT_EQ(tm.occlusion_map.transform, glm::mat3(1.0f));
+
+    // Lights: intensity (colour x intensity), position, direction.
+    ASSERT_EQ(g.desc.lights.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(g.desc.lights[i].type, d.lights[i].type);
+      EXPECT_LT(glm::length(g.desc.lights[i].intensity - d.lights[i].intensity), 1e-4);
+      EXPECT_LT(glm::length(g.desc.lights[i].position - d.lights[i].position), 1e-6);
+    }
+    EXPECT_NEAR(g.desc.lights[0].range, 12.0f, 1e-6);
+    EXPECT_LT(glm::length(g.desc.lights[1].direction - d.lights[1].direction), 1e-6);
+    EXPECT_NEAR(g.desc.lights[1].inner_cone, 0.2f, 1e-6);
+    EXPECT_NEAR(g.desc.lights[1].outer_cone, 0.5f, 1e-6);
+
+    // The camera node.
+    ASSERT_EQ(g.cameras.size(), 1u);
+    const GltfCamera& c = g.cameras[0];
+    const ExportCamera want = test_camera();
+    EXPECT_EQ(c.name, "camera");
+    EXPECT_TRUE(c.perspective);
+    EXPECT_NEAR(c.yfov_rad, want.fov_y_rad, 1e-12);
+    EXPECT_LT(glm::length(c.position - want.position), 1e-12);
+    EXPECT_GT(std::abs(glm::dot(c.orientation, want.orientation)), 1.0 - 1e-12);
+  }
+}
+
+TEST_F(GltfWriter, SunBecomesADirectionalLightAndOrthographicCamerasKeepTheirHeight) {
+  renderer::SceneDesc d;
+  d.materials.push_back({});
+  renderer::Mesh m;
+  add_box(m, {0, 0, 0}, {1, 1, 1}, true);
+  d.meshes.push_back(m);
+  d.sun.direction = {0.0f, 1.0f, 1.0f};
+  d.sun.irradiance = {3.0f, 2.0f, 1.0f};
+  ExportCamera cam = test_camera();
+  cam.ortho_height = 8.0;
+  cam.name = "ortho";
+  write_gltf(dir_ / "sun.glb", d, cam, nullptr);
+  const GltfScene g = load_gltf(dir_ / "sun.glb");
+  ASSERT_EQ(g.desc.lights.size(), 1u);
+  EXPECT_EQ(g.desc.lights[0].type, renderer::Light::Type::kDirectional);
+  EXPECT_LT(glm::length(g.desc.lights[0].intensity - d.sun.irradiance), 1e-5);
+  // The light travels away from the sun.
+  EXPECT_LT(glm::length(g.desc.lights[0].direction + glm::normalize(d.sun.direction)), 1e-6);
+  ASSERT_EQ(g.cameras.size(), 1u);
+  EXPECT_EQ(g.cameras[0].name, "ortho");
+  EXPECT_FALSE(g.cameras[0].perspective);
+  EXPECT_NEAR(g.cameras[0].ymag, 4.0, 1e-12);  // half the height
+}
+
+TEST_F(GltfWriter, CameraAnimationHasOneLinearKeyPerSample) {
+  const renderer::SceneDesc d = small_scene();
+  CameraSamples s;
+  for (int i = 0; i < 25; ++i) {
+    const double t = i / 24.0;
+    s.times.push_back(t);
+    s.positions.push_back({std::cos(t), 2.0 * t, std::sin(t)});
+    glm::dquat q = glm::angleAxis(3.0 * t, glm::normalize(glm::dvec3(0.1, 1.0, 0.2)));
+    if (i % 2) q = -q;  // the same rotation; written sign-continuous
+    s.orientations.push_back(q);
+  }
+  const fs::path file = dir_ / "anim.glb";
+  write_gltf(file, d, test_camera(), &s);
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, file.string())) << err;
+  ASSERT_EQ(model.animations.size(), 1u);
+  const tinygltf::Animation& a = model.animations[0];
+  EXPECT_EQ(a.name, "camera");
+  ASSERT_EQ(a.channels.size(), 2u);
+  auto floats = [&](int accessor) {
+    const tinygltf::Accessor& acc = model.accessors[static_cast<std::size_t>(accessor)];
+    const tinygltf::BufferView& v = model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+    EXPECT_EQ(acc.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+    const std::size_t n = acc.count * static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)));
+    std::vector<float> out(n);
+    std::memcpy(out.data(), model.buffers[static_cast<std::size_t>(v.buffer)].data.data() + v.byteOffset + acc.byteOffset, n * sizeof(float));
+    return out;
+  };
+  for (const tinygltf::AnimationChannel& ch : a.channels) {
+    const tinygltf::AnimationSampler& smp = a.samplers[static_cast<std::size_t>(ch.sampler)];
+    EXPECT_EQ(smp.interpolation, "LINEAR");
+    EXPECT_EQ(model.nodes[static_cast<std::size_t>(ch.target_node)].name, "camera");
+    EXPECT_GE(model.nodes[static_cast<std::size_t>(ch.target_node)].camera, 0);
+    const std::vector<float> times = floats(smp.input);
+    const tinygltf::Accessor& in = model.accessors[static_cast<std::size_t>(smp.input)];
+    ASSERT_EQ(in.minValues.size(), 1u);
+    EXPECT_DOUBLE_EQ(in.minValues[0], 0.0);
+    EXPECT_DOUBLE_EQ(in.maxValues[0], 1.0);
+    ASSERT_EQ(times.size(), 25u);
+    for (std::size_t i = 0; i < 25; ++i) EXPECT_EQ(times[i], static_cast<float>(s.times[i]));
+    const std::vector<float> out = floats(smp.output);
+    if (ch.target_path == "translation") {
+      ASSERT_EQ(out.size(), 75u);
+      for (std::size_t i = 0; i < 25; ++i) {
+        EXPECT_LT(glm::length(glm::dvec3(out[3 * i], out[3 * i + 1], out[3 * i + 2]) - s.positions[i]), 1e-6);
+      }
+    } else {
+      ASSERT_EQ(ch.target_path, "rotation");
+      ASSERT_EQ(out.size(), 100u);
+      glm::dquat prev(1, 0, 0, 0);
+      for (std::size_t i = 0; i < 25; ++i) {
+        const glm::dquat q(out[4 * i + 3], out[4 * i], out[4 * i + 1], out[4 * i + 2]);  // glTF: x, y, z, w
+        EXPECT_GT(std::abs(glm::dot(q, s.orientations[i])), 1.0 - 1e-6) << i;
+        if (i > 0) {
+          EXPECT_GT(glm::dot(q, prev), 0.0) << i;  // every step the short arc
+        }
+        prev = q;
+      }
+    }
+  }
+  // The still pose of the camera node is the one given.
+  const GltfScene g = load_gltf(file);
+  ASSERT_EQ(g.cameras.size(), 1u);
+  EXPECT_LT(glm::length(g.cameras[0].position - test_camera().position), 1e-12);
+}
+
+TEST_F(GltfWriter, SampleModelRoundTripsThroughTheWriter) {
+  // CesiumMilkTruck: textured, with its wheels instanced; written back, every instance is baked.
+  const GltfScene truck = load_gltf(sample("CesiumMilkTruck/CesiumMilkTruck.glb"));
+  ASSERT_FALSE(truck.desc.instances.empty());
+  write_gltf(dir_ / "truck.glb", truck.desc, test_camera(), nullptr);
+  const GltfScene back = load_gltf(dir_ / "truck.glb");
+  EXPECT_EQ(back.desc.triangle_count(), 3624u);
+  expect_same_geometry(truck.desc, back.desc);
+  EXPECT_LT(glm::length(back.bounds_min - truck.bounds_min), 1e-5);
+  EXPECT_LT(glm::length(back.bounds_max - truck.bounds_max), 1e-5);
+  ASSERT_EQ(back.desc.textures.size(), truck.desc.textures.size());
+  for (std::size_t t = 0; t < truck.desc.textures.size(); ++t) {
+    const auto a = truck.desc.textures[t].texels(), b = back.desc.textures[t].texels();
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) differ += glm::length(a[k] - b[k]) > 1e-6f;
+    EXPECT_EQ(differ, 0u) << "texture " << t;  // 8-bit sRGB in, 8-bit sRGB out: exact
+  }
+}
+
+TEST_F(GltfWriter, BadArgumentsAreClearErrorsAndLeaveNoFile) {
+  const renderer::SceneDesc d = small_scene();
+  EXPECT_THROW(write_gltf(dir_ / "scene.obj", d, test_camera(), nullptr), InputError);
+  CameraSamples s;
+  s.times = {0.0, 0.5, 0.5};
+  s.positions.assign(3, glm::dvec3(0.0));
+  s.orientations.assign(3, glm::dquat(1, 0, 0, 0));
+  try {
+    write_gltf(dir_ / "bad.glb", d, test_camera(), &s);
+    ADD_FAILURE() << "expected an error";
+  } catch (const renderer::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("strictly increasing"), std::string::npos) << e.what();
+  }
+  s.times = {0.0, 0.5};
+  EXPECT_THROW(write_gltf(dir_ / "bad.glb", d, test_camera(), &s), renderer::Error);
+  EXPECT_THROW(write_gltf(dir_ / "missing_dir" / "x.glb", d, test_camera(), nullptr), renderer::Error);
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+// Optional: the Khronos glTF validator, when installed (npm i gltf-validator; run with node).
+// Set FLYTHROUGH_GLTF_VALIDATOR to the directory holding its node_modules, or install it in the
+// repository root.
+TEST_F(GltfWriter, OptionalKhronosValidatorReportsNoErrors) {
+  const char* env = std::getenv("FLYTHROUGH_GLTF_VALIDATOR");
+  const fs::path root = env ? fs::path(env) : fs::path(FLYTHROUGH_SOURCE_DIR);
+  if (!fs::exists(root / "node_modules" / "gltf-validator") || std::system("node --version >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "gltf-validator (npm) or node not installed; see the comment above this test";
+  }
+  CameraSamples s;
+  for (int i = 0; i < 4; ++i) {
+    s.times.push_back(i * 0.5);
+    s.positions.push_back({i, 1.0, 5.0});
+    s.orientations.push_back(glm::angleAxis(0.2 * i, glm::dvec3(0, 1, 0)));
+  }
+  const fs::path file = dir_ / "validate.glb";
+  write_gltf(file, small_scene(), test_camera(), &s);
+  const fs::path script = dir_ / "validate.js", report = dir_ / "report.txt";
+  std::ofstream(script) << "const v = require('" << (root / "node_modules" / "gltf-validator").string() << "');\n"
+                        << "const fs = require('fs');\n"
+                        << "v.validateBytes(new Uint8Array(fs.readFileSync(process.argv[2]))).then(r => {\n"
+                        << "  const m = r.issues.messages.filter(x => x.severity <= 1);\n"
+                        << "  console.log(r.issues.numErrors + ' ' + r.issues.numWarnings + ' ' + JSON.stringify(m));\n"
+                        << "  process.exit(r.issues.numErrors === 0 && r.issues.numWarnings === 0 ? 0 : 1);\n"
+                        << "}).catch(e => { console.log(String(e)); process.exit(2); });\n";
+  const std::string cmd = "node '" + script.string() + "' '" + file.string() + "' >'" + report.string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(report);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(rc, 0) << text;
+}
+
+}  // namespace
+}  // namespace scenes
