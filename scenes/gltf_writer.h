@@ -22,7 +22,8 @@
 //   Textures are embedded as 8-bit PNG of the full-resolution texels (sRGB for base colour and
 //   emissive, linear for the others; RGB when every alpha is 1), with their wrap modes.
 //   Procedural patterns (renderer::Pattern grid / windows) are not expressible: the base colour
-//   alone is written. The sky is not written.
+//   alone is written; Material::specular is not written either (glTF's dielectric F0 = 0.04
+//   applies when the file is read back). The sky is not written.
 // - Lights: every renderer::Light as KHR_lights_punctual (colour = intensity / its largest
 //   component, intensity = that component), and the sun, when its irradiance is not zero, as a
 //   directional light named "sun". A light node's -z axis points along the light's direction.

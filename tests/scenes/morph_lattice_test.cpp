@@ -2,7 +2,10 @@
 
 #include "scenes/error.h"
 
+#include <glm/matrix.hpp>
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include <string>
 
@@ -64,6 +67,16 @@ TEST(MorphLattice, EveryErrorNamesItsJsonPointer) {
   EXPECT_EQ(error_at(R"({"degree": [1, 1], "end": {"points": [[0, 0], [1, 0], [0, 1], [1]]}})"), "/end/points/3");
   EXPECT_EQ(error_at(R"({"end": {"points": [], "offsets": []}})"), "/end/points");
   EXPECT_EQ(error_at(R"({"degree": [1, 1], "end": {"points": [[0, 0], [1, 0], [0, 1], [1, 1]]}})"), "(no error)");
+}
+
+TEST(MorphLattice, ShippedExampleParsesAndDoesNotFold) {
+  const MorphLattices l = load_morph_lattices(std::filesystem::path(FLYTHROUGH_SOURCE_DIR) / "scenes" / "examples" / "morph" / "boxes_lattice.json",
+                                              192, 108);
+  for (const animation::Ffd2d* f : {&l.start, &l.end}) {
+    for (double s = 0.0; s <= 1.0; s += 0.05) {
+      for (double t = 0.0; t <= 1.0; t += 0.05) EXPECT_GT(glm::determinant(f->jacobian({s, t})), 0.0) << s << " " << t;
+    }
+  }
 }
 
 TEST(MorphLattice, MissingFileIsAnInputError) {
