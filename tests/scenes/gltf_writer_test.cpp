@@ -335,22 +335,28 @@ TEST_F(GltfWriter, CameraAnimationHasOneLinearKeyPerSample) {
 }
 
 TEST_F(GltfWriter, SampleModelRoundTripsThroughTheWriter) {
-  // CesiumMilkTruck: textured, with its wheels instanced; written back, every instance is baked.
-  const GltfScene truck = load_gltf(sample("CesiumMilkTruck/CesiumMilkTruck.glb"));
-  ASSERT_FALSE(truck.desc.instances.empty());
-  write_gltf(dir_ / "truck.glb", truck.desc, test_camera(), nullptr);
-  const GltfScene back = load_gltf(dir_ / "truck.glb");
-  EXPECT_EQ(back.desc.triangle_count(), 3624u);
-  expect_same_geometry(truck.desc, back.desc);
-  EXPECT_LT(glm::length(back.bounds_min - truck.bounds_min), 1e-5);
-  EXPECT_LT(glm::length(back.bounds_max - truck.bounds_max), 1e-5);
-  ASSERT_EQ(back.desc.textures.size(), truck.desc.textures.size());
-  for (std::size_t t = 0; t < truck.desc.textures.size(); ++t) {
-    const auto a = truck.desc.textures[t].texels(), b = back.desc.textures[t].texels();
+  // Duck: a textured sample model (the instanced case is covered by the small scene above).
+  const GltfScene duck = load_gltf(sample("Duck/Duck.glb"));
+  ASSERT_FALSE(duck.desc.textures.empty());
+  write_gltf(dir_ / "duck.glb", duck.desc, test_camera(), nullptr);
+  const GltfScene back = load_gltf(dir_ / "duck.glb");
+  EXPECT_TRUE(back.warnings.empty());
+  EXPECT_EQ(back.desc.triangle_count(), 4212u);
+  expect_same_geometry(duck.desc, back.desc);
+  EXPECT_LT(glm::length(back.bounds_min - duck.bounds_min), 1e-5);
+  EXPECT_LT(glm::length(back.bounds_max - duck.bounds_max), 1e-5);
+  ASSERT_EQ(back.desc.textures.size(), duck.desc.textures.size());
+  for (std::size_t t = 0; t < duck.desc.textures.size(); ++t) {
+    const auto a = duck.desc.textures[t].texels(), b = back.desc.textures[t].texels();
     ASSERT_EQ(a.size(), b.size());
     std::size_t differ = 0;
     for (std::size_t k = 0; k < a.size(); ++k) differ += glm::length(a[k] - b[k]) > 1e-6f;
     EXPECT_EQ(differ, 0u) << "texture " << t;  // 8-bit sRGB in, 8-bit sRGB out: exact
+  }
+  for (std::size_t i = 0; i + 1 < duck.desc.materials.size(); ++i) {
+    EXPECT_LT(glm::length(back.desc.materials[i].base_color - duck.desc.materials[i].base_color), 1e-6);
+    EXPECT_NEAR(back.desc.materials[i].roughness, duck.desc.materials[i].roughness, 1e-6);
+    EXPECT_NEAR(back.desc.materials[i].metallic, duck.desc.materials[i].metallic, 1e-6);
   }
 }
 
@@ -373,9 +379,10 @@ TEST_F(GltfWriter, BadArgumentsAreClearErrorsAndLeaveNoFile) {
   EXPECT_TRUE(fs::is_empty(dir_));
 }
 
-// Optional: the Khronos glTF validator, when installed (npm i gltf-validator; run with node).
-// Set FLYTHROUGH_GLTF_VALIDATOR to the directory holding its node_modules, or install it in the
-// repository root.
+// Optional: the Khronos glTF validator, when installed (a JavaScript library run with node):
+// `npm i --no-save gltf-validator` in the repository root (node_modules/ is git-ignored), or
+// anywhere else with FLYTHROUGH_GLTF_VALIDATOR set to the directory holding its node_modules.
+// Fails on any error or warning the validator reports; skipped when it is not installed.
 TEST_F(GltfWriter, OptionalKhronosValidatorReportsNoErrors) {
   const char* env = std::getenv("FLYTHROUGH_GLTF_VALIDATOR");
   const fs::path root = env ? fs::path(env) : fs::path(FLYTHROUGH_SOURCE_DIR);
