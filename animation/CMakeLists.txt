@@ -11,7 +11,9 @@ add_library(flythrough_animation
   keyframes.cpp
   framing_metrics.cpp
   deform.cpp
-  blend.cpp)
+  blend.cpp
+  ffd2d.cpp
+  image_morph.cpp)
 add_library(flythrough::animation ALIAS flythrough_animation)
 target_include_directories(flythrough_animation PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(flythrough_animation PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)

@@ -5,9 +5,9 @@
 add_library(flythrough_app_core STATIC manifest.cpp sequence.cpp shot_hash.cpp render_job.cpp interrupt.cpp)
 target_include_directories(flythrough_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_app_core PUBLIC flythrough::scenes flythrough::renderer flythrough::animation
-  PRIVATE nlohmann_json::nlohmann_json flythrough_warnings)
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO flythrough_warnings)
 add_executable(flythrough main.cpp render_command.cpp poses_command.cpp pose_table.cpp compare_command.cpp
-  progress.cpp checksum_command.cpp verify_command.cpp)
+  morph_command.cpp export_command.cpp progress.cpp checksum_command.cpp verify_command.cpp)
 target_link_libraries(flythrough PRIVATE flythrough_app_core flythrough::scenes flythrough::renderer flythrough::animation
-  CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json flythrough_warnings)
+  CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO flythrough_warnings)
 target_compile_definitions(flythrough PRIVATE FLYTHROUGH_VERSION="${PROJECT_VERSION}")

@@ -81,7 +81,32 @@ struct VerifyOptions {
   bool quiet = false;
 };
 
+// flythrough morph: image morphing of A into B by a 2D FFD (see README, "Image morphing").
+struct MorphOptions {
+  std::filesystem::path a, b;                   // EXR (any OpenImageIO format) images of equal size
+  std::filesystem::path lattice;                // lattice JSON (scenes/morph_lattice.h)
+  int frames = 9;                               // >= 2: frame 0 is A (t = 0), frame frames-1 is B (t = 1)
+  std::filesystem::path out_dir = "out/morph";
+  std::string name = "morph.####.exr";          // one run of '#', ends in .exr
+  std::string ease = "linear";                  // linear | sine: the schedule of t (lattice and colours)
+  int threads = 0;                              // 0: all hardware threads
+  bool contact_sheet = true;
+  bool quiet = false;
+};
+
+// `flythrough export`: the shot's scene at `time` (glTF animation and deformers applied, baked
+// to world space) and its camera, as .glb or .gltf (scenes/gltf_writer.h); with `animation`,
+// the camera path sampled at every frame as a glTF animation.
+struct ExportOptions {
+  std::optional<std::filesystem::path> shot;  // empty: the built-in default shot
+  double time = 0.0;                          // seconds
+  std::filesystem::path out;                  // .glb or .gltf
+  bool animation = false;
+};
+int run_export(const ExportOptions& options);
+
 int run_render(const RenderOptions& options);
+int run_morph(const MorphOptions& options);
 int run_compare(const CompareOptions& options);
 int run_poses(const PosesOptions& options);
 int run_checksum(const ChecksumOptions& options);

@@ -98,6 +98,31 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   cmp->add_flag("--quiet,-q", compare.quiet, "No progress on stderr");
 
+  app::MorphOptions morph;
+  std::string morph_a, morph_b, morph_lattice, morph_out;
+  CLI::App* m = cli.add_subcommand("morph", "Morph image A into image B by a 2D free-form deformation: in-between EXR frames.");
+  m->add_option("a", morph_a, "Start image (EXR)")->required()->check(CLI::ExistingFile);
+  m->add_option("b", morph_b, "End image (EXR, the same size as A)")->required()->check(CLI::ExistingFile);
+  m->add_option("--lattice", morph_lattice, "Lattice JSON: degree, start and end control points (see the README)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  m->add_option("--frames", morph.frames, "Number of frames, A and B included (default 9)")->check(CLI::Range(2, 100000));
+  m->add_option("--out", morph_out, "Output directory (default out/morph)");
+  m->add_option("--name", morph.name, "Frame file name with one run of '#' (default morph.####.exr)");
+  m->add_option("--ease", morph.ease, "Schedule of t over the frames, for the lattice and the colours: linear (default) or sine")
+      ->check(CLI::IsMember({"linear", "sine"}));
+  m->add_option("--threads", morph.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
+  m->add_flag("!--no-contact-sheet", morph.contact_sheet, "Do not write contact_sheet.png (up to 6 frames per row)");
+  m->add_flag("--quiet,-q", morph.quiet, "No progress or summary on stderr");
+
+  app::ExportOptions exp;
+  std::string export_shot;
+  CLI::App* x = cli.add_subcommand("export", "Write the shot's scene at one time, baked to world space, with its camera, as glTF (.glb/.gltf).");
+  x->add_option("shot", export_shot, "Shot file; omitted: the built-in default shot")->check(CLI::ExistingFile);
+  x->add_option("--time", exp.time, "Time in seconds (default 0)");
+  x->add_option("--out", exp.out, "Output file, .glb or .gltf")->required();
+  x->add_flag("--animation", exp.animation, "Add the camera path sampled at every frame as a glTF animation");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -155,6 +180,17 @@ int main(int argc, char** argv) {
       if (!verify_shot.empty()) verify.shot = verify_shot;
       if (!diff_dir.empty()) verify.diff_dir = diff_dir;
       return app::run_verify(verify);
+    }
+    if (x->parsed()) {
+      if (!export_shot.empty()) exp.shot = export_shot;
+      return app::run_export(exp);
+    }
+    if (m->parsed()) {
+      morph.a = morph_a;
+      morph.b = morph_b;
+      morph.lattice = morph_lattice;
+      if (!morph_out.empty()) morph.out_dir = morph_out;
+      return app::run_morph(morph);
     }
     if (!poses_shot.empty()) poses.shot = poses_shot;
     return app::run_poses(poses);

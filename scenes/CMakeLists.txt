@@ -9,9 +9,11 @@ add_library(flythrough_scenes
   gltf_motion.cpp
   scene_animator.cpp
   framing_variant.cpp
-  deform_parse.cpp)
+  deform_parse.cpp
+  morph_lattice.cpp
+  gltf_writer.cpp)
 add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes
   PUBLIC flythrough::animation flythrough::renderer
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF TBB::tbb flythrough_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF TBB::tbb OpenImageIO::OpenImageIO flythrough_warnings)
