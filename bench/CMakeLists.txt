@@ -10,3 +10,7 @@ target_link_libraries(flythrough_animation_bench PRIVATE flythrough::animation b
 
 add_executable(flythrough_deform_bench deform_bench.cpp)
 target_link_libraries(flythrough_deform_bench PRIVATE flythrough::animation benchmark::benchmark TBB::tbb flythrough_warnings)
+
+# flythrough_update_bench: deform + BVH update per frame for a 1M-triangle mesh (refit vs rebuild).
+add_executable(flythrough_update_bench update_bench.cpp)
+target_link_libraries(flythrough_update_bench PRIVATE flythrough::renderer flythrough::animation TBB::tbb flythrough_warnings)

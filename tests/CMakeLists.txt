@@ -25,13 +25,13 @@ flythrough_test(renderer_tests
 flythrough_test(scenes_tests
   SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
           scenes/framing_variant_test.cpp scenes/gltf_animation_test.cpp scenes/deform_parse_test.cpp
-          scenes/gltf_writer_test.cpp scenes/morph_lattice_test.cpp
+          scenes/gltf_writer_test.cpp scenes/morph_lattice_test.cpp scenes/scene_deform_test.cpp
   LIBS flythrough::scenes flythrough::renderer TinyGLTF::TinyGLTF)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_tests
   SOURCES app/cli_test.cpp app/sequence_cli_test.cpp app/compare_test.cpp app/morph_test.cpp
-  LIBS flythrough::renderer OpenImageIO::OpenImageIO)
+  LIBS flythrough::renderer flythrough::scenes OpenImageIO::OpenImageIO)
 add_dependencies(app_tests flythrough)
 target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flythrough>"
                                              FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

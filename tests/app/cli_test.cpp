@@ -1,5 +1,10 @@
 // End-to-end tests: run the flythrough executable as a user would.
+#include "scenes/builtin_scenes.h"
+#include "scenes/gltf_loader.h"
+
 #include <OpenImageIO/imageio.h>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -246,6 +251,36 @@ TEST_F(Cli, PosesPrintsTheDocumentedColumns) {
   }
   EXPECT_EQ(rows, 3);
   EXPECT_NE(r.out.find("\n0,0,0,18,12,60,"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, ExportWritesTheDeformedSceneAndTheCameraAsGltf) {
+  const fs::path shot = dir_ / "tower.json";
+  std::ofstream(shot) << R"({"scene": {"builtin": "tower"},
+    "camera": {"path": {"type": "linear", "points": [[0, 10, 40], [10, 10, 40]]}, "timing": {"duration": 1}, "fov_y": 40},
+    "deform": [{"type": "taper", "target": "tower", "profile": "linear", "end_scale": [[0, 1], [1, 0.5]]}],
+    "output": {"fps": 8, "resolution": [64, 32]}})";
+  Result r = run("export '" + shot.string() + "' --time 1 --out '" + (dir_ / "scene.glb").string() + "' --animation");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const scenes::GltfScene g = scenes::load_gltf(dir_ / "scene.glb");
+  EXPECT_EQ(g.desc.triangle_count(), scenes::builtin_scene("tower").triangle_count());
+  // At t = 1 the tower's top is half as wide: the roof's vertices are within 1.05 m of the axis.
+  float top_half_width = 0.0f, top = 0.0f;
+  for (const auto& m : g.desc.meshes)
+    for (const auto& p : m.positions) top = std::max(top, p.y);
+  for (const auto& m : g.desc.meshes)
+    for (const auto& p : m.positions)
+      if (p.y > top - 0.01f) top_half_width = std::max(top_half_width, std::abs(p.x));
+  EXPECT_NEAR(top_half_width, 1.05f, 0.01f);
+  ASSERT_EQ(g.cameras.size(), 1u);
+  EXPECT_LT(glm::distance(g.cameras[0].position, glm::dvec3(10, 10, 40)), 1e-5);  // the pose at t = 1
+  EXPECT_NEAR(g.cameras[0].yfov_rad, glm::radians(40.0), 1e-6);
+  EXPECT_TRUE(g.motion.animated());  // the camera path, one key per frame
+  EXPECT_EQ(g.motion.channels.size(), 2u);
+  for (const auto& c : g.motion.channels) EXPECT_EQ(c.curve.key_count(), 8u);
+  // Bad output names are input errors, and nothing is written.
+  r = run("export '" + shot.string() + "' --out '" + (dir_ / "scene.txt").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "scene.txt"));
 }
 
 }  // namespace
