@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <map>
 #include <glm/gtc/quaternion.hpp>
 
 namespace scenes {
@@ -89,7 +90,7 @@ bool matches(const renderer::Mesh& m, const std::string& target) {
 void SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest, const std::string& file) {
   deformed_.clear();
   entries_ = entries;
-  boxes_.assign(entries.size(), animation::Box{});
+  std::map<std::pair<std::size_t, std::size_t>, animation::Box> mesh_box;  // (entry, mesh) -> box
   std::vector<std::vector<std::size_t>> per_mesh(rest.meshes.size());  // entry indices, in order
   std::vector<const GltfMotion::Morph*> morph_of(rest.meshes.size(), nullptr);
   for (const Part& p : parts_)
@@ -131,13 +132,25 @@ void SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, rende
         }
       }
     }
-    // The box: given, or the target's world bounds at rest (all its meshes together).
-    if (d.spec.box) {
-      boxes_[e] = *d.spec.box;
-    } else {
+    // The box: given, or the target's world bounds at rest (all its meshes together, or with
+    // "per-node" each node's own meshes).
+    auto bounds = [&](const std::vector<std::size_t>& meshes) {
       std::vector<glm::vec3> pts;
-      for (std::size_t i : hit) pts.insert(pts.end(), rest.meshes[i].positions.begin(), rest.meshes[i].positions.end());
-      boxes_[e] = animation::bounds_of(std::span<const glm::vec3>(pts));
+      for (std::size_t i : meshes) pts.insert(pts.end(), rest.meshes[i].positions.begin(), rest.meshes[i].positions.end());
+      return animation::bounds_of(std::span<const glm::vec3>(pts));
+    };
+    if (d.spec.box) {
+      for (std::size_t i : hit) mesh_box[{e, i}] = *d.spec.box;
+    } else if (d.spec.per_node_box) {
+      for (std::size_t i : hit) {
+        std::vector<std::size_t> same_node;
+        for (std::size_t j : hit)
+          if (rest.meshes[j].node == rest.meshes[i].node) same_node.push_back(j);
+        mesh_box[{e, i}] = bounds(same_node);
+      }
+    } else {
+      const animation::Box b = bounds(hit);
+      for (std::size_t i : hit) mesh_box[{e, i}] = b;
     }
     for (std::size_t i : hit) per_mesh[i].push_back(e);
   }
@@ -146,6 +159,7 @@ void SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, rende
     Deformed d;
     d.mesh = i;
     d.entries = per_mesh[i];
+    for (std::size_t e : d.entries) d.boxes.push_back(mesh_box[{e, i}]);
     d.rest_positions = rest.meshes[i].positions;
     d.rest_normals = rest.meshes[i].normals;
     if (morph_of[i]) d.morph = std::make_shared<const GltfMotion::Morph>(*morph_of[i]);
@@ -188,8 +202,9 @@ SceneAnimator::State::Vertices SceneAnimator::deform_at(const Deformed& d, doubl
     }
   }
   animation::DeformStack stack;
-  for (std::size_t e : d.entries) {
-    if (!entries_[e].is_blend) stack.push_back(animation::Deformation(entries_[e].spec, boxes_[e], t));
+  for (std::size_t k = 0; k < d.entries.size(); ++k) {
+    const DeformEntry& entry = entries_[d.entries[k]];
+    if (!entry.is_blend) stack.push_back(animation::Deformation(entry.spec, d.boxes[k], t));
   }
   if (!stack.empty()) {
     const bool normals = v.normals.size() == v.positions.size();

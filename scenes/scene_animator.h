@@ -51,7 +51,8 @@ class SceneAnimator {
   renderer::UpdateStats apply(double t, renderer::RayScene& scene) const;
   // The shot's `deform` entries (scenes/deform_parse.h), resolved against `rest`: targets are
   // meshes baked in world space matching by mesh name, its prefix before "/primitive", or node
-  // name ("*": every baked mesh). Each entry's default box is its target's rest world bounds.
+  // name ("*": every baked mesh). Each entry's default box is its target's rest world bounds
+  // (all matched meshes together; with "box": "per-node", each node's own meshes).
   // Per mesh: blends first (base + sum_j w_j(t) target_j, the affine combination with weights
   // summing to 1 with the base), then the deformers in list order, normals by the cofactor of
   // the Jacobian (animation/deform.h). Meshes whose entries are all constant in time are
@@ -78,6 +79,7 @@ class SceneAnimator {
   struct Deformed {
     std::size_t mesh = 0;
     std::vector<std::size_t> entries;  // into entries_, in order
+    std::vector<animation::Box> boxes;  // each entry's box for this mesh
     std::vector<glm::vec3> rest_positions, rest_normals;
     std::shared_ptr<const GltfMotion::Morph> morph;  // for blends (a copy of the mesh's targets)
   };
@@ -91,7 +93,6 @@ class SceneAnimator {
   };
   std::vector<Part> parts_;
   std::vector<DeformEntry> entries_;
-  std::vector<animation::Box> boxes_;  // per entry
   std::vector<Deformed> deformed_;
   std::vector<renderer::Light> rest_lights_;
 };
