@@ -5,8 +5,9 @@
 //   for (int f = shot.first_frame(); f <= shot.last_frame(); ++f) rig.pose(shot.frame_time(f));
 //
 // The keys and their meaning are fixed by docs/shot-format.md. This version accepts:
-//   scene.builtin | scene.gltf (+ gltf_scene) | scene.files [{gltf, gltf_scene, translate,
-//     rotate_deg, scale}]; scene.sky {type analytic | constant | environment, zenith, horizon,
+//   scene.builtin | scene.gltf (+ gltf_scene) | scene.files [{gltf | builtin, gltf_scene,
+//     translate, rotate_deg, scale, animation}]; scene.animation (all | none | name | index);
+//     scene.use_camera; scene.sky {type analytic | constant | environment, zenith, horizon,
 //     ground, color, file, intensity, sun};
 //   camera.path {type linear | catmull-rom | kochanek-bartels | bspline | bezier, points, alpha,
 //     tcb, interpolate, closed, arc_length {method newton | table-u | table-s | polyline,
@@ -31,7 +32,7 @@
 //   - fov_y in (0, 180) degrees; up vector non-zero; ortho_height > 0 and only with orthographic;
 //   - output: fps in (0, 1000]; resolution [w, h] each in [1, 16384]; spp in [1, 65536];
 //     name contains one run of '#' and ends in ".exr"; frames [first, last] with first <= last;
-//     integrator "direct"; aovs: distinct names among depth, normal, albedo, id.
+//     integrator preview, direct or path; aovs: distinct names among depth, normal, albedo, id.
 // Relative paths (scene files, output.dir) are relative to the shot file's folder.
 #pragma once
 
