@@ -112,7 +112,7 @@ int run_poses(const PosesOptions& options);
 int run_checksum(const ChecksumOptions& options);
 int run_verify(const VerifyOptions& options);
 
-// Parses "A-B" or "A" (non-negative, A <= B); nullopt when malformed.
+// Parses "A-B" or "A" (0 <= A <= B <= 9999999); nullopt when malformed.
 std::optional<std::pair<int, int>> parse_frame_range(const std::string& text);
 
 }  // namespace app

@@ -145,7 +145,7 @@ int run_compare(const CompareOptions& opt) {
     std::vector<std::string> warnings;
     loaded = scenes::load_scene(shot.scene, &cameras, &warnings, &animator);
     if (!shot.deform.empty()) {
-      animator.set_deformers(shot.deform, *loaded, shot.source);
+      for (const std::string& w : animator.set_deformers(shot.deform, *loaded, shot.source)) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
       animator.mark_dynamic(*loaded);
     }
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   r->add_option("--threads", render.threads, "Worker threads; 0 (default) uses every hardware thread")
       ->check(CLI::Range(0, 4096));
   r->add_option("--out", out_dir, "Output directory (overrides the shot's output.dir)");
-  r->add_flag("--quiet,-q", render.quiet, "No progress or summary on stderr");
+  r->add_flag("--quiet,-q", render.quiet, "No progress or summary on stderr (the written paths still go to stdout)");
   r->add_flag("!--no-contact-sheet", render.contact_sheet,
               "Do not write contact_sheet.png (by default up to 12 evenly spaced frames of the range)");
   std::string resolution, integrator;
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"linear", "sine"}));
   m->add_option("--threads", morph.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
   m->add_flag("!--no-contact-sheet", morph.contact_sheet, "Do not write contact_sheet.png (up to 6 frames per row)");
-  m->add_flag("--quiet,-q", morph.quiet, "No progress or summary on stderr");
+  m->add_flag("--quiet,-q", morph.quiet, "No progress or summary on stderr (the written paths still go to stdout)");
 
   app::ExportOptions exp;
   std::string export_shot;
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
       if (!frames.empty()) {
         render.frames = app::parse_frame_range(frames);
         if (!render.frames) {
-          std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B, got \"%s\"\n", frames.c_str());
+          std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B <= 9999999, got \"%s\"\n", frames.c_str());
           return app::kExitInput;
         }
       }
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
       if (!compare_frames.empty()) {
         compare.frames = app::parse_frame_range(compare_frames);
         if (!compare.frames) {
-          std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B, got \"%s\"\n", compare_frames.c_str());
+          std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B <= 9999999, got \"%s\"\n", compare_frames.c_str());
           return app::kExitInput;
         }
       }

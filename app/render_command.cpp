@@ -96,13 +96,16 @@ class FrameLog {
 }  // namespace
 
 std::optional<std::pair<int, int>> parse_frame_range(const std::string& text) {
-  int a = 0, b = 0;
-  char dash = 0, extra = 0;
-  const int n = std::sscanf(text.c_str(), "%d%c%d%c", &a, &dash, &b, &extra);
-  if (n == 1 && text.find_first_not_of("0123456789") == std::string::npos) b = a;
-  else if (!(n == 3 && dash == '-')) return std::nullopt;
-  if (a < 0 || b < a || text.find_first_not_of("0123456789-") != std::string::npos) return std::nullopt;
-  return std::make_pair(a, b);
+  // Digits only, at most 7 of them (frames 0 .. 9,999,999): no overflow, no absurd ranges.
+  auto number = [](const std::string& t) -> std::optional<int> {
+    if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+    return std::stoi(t);
+  };
+  const auto dash = text.find('-');
+  const std::optional<int> a = number(text.substr(0, dash));
+  const std::optional<int> b = dash == std::string::npos ? a : number(text.substr(dash + 1));
+  if (!a || !b || *b < *a) return std::nullopt;
+  return std::make_pair(*a, *b);
 }
 
 std::optional<std::pair<int, int>> parse_resolution(const std::string& text) {

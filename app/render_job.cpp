@@ -45,7 +45,7 @@ RenderJob prepare_job(const RenderOptions& opt) {
     std::vector<std::string> warnings;
     job.desc = scenes::load_scene(shot.scene, &cameras, &warnings, &job.animator);
     if (!shot.deform.empty()) {
-      job.animator.set_deformers(shot.deform, job.desc, shot.source);
+      for (const std::string& w : job.animator.set_deformers(shot.deform, job.desc, shot.source)) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
       job.animator.mark_dynamic(job.desc);
     }
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());

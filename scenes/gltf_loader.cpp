@@ -19,8 +19,11 @@ namespace scenes {
 namespace {
 
 // Extensions whose absence from this loader would make a file render wrongly if required.
-const std::set<std::string> kUnderstood = {"KHR_materials_emissive_strength", "KHR_lights_punctual",
-                                           "KHR_texture_transform", "KHR_materials_ior", "KHR_materials_specular"};
+// Extensions a file may require: those this loader implements.
+const std::set<std::string> kUnderstood = {"KHR_materials_emissive_strength", "KHR_lights_punctual", "KHR_texture_transform"};
+
+// Largest accessor element count accepted (2^27, ~134M: far beyond any renderable mesh here).
+constexpr std::size_t kMaxElements = std::size_t{1} << 27;
 
 class Reader {
  public:
@@ -36,9 +39,12 @@ class Reader {
     if (tinygltf::GetNumComponentsInType(static_cast<uint32_t>(a.type)) != components) {
       fail(where, "expected " + std::to_string(components) + " components per element");
     }
+    if (a.count > kMaxElements) fail(where, "count " + std::to_string(a.count) + " exceeds the supported " + std::to_string(kMaxElements));
+    // The data's extent is checked against its buffer before anything is allocated.
+    const std::pair<const unsigned char*, std::size_t> src = a.bufferView >= 0 ? view(a, where) : std::pair<const unsigned char*, std::size_t>{nullptr, 0};
     std::vector<float> out(a.count * static_cast<std::size_t>(components), 0.0f);
     if (a.bufferView >= 0) {
-      const auto [data, stride] = view(a, where);
+      const auto [data, stride] = src;
       for (std::size_t i = 0; i < a.count; ++i)
         for (int c = 0; c < components; ++c)
           out[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =
@@ -67,9 +73,11 @@ class Reader {
     const tinygltf::Accessor& a = accessor(index);
     const std::string where = "accessors[" + std::to_string(index) + "]";
     if (a.type != TINYGLTF_TYPE_SCALAR) fail(where, "expected SCALAR indices");
+    if (a.count > kMaxElements) fail(where, "count " + std::to_string(a.count) + " exceeds the supported " + std::to_string(kMaxElements));
+    const std::pair<const unsigned char*, std::size_t> src = a.bufferView >= 0 ? view(a, where) : std::pair<const unsigned char*, std::size_t>{nullptr, 0};
     std::vector<std::uint32_t> out(a.count, 0);
     if (a.bufferView >= 0) {
-      const auto [data, stride] = view(a, where);
+      const auto [data, stride] = src;
       for (std::size_t i = 0; i < a.count; ++i) out[i] = uint_component(data + i * stride, a.componentType, where);
     }
     if (a.sparse.isSparse) {
@@ -227,7 +235,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   // Textures are built on first use, decoded as sRGB (colour) or linear (data), and shared.
   std::vector<int> texture_slot[2] = {std::vector<int>(model.textures.size(), -2), std::vector<int>(model.textures.size(), -2)};
   auto texture = [&](int index, bool srgb) -> int {
-    if (index < 0 || static_cast<std::size_t>(index) >= model.textures.size()) return -1;
+    if (index < 0) return -1;
+    if (static_cast<std::size_t>(index) >= model.textures.size()) {
+      out.warnings.push_back("a material refers to textures[" + std::to_string(index) + "], which does not exist; using the material's factor alone");
+      return -1;
+    }
     int& slot = texture_slot[srgb ? 1 : 0][static_cast<std::size_t>(index)];
     if (slot != -2) return slot;
     slot = -1;
@@ -690,6 +702,12 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       lo = glm::min(lo, w);
       hi = glm::max(hi, w);
     }
+  }
+  // Ray tracing in float needs sane coordinates: refuse scenes beyond +-1e12 m (a corrupt or
+  // absurdly scaled transform) instead of handing Embree infinities.
+  constexpr double kMaxCoordinate = 1e12;
+  if (lo.x <= hi.x && !(glm::max(glm::max(glm::abs(lo), glm::abs(hi)).x, glm::max(glm::max(glm::abs(lo), glm::abs(hi)).y, glm::max(glm::abs(lo), glm::abs(hi)).z)) <= kMaxCoordinate)) {
+    throw InputError(name, "nodes", "the scene reaches world coordinates beyond 1e12 m (a scale or translation out of range?)");
   }
   // The file's own lights replace the default sun (the sky stays as ambient light).
   if (!out.desc.lights.empty()) out.desc.sun.irradiance = glm::vec3(0.0f);

@@ -87,7 +87,8 @@ bool matches(const renderer::Mesh& m, const std::string& target) {
 
 }  // namespace
 
-void SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest, const std::string& file) {
+std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest, const std::string& file) {
+  std::vector<std::string> warnings;
   deformed_.clear();
   entries_ = entries;
   std::map<std::pair<std::size_t, std::size_t>, animation::Box> mesh_box;  // (entry, mesh) -> box
@@ -100,13 +101,19 @@ void SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, rende
     const DeformEntry& d = entries[e];
     std::vector<std::size_t> hit;
     bool instanced = false;
+    std::size_t skipped = 0;
     for (std::size_t i = 0; i < rest.meshes.size(); ++i) {
       if (!matches(rest.meshes[i], d.target)) continue;
       if (rest.meshes[i].prototype || rest.meshes[i].dynamic) {
         instanced |= d.target != "*";
+        ++skipped;
         continue;
       }
       hit.push_back(i);
+    }
+    if (d.target == "*" && skipped > 0) {
+      warnings.push_back(file + ": " + d.where + ": \"*\" leaves " + std::to_string(skipped) +
+                         " instanced or animated mesh(es) undeformed (deformers apply to meshes baked in world space)");
     }
     if (hit.empty()) {
       if (instanced) {
@@ -174,6 +181,7 @@ void SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, rende
       if (!v.normals.empty()) rest.meshes[i].normals = std::move(v.normals);
     }
   }
+  return warnings;
 }
 
 SceneAnimator::State::Vertices SceneAnimator::deform_at(const Deformed& d, double t) const {

@@ -58,8 +58,9 @@ class SceneAnimator {
   // the Jacobian (animation/deform.h). Meshes whose entries are all constant in time are
   // deformed once here and stay static; the others become dynamic (updated every frame).
   // Throws InputError (file, /deform/i/target or /shapes) for unknown targets, instanced or
-  // animated targets, and morph indices the mesh does not have.
-  void set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest, const std::string& file);
+  // animated targets, and morph indices the mesh does not have. Returns warnings (e.g. "*"
+  // passing over instanced meshes).
+  std::vector<std::string> set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest, const std::string& file);
   std::size_t deformed_meshes() const { return deformed_.size(); }
 
   // The file's camera `name` at time t (its rest pose when it is not animated).

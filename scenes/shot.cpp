@@ -151,6 +151,12 @@ animation::PathSpec parse_path(const JsonObject& o) {
   p.closed = o.boolean("closed", false);
   p.points = o.vec3_list("points", 0);
   const std::size_t n = p.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    // Path lengths and arc-length maths must stay finite.
+    if (!(std::max({std::abs(p.points[i].x), std::abs(p.points[i].y), std::abs(p.points[i].z)}) <= 1e12)) {
+      throw InputError(o.file(), json_pointer(o.at("points"), i), "expected coordinates within +-1e12 m");
+    }
+  }
   auto need = [&](bool ok, const std::string& what) {
     if (!ok) o.fail("points", "a " + std::string(p.closed ? "closed " : "") + type + " path needs " + what + ", got " + std::to_string(n));
   };
@@ -423,7 +429,9 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
   out.max_bounces = o.integer("max_bounces", out.max_bounces);
   if (out.max_bounces < 0 || out.max_bounces > 1024) o.fail("max_bounces", "expected bounces in [0, 1024]");
   out.frames = o.int_pair("frames");
-  if (out.frames && out.frames->first > out.frames->second) o.fail("frames", "expected [first, last] with first <= last");
+  if (out.frames && (out.frames->first > out.frames->second || out.frames->first < 0 || out.frames->second > 9999999)) {
+    o.fail("frames", "expected [first, last] with 0 <= first <= last <= 9999999");
+  }
   if (o.has("aovs")) {
     const nlohmann::json& a = o.raw("aovs");
     if (!a.is_array()) o.fail("aovs", "expected an array of AOV names (depth, normal, albedo, id)");

@@ -24,10 +24,9 @@ for ((i = 0; i < n; i++)); do
 done
 status=0
 for pid in "${pids[@]}"; do
-  if ! wait "$pid"; then
-    rc=$?
-    if [ $status -eq 0 ]; then status=$rc; fi
-  fi
+  rc=0
+  wait "$pid" || rc=$?
+  if [ $rc -ne 0 ] && [ $status -eq 0 ]; then status=$rc; fi
 done
 if [ $status -ne 0 ]; then
   echo "run_local.sh: a shard failed (exit code $status)" >&2

@@ -222,6 +222,8 @@ TEST_F(Cli, BadCommandLinesExitWithCode2) {
   EXPECT_EQ(run("render /nonexistent.json").code, 2);
   EXPECT_EQ(run("frobnicate").code, 2);
   EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("render --frames 0-99999999999 --out '" + (dir_ / "x").string() + "'").code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 
 TEST_F(Cli, HelpExplainsEveryOption) {

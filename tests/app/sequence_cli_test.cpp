@@ -382,4 +382,11 @@ TEST_F(Sequence, SlurmScriptsRenderShardsAndVerifyTheMergedManifest) {
   ASSERT_EQ(sh("\"$F\" render s.json -q --out single").code, 0);
   EXPECT_EQ(checksums(dir_ / "cluster"), checksums(dir_ / "single"));
   EXPECT_EQ(manifest_checksums(slurp(dir_ / "cluster" / "manifest.json")), checksums(dir_ / "single"));
+  // A failing shard fails the whole run (and verification does not run).
+  std::ofstream(dir_ / "fail_shard_1.sh") << "#!/bin/bash\ncase \" $* \" in *' --shard 1/'*) exit 3;; esac\nexec \"$F\" \"$@\"\n";
+  fs::permissions(dir_ / "fail_shard_1.sh", fs::perms::owner_all);
+  const Result bad = sh("FLYTHROUGH=\"$PWD/fail_shard_1.sh\" bash '" + scripts + "/run_local.sh' 3 s.json cluster2");
+  EXPECT_EQ(bad.code, 3) << bad.out << bad.err;
+  EXPECT_NE(bad.err.find("a shard failed"), std::string::npos) << bad.err;
+  EXPECT_EQ(count_of(bad.out, "  OK\n"), 0u);
 }

@@ -238,6 +238,35 @@ TEST(GltfLoader, BadFilesAreClearErrors) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "accessors[0]") << e.what();
   }
+  // A count far beyond the data is refused before anything is allocated.
+  std::ofstream(dir / "count.gltf") << R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 12, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 12}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4000000000, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  try {
+    load_gltf(dir / "count.gltf");
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "accessors[0]") << e.what();
+  }
+  // Absurd transforms: world coordinates beyond 1e12 m.
+  std::ofstream(dir / "huge.gltf") << R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "nodes": [{"mesh": 0, "scale": [1e30, 1e30, 1e30]}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  try {
+    load_gltf(dir / "huge.gltf");
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "nodes") << e.what();
+  }
+  // Extensions this loader does not implement may not be required.
+  std::ofstream(dir / "ior.gltf") << R"({"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_materials_ior"], "extensionsUsed": ["KHR_materials_ior"]})";
+  EXPECT_THROW(load_gltf(dir / "ior.gltf"), InputError);
   fs::remove_all(dir);
 }
 

@@ -333,6 +333,15 @@ TEST(Shot, ModelShotFramesAnyScale) {
   }
 }
 
+TEST(Shot, OutOfRangeNumbersAreRefused) {
+  const std::string path_with = R"({"scene": {"builtin": "city"}, "camera": {"path": {"type": "linear", "points": [[0, 1, 0], [1e308, 1e308, 8]]},
+                                     "timing": {"duration": 1}}})";
+  EXPECT_EQ(error_of(path_with).where(), "/camera/path/points/1");
+  const std::string frames_with = R"({"scene": {"builtin": "city"}, "camera": {"path": {"type": "linear", "points": [[0, 1, 0], [1, 1, 0]]},
+                                       "timing": {"duration": 1}}, "output": {"frames": [0, 99999999]}})";
+  EXPECT_EQ(error_of(frames_with).where(), "/output/frames");
+}
+
 TEST(Shot, MalformedJsonReportsLineAndColumn) {
   const InputError e = error_of("{\n  \"scene\": {\"builtin\": \"city\"},\n  \"camera\": [1,,2]\n}");
   EXPECT_EQ(e.where().rfind("line 3", 0), 0u) << e.where();
