@@ -23,14 +23,14 @@ Progress::Progress(int total_frames, bool quiet, std::string noun)
       noun_(std::move(noun)),
       start_(std::chrono::steady_clock::now()) {}
 
-void Progress::update(int done, int frame_number, std::uint64_t samples) {
+void Progress::update(int done, int frame_number, std::uint64_t samples, const std::string& note) {
   if (quiet_) return;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0.0 ? static_cast<double>(samples) / elapsed : 0.0;
   const double eta = done > 0 ? elapsed / done * (total_ - done) : 0.0;
-  std::fprintf(stderr, "%sflythrough: %s %d/%d (#%d)  %.2f Msamples/s  elapsed %s  ETA %s%s", tty_ ? "\r" : "",
+  std::fprintf(stderr, "%sflythrough: %s %d/%d (#%d)  %.2f Msamples/s  elapsed %s  ETA %s%s%s%s", tty_ ? "\r" : "",
                noun_.c_str(), done, total_, frame_number, rate * 1e-6, format_duration(elapsed).c_str(), format_duration(eta).c_str(),
-               tty_ ? "\033[K" : "\n");
+               note.empty() ? "" : "  ", note.c_str(), tty_ ? "\033[K" : "\n");
   std::fflush(stderr);
 }
 

@@ -13,8 +13,9 @@ namespace app {
 class Progress {
  public:
   Progress(int total_frames, bool quiet, std::string noun = "frame");
-  // Reports that `done` of the total frames are finished; `samples` camera samples so far.
-  void update(int done, int frame_number, std::uint64_t samples);
+  // Reports that `done` of the total frames are finished; `samples` camera samples so far;
+  // `note` (may be empty) is appended, e.g. what the frame's scene update did.
+  void update(int done, int frame_number, std::uint64_t samples, const std::string& note = "");
   // Ends the line (terminal mode) and returns elapsed seconds.
   double finish();
 

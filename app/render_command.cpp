@@ -232,7 +232,15 @@ int run_render(const RenderOptions& opt) {
     samples += r.samples;
     ++rendered;
     ++done;
-    progress.update(done, f, samples);
+    std::string note;
+    if (job.animator.animated()) {
+      // The scene update before this frame: what changed and what it cost.
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "update %.1f ms: %zu instances, %zu refit, %zu rebuilt, %zu vertices", 1e3 * r.update.seconds,
+                    r.update.instances, r.update.refitted, r.update.rebuilt, r.update.vertices);
+      note = buf;
+    }
+    progress.update(done, f, samples, note);
   }
   const double seconds = progress.finish();
 

@@ -285,4 +285,18 @@ TEST_F(Cli, ExportWritesTheDeformedSceneAndTheCameraAsGltf) {
   EXPECT_FALSE(fs::exists(dir_ / "scene.txt"));
 }
 
+TEST_F(Cli, AnimatedModelsLogTheirSceneUpdatePerFrame) {
+  const fs::path model = fs::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / "BoxAnimated" / "BoxAnimated.glb";
+  const Result r = run("render '" + model.string() + "' --frames 0-2 --resolution 16x9 --spp 1 --integrator preview --out '" +
+                       (dir_ / "o").string() + "' --log-json '" + (dir_ / "log.jsonl").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::size_t lines = 0;
+  for (std::size_t at = r.err.find("update "); at != std::string::npos; at = r.err.find("update ", at + 1)) ++lines;
+  EXPECT_EQ(lines, 3u) << r.err;  // one per frame on the progress line
+  EXPECT_NE(r.err.find(" instances, "), std::string::npos) << r.err;
+  const std::string log = slurp(dir_ / "log.jsonl");
+  EXPECT_NE(log.find("\"update\""), std::string::npos) << log;
+  EXPECT_NE(r.err.find("scene updates (glTF animation"), std::string::npos) << r.err;
+}
+
 }  // namespace
