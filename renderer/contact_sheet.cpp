@@ -206,8 +206,12 @@ void LabelledGrid::write(const std::filesystem::path& path) const {
   using OIIO::ImageBufAlgo::TextAlignY;
   if (!font.empty()) {
     for (int c = 0; c < g.columns; ++c) {
-      OIIO::ImageBufAlgo::render_text(out, cell_x(c) + g.cell_width / 2, kHeaderHeight / 2,
-                                      g.column_labels[static_cast<std::size_t>(c)], kFontSize, font.string(), white,
+      // Shrunk (down to 7 px) where the label would be wider than its cell, so neighbours never overlap.
+      const std::string& label = g.column_labels[static_cast<std::size_t>(c)];
+      int size = kFontSize;
+      const OIIO::ROI box = OIIO::ImageBufAlgo::text_size(label, size, font.string());
+      if (box.defined() && box.width() > g.cell_width - 4) size = std::max(7, size * (g.cell_width - 4) / box.width());
+      OIIO::ImageBufAlgo::render_text(out, cell_x(c) + g.cell_width / 2, kHeaderHeight / 2, label, size, font.string(), white,
                                       TextAlignX::Center, TextAlignY::Center);
     }
     for (int r = 0; r < g.rows; ++r) {
