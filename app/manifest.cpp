@@ -55,8 +55,9 @@ std::string manifest_json(const Manifest& m) {
   const RenderRecipe& r = m.recipe;
   json render = {{"shot", r.shot ? json(*r.shot) : json(nullptr)}, {"name", r.name}, {"resolution", {r.width, r.height}},
                  {"spp", r.spp}, {"integrator", r.integrator}, {"fps", r.fps}, {"aovs", r.aovs}};
-  const json doc = {{"format", kFormat}, {"version", 1},         {"program", m.program}, {"checksum", kChecksumMethod},
-                    {"shot_hash", m.shot_hash}, {"render", render}, {"frames", frames}};
+  const json doc = {{"format", kFormat},       {"version", 1},    {"program", m.program},
+                    {"checksum", kChecksumMethod}, {"shot_hash", m.shot_hash}, {"render", render},
+                    {"planned", json(std::vector<int>(m.planned.begin(), m.planned.end()))}, {"frames", frames}};
   return doc.dump(2) + "\n";
 }
 
@@ -99,6 +100,9 @@ std::optional<Manifest> read_manifest_file(const fs::path& file) {
   r.integrator = get<std::string>(render, "integrator", name, "/render");
   r.fps = get<double>(render, "fps", name, "/render");
   r.aovs = get<std::vector<std::string>>(render, "aovs", name, "/render");
+  if (j.contains("planned")) {
+    for (int f : get<std::vector<int>>(j, "planned", name, "")) m.planned.insert(f);
+  }
   const json frames = get<json>(j, "frames", name, "");
   if (!frames.is_array()) throw scenes::InputError(name, "/frames", "expected an array");
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -158,7 +162,10 @@ void record_frame(const fs::path& dir, const Manifest& header, const ManifestFra
   Manifest out = header;
   out.frames.clear();
   if (current) {
-    if (current->shot_hash == header.shot_hash) out.frames = std::move(current->frames);
+    if (current->shot_hash == header.shot_hash) {
+      out.frames = std::move(current->frames);
+      out.planned.insert(current->planned.begin(), current->planned.end());
+    }
     else if (!overwrite) conflict(dir, current->shot_hash, header.shot_hash);
   }
   out.frames[frame.frame] = frame;

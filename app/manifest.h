@@ -12,14 +12,19 @@
 //    "checksum": "flythrough-frame-checksum/1 sha256", "shot_hash": HEX,
 //    "render": {"shot": PATH | null, "name": PATTERN, "resolution": [W, H], "spp": N,
 //               "integrator": NAME, "fps": X, "aovs": [NAME, ...]},
+//    "planned": [F, ...],
 //    "frames": [{"frame": F, "file": NAME, "checksum": HEX, "render_s": S, "samples": N,
 //                "rays": N, "host": NAME}, ...]}
+// "planned" is every frame some render of this shot set out to produce (each shard records the
+// whole range and step it is a part of; merged as a union), so `verify` can name frames that
+// were planned but never recorded (optional when read: older manifests have none).
 // render.shot is relative to the manifest's directory (null: the built-in default shot).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +55,7 @@ struct Manifest {
   std::string program;
   std::string shot_hash;
   RenderRecipe recipe{};
+  std::set<int> planned{};
   std::map<int, ManifestFrame> frames;
 };
 

@@ -156,6 +156,7 @@ int run_render(const RenderOptions& opt) {
   header.program = std::string("flythrough ") + FLYTHROUGH_VERSION;
   header.shot_hash = job.hash;
   header.recipe = recipe_of(job, out.dir);
+  for (int f : select_frames(shot.first_frame(), shot.last_frame(), opt.step, Shard{})) header.planned.insert(f);  // every shard's
   FrameLog log(opt.log_json);
 
   std::optional<tbb::global_control> thread_limit;

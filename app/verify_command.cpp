@@ -1,6 +1,7 @@
 // flythrough verify: a manifest's frames against a fresh render, or the files against the
 // manifest; differences measured and written as images.
 #include "app/commands.h"
+#include "scenes/shot.h"
 #include "app/manifest.h"
 #include "app/render_job.h"
 #include "renderer/error.h"
@@ -153,6 +154,13 @@ int run_verify(const VerifyOptions& opt) {
       line += "; no file to compare pixels with";
     }
     std::printf("%s\n", line.c_str());
+  }
+  // Frames a render of this shot planned (a shard that never ran, a crashed process) but that no
+  // process recorded.
+  for (int f : manifest->planned) {
+    if (manifest->frames.count(f)) continue;
+    std::printf("%s  MISSING  planned but never recorded in the manifest\n", (dir / scenes::frame_file_name(manifest->recipe.name, f)).string().c_str());
+    ++bad;
   }
   std::fflush(stdout);
   if (!opt.quiet) {

@@ -372,6 +372,18 @@ TEST_F(Sequence, BadSequenceOptionsExitWithCode2) {
   }
 }
 
+TEST_F(Sequence, VerifyNamesPlannedFramesThatNoShardRecorded) {
+  write_shot("s.json", 4, R"({"dir": "o", "resolution": [16, 9], "spp": 1, "integrator": "preview"})");
+  ASSERT_EQ(sh("\"$F\" render s.json -q --shard 0/2").code, 0);  // frames 0 and 2; shard 1 never runs
+  const Result r = sh("\"$F\" verify o/manifest.json --files -q");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_EQ(count_of(r.out, "  OK\n"), 2u) << r.out;
+  EXPECT_EQ(count_of(r.out, "MISSING  planned but never recorded"), 2u) << r.out;
+  // Once the other shard has run, everything verifies.
+  ASSERT_EQ(sh("\"$F\" render s.json -q --shard 1/2").code, 0);
+  EXPECT_EQ(sh("\"$F\" verify o/manifest.json --files -q").code, 0);
+}
+
 // The Slurm array job's logic with local processes: every shard script, then the verify script.
 TEST_F(Sequence, SlurmScriptsRenderShardsAndVerifyTheMergedManifest) {
   write_shot("s.json", 7, R"({"dir": "o", "resolution": [32, 18], "spp": 1, "integrator": "direct"})");
