@@ -136,10 +136,24 @@ void print_table(const std::vector<VariantResult>& results) {
 }  // namespace
 
 int run_compare(const CompareOptions& opt) {
-  scenes::Shot shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
-  // The variants are checked before the scene is loaded, unless the camera comes from the scene.
+  std::string ext = opt.shot ? opt.shot->extension().string() : std::string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool model = ext == ".gltf" || ext == ".glb";
   std::optional<renderer::SceneDesc> loaded;
   scenes::SceneAnimator animator;
+  scenes::Shot shot;
+  if (model) {
+    // A model file: the same once-around flight `render MODEL` makes.
+    scenes::GltfScene g = scenes::load_gltf(*opt.shot);
+    for (const std::string& w : g.warnings) std::fprintf(stderr, "flythrough: warning: %s: %s\n", opt.shot->c_str(), w.c_str());
+    shot = scenes::model_shot(*opt.shot, g.bounds_min, g.bounds_max);
+    animator = scenes::SceneAnimator(g.desc, g.motion, g.cameras);
+    animator.mark_dynamic(g.desc);
+    loaded = std::move(g.desc);
+  } else {
+    shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
+  }
+  // The variants are checked before the scene is loaded, unless the camera comes from the scene.
   auto load = [&] {
     std::vector<scenes::GltfCamera> cameras;
     std::vector<std::string> warnings;
@@ -151,7 +165,7 @@ int run_compare(const CompareOptions& opt) {
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
     scenes::use_scene_camera(shot, cameras, &animator);
   };
-  if (shot.scene.use_camera) load();
+  if (!model && shot.scene.use_camera) load();
   if (opt.frames) shot.output.frames = opt.frames;
   std::vector<scenes::FramingVariant> variants = scenes::parse_framing_list(opt.framing, shot);
   if (!loaded) load();

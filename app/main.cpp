@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
   app::CompareOptions compare;
   std::string compare_shot, compare_frames, compare_out;
   CLI::App* cmp = cli.add_subcommand("compare", "Compare camera framing variants of one shot: contact sheet, metrics, plot.");
-  cmp->add_option("shot", compare_shot, "Shot file; omitted: the built-in default shot")->check(CLI::ExistingFile);
+  cmp->add_option("shot", compare_shot, "Shot file, or a .gltf/.glb model (flown around as render MODEL does); omitted: the built-in default shot")
+      ->check(CLI::ExistingFile);
   cmp->add_option("--framing", compare.framing,
                 "Comma-separated variants VIEW[:PARAM][+UP]: VIEW shot, focus, secant[:METRES] or tangent; UP world, "
                 "curve, frenet, rmf or shot (omitted: the shot's up). E.g. focus,secant:2.5,tangent+rmf,tangent+frenet")

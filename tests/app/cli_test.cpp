@@ -299,4 +299,15 @@ TEST_F(Cli, AnimatedModelsLogTheirSceneUpdatePerFrame) {
   EXPECT_NE(r.err.find("scene updates (glTF animation"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, CompareFliesAroundAModelFileToo) {
+  const fs::path model = fs::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / "Box" / "Box.glb";
+  const Result r = run("compare '" + model.string() + "' --framing focus,tangent+rmf --samples 2 --cell-width 32 -q --out '" +
+                       (dir_ / "cmp").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(dir_ / "cmp" / "metrics.csv");
+  EXPECT_NE(csv.find("\nfocus,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\ntangent+rmf,"), std::string::npos) << csv;
+  EXPECT_TRUE(fs::exists(dir_ / "cmp" / "contact_sheet.png"));
+}
+
 }  // namespace
