@@ -1,4 +1,5 @@
 // End-to-end tests: run the flythrough executable as a user would.
+#include "tests/app/cli_support.h"
 #include "scenes/builtin_scenes.h"
 #include "scenes/gltf_loader.h"
 
@@ -7,59 +8,24 @@
 #include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using cli_support::Result;
+using cli_support::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class Cli : public ::testing::Test {
+class Cli : public cli_support::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flythrough_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + FLYTHROUGH_EXE + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
+  Cli() : CliTest("cli") {}
 
   // A tiny shot: 3 frames of 64 x 36 at 2 spp through the built-in city.
   fs::path write_shot(const std::string& name, const std::string& extra_camera = "") const {
@@ -82,8 +48,6 @@ class Cli : public ::testing::Test {
     for (const auto& e : fs::directory_iterator(d)) names.insert(e.path().filename().string());
     return names;
   }
-
-  fs::path dir_;
 };
 
 std::vector<float> read_pixels(const fs::path& p, OIIO::ImageSpec* spec_out = nullptr) {

@@ -1,4 +1,6 @@
 // End-to-end tests of `flythrough compare`: run the executable as a user would.
+#include "tests/app/cli_support.h"
+
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -18,17 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cli_support::Result;
+using cli_support::slurp;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -37,13 +30,11 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-class Compare : public ::testing::Test {
+class Compare : public cli_support::CliTest {
  protected:
+  Compare() : CliTest("compare") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("flythrough_compare_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliTest::SetUp();
     // 12 frames (0.5 s at 24 fps) of 64 x 36 through the built-in city, focused on the dome.
     shot_ = dir_ / "tiny.json";
     std::ofstream(shot_) << R"({
@@ -57,23 +48,7 @@ class Compare : public ::testing::Test {
   "output": {"dir": "frames", "fps": 24, "resolution": [64, 36], "spp": 2}
 })";
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + FLYTHROUGH_EXE + "' " + args + " >'" + out.string() + "' 2>'" +
-                            err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
-
-  fs::path dir_, shot_;
+  fs::path shot_;
 };
 
 // 8-bit RGB pixels of a PNG.

@@ -7,6 +7,8 @@
 #include "scenes/error.h"
 #include "scenes/shot.h"
 
+#include "tests/scratch.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,12 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("flythrough_core_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test_support::fresh_dir;
 
 Manifest header(const std::string& hash) {
   Manifest m;

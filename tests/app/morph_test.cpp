@@ -1,4 +1,6 @@
 // End-to-end tests of `flythrough morph`: run the executable on EXR images made here.
+#include "tests/app/cli_support.h"
+
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -18,10 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string err;
-};
+using cli_support::Result;
 
 struct Exr {
   int width = 0, height = 0;
@@ -64,13 +63,11 @@ Exr read(const fs::path& path) {
   return e;
 }
 
-class Morph : public ::testing::Test {
+class Morph : public cli_support::CliTest {
  protected:
+  Morph() : CliTest("morph") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flythrough_morph_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliTest::SetUp();
     write_image(dir_ / "a.exr", 32, 18, 4, 0.2f, 0.1f, true);
     write_image(dir_ / "b.exr", 32, 18, 20, 0.1f, 0.6f, false);
     // The inner columns of a cubic x linear lattice pushed right: the boundary stays, so both
@@ -79,22 +76,7 @@ class Morph : public ::testing::Test {
       "end": {"offsets": [{"index": [1, 0], "delta": [12, 0]}, {"index": [1, 1], "delta": [12, 0]},
                           {"index": [2, 0], "delta": [8, 0]}, {"index": [2, 1], "delta": [8, 0]}]}})";
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result run(const std::string& args) const {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("cd '") + dir_.string() + "' && '" + FLYTHROUGH_EXE + "' morph " + args + " >/dev/null 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(err);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.err = ss.str();
-    fs::remove(err);
-    return r;
-  }
-  fs::path dir_;
+  Result run(const std::string& args) const { return CliTest::run("morph " + args); }
 };
 
 TEST_F(Morph, WritesTheInBetweensFromAToBAndAContactSheet) {

@@ -1,6 +1,7 @@
 // End-to-end tests of robust sequence rendering: checksums, manifest, verify, bit-identity over
 // threads / tiles / ranges / shards / runs, interruption and resume, overwrite policy, write
 // failures, and the Slurm scripts run with local processes.
+#include "tests/app/cli_support.h"
 #include "renderer/frame_checksum.h"
 
 #include <OpenImageIO/imageio.h>
@@ -29,55 +30,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using cli_support::Result;
+using cli_support::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string q(const fs::path& p) { return cli_support::shell_quote(p.string()); }
 
-std::string q(const fs::path& p) {
-  std::string s = "'";
-  s += p.string();
-  s += '\'';
-  return s;
-}
-
-class Sequence : public ::testing::Test {
+class Sequence : public cli_support::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("flythrough_seq_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  Sequence() : CliTest("seq") {}
   void TearDown() override {
     std::error_code ec;
     fs::permissions(dir_ / "ro", fs::perms::owner_all, ec);
-    fs::remove_all(dir_);
-  }
-
-  // Runs a shell command line (the binary is $F) and captures its output.
-  Result sh(const std::string& line) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "F='" + std::string(FLYTHROUGH_EXE) + "'; export F; cd " + q(dir_) + " && { " + line + " ; } >" + q(out) +
-                            " 2>" + q(err) + " </dev/null";
-    const int status = std::system(("bash -c " + shell_quote(cmd)).c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-  static std::string shell_quote(const std::string& s) {
-    std::string o = "'";
-    for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return o + "'";
+    CliTest::TearDown();
   }
 
   // A shot of `frames` frames at 24 fps through the Duck model (fast to load).
@@ -117,8 +81,6 @@ class Sequence : public ::testing::Test {
     for (const auto& e : fs::directory_iterator(d)) n.insert(e.path().filename().string());
     return n;
   }
-
-  fs::path dir_;
 };
 
 std::size_t count_of(const std::string& text, const std::string& what) {

@@ -5,6 +5,8 @@
 #include "renderer/error.h"
 
 #include <OpenImageIO/imageio.h>
+#include "tests/scratch.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,12 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("flythrough_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test_support::fresh_dir;
 
 std::size_t file_count(const fs::path& d) {
   return static_cast<std::size_t>(std::distance(fs::directory_iterator(d), fs::directory_iterator()));

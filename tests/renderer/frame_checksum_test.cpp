@@ -19,6 +19,8 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfTiledOutputFile.h>
+#include "tests/scratch.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -32,12 +34,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("flythrough_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test_support::fresh_dir;
 
 // A small image with a gradient in RGBA and a depth AOV with +inf where "nothing was hit".
 Image test_image(int w, int h) {

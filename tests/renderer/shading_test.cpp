@@ -61,34 +61,8 @@ TEST(Bsdf, SamplingWeightsAgreeWithEvaluationAndConserveEnergy) {
   }
 }
 
-TEST(Shading, NormalMapTiltsTheShadingNormalAlongTheUvTangent) {
-  SceneDesc d;
-  Material m;
-  m.normal_map.texture = 0;
-  d.materials.push_back(m);
-  // One texel (0.75, 0.5, 0.75): tangent-space normal (0.5, 0, 0.5), 45 degrees towards +u.
-  const std::vector<std::uint8_t> texel = {191, 128, 191, 255};
-  d.textures.push_back(Texture::from_8bit(1, 1, 4, texel, false, Wrap::kRepeat, Wrap::kRepeat));
-  Mesh quad;
-  quad.positions = {{0, 0, 0}, {1, 0, 0}, {1, 0, -1}, {0, 0, -1}};  // a floor, +u along +x
-  quad.uv0 = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
-  d.meshes.push_back(quad);
-  RayHit r;
-  r.ray.origin = {0.6f, 1.0f, -0.3f};
-  r.ray.direction = {0, -1, 0};
-  r.ray.tfar = 1.0f;
-  r.hit.ng = {0, 1, 0};
-  r.hit.geom_id = 0;
-  r.hit.prim_id = 0;
-  r.hit.uv = {0.3f, 0.3f};
-  const SurfacePoint sp = surface_at(d, r, 0.001f, 0.0f);
-  const glm::vec3 want = glm::normalize(glm::vec3(1, 1, 0));
-  EXPECT_NEAR(glm::dot(sp.ns, want), 1.0f, 2e-2f) << sp.ns.x << " " << sp.ns.y << " " << sp.ns.z;
-  EXPECT_EQ(sp.ng, glm::vec3(0, 1, 0));
-}
-
-// The normal-map quad above, hit at uv (0.3 + 0.3, 0.3) = (0.6, 0.3).
+// A floor quad (+u along +x, +v along -z) with a one-texel normal map (0.75, 0.5, 0.75):
+// tangent-space normal (0.5, 0, 0.5), 45 degrees towards +u; hit straight down at uv (0.6, 0.3).
 struct NormalMapQuad {
   SceneDesc d;
   RayHit r;
@@ -114,6 +88,15 @@ struct NormalMapQuad {
   }
   glm::vec3 shading_normal() const { return surface_at(d, r, 0.001f, 0.0f).ns; }
 };
+
+TEST(Shading, NormalMapTiltsTheShadingNormalAlongTheUvTangent) {
+  NormalMapQuad q;
+  q.d.meshes[0].normals.clear();  // flat: the shading normal starts from the geometric one
+  const SurfacePoint sp = surface_at(q.d, q.r, 0.001f, 0.0f);
+  const glm::vec3 want = glm::normalize(glm::vec3(1, 1, 0));
+  EXPECT_NEAR(glm::dot(sp.ns, want), 1.0f, 2e-2f) << sp.ns.x << " " << sp.ns.y << " " << sp.ns.z;
+  EXPECT_EQ(sp.ng, glm::vec3(0, 1, 0));
+}
 
 TEST(Shading, VertexTangentsOrientTheNormalMap) {
   // TANGENT-style vertex tangents override the uv frame: +u along -z now.

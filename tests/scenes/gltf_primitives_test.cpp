@@ -5,6 +5,8 @@
 #include "scenes/scene_animator.h"
 
 #include <glm/geometric.hpp>
+#include "tests/scratch.h"
+
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 #include <unistd.h>
@@ -41,19 +43,13 @@ void append(std::vector<unsigned char>& b, std::initializer_list<T> values) {
   }
 }
 
-class Primitives : public ::testing::Test {
+class Primitives : public test_support::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("flythrough_prim_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  Primitives() : ScratchDirTest("prim") {}
   fs::path write(const std::string& name, const std::string& json) const {
     std::ofstream(dir_ / name) << json;
     return dir_ / name;
   }
-  fs::path dir_;
 };
 
 TEST_F(Primitives, StripsFansAndSparseAccessors) {

@@ -8,6 +8,8 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include "tests/scratch.h"
+
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
@@ -28,16 +30,9 @@ constexpr double kPos = 1e-6;
 
 fs::path sample(const std::string& rel) { return fs::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / rel; }
 
-class GltfWriter : public ::testing::Test {
+class GltfWriter : public test_support::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("flythrough_gltfw_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  GltfWriter() : ScratchDirTest("gltfw") {}
 };
 
 // A small scene: a box and an icosphere in world space, a prototype placed twice (once
