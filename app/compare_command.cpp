@@ -136,9 +136,7 @@ void print_table(const std::vector<VariantResult>& results) {
 }  // namespace
 
 int run_compare(const CompareOptions& opt) {
-  std::string ext = opt.shot ? opt.shot->extension().string() : std::string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const bool model = ext == ".gltf" || ext == ".glb";
+  const bool model = opt.shot && scenes::is_gltf_file(*opt.shot);
   std::optional<renderer::SceneDesc> loaded;
   scenes::SceneAnimator animator;
   scenes::Shot shot;
@@ -160,7 +158,6 @@ int run_compare(const CompareOptions& opt) {
     loaded = scenes::load_scene(shot.scene, &cameras, &warnings, &animator);
     if (!shot.deform.empty()) {
       for (const std::string& w : animator.set_deformers(shot.deform, *loaded, shot.source)) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-      animator.mark_dynamic(*loaded);
     }
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
     scenes::use_scene_camera(shot, cameras, &animator);
@@ -236,9 +233,7 @@ int run_compare(const CompareOptions& opt) {
       const int f = sheet_frames[static_cast<std::size_t>(c)];
       if (animator.animated()) animator.apply(shot.frame_time(f), scene);  // the scene at the cell's time
       const animation::Pose pose = rigs[r].pose(shot.frame_time(f));
-      const renderer::Camera camera = pose.ortho_height > 0.0
-                                          ? renderer::Camera::orthographic(pose.position, pose.orientation, pose.ortho_height, cell_w, cell_h)
-                                          : renderer::Camera(pose.position, pose.orientation, pose.fov_y_rad, cell_w, cell_h);
+      const renderer::Camera camera = scenes::pose_camera(pose, cell_w, cell_h);
       const renderer::Image image = renderer::render_frame(
           scene, camera,
           {.integrator = integrator, .spp = opt.spp, .frame = static_cast<std::uint32_t>(f), .max_bounces = shot.output.max_bounces, .aovs = {}});

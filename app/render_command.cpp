@@ -265,10 +265,11 @@ int run_render(const RenderOptions& opt) {
     std::fprintf(stderr, "flythrough: %.2f s for %d frames (%.3f s per frame, %dx%d, %d spp)\n", seconds, rendered,
                  seconds / rendered, out.width, out.height, out.spp);
     if (job.animator.animated()) {
+      const std::vector<std::string> names = job.animator.animation_names();
       std::fprintf(stderr,
                    "flythrough: scene updates (glTF animation %s): %.2f ms per frame; %zu instance transforms, %zu mesh refits, "
                    "%zu rebuilds, %zu vertices in all (per frame: --log-json)\n",
-                   job.animator.animation_names().empty() ? "" : job.animator.animation_names().front().c_str(),
+                   names.empty() ? "" : names.front().c_str(),
                    1e3 * updates.seconds / rendered, updates.instances, updates.refitted, updates.rebuilt, updates.vertices);
     }
   }

@@ -13,12 +13,6 @@
 namespace app {
 namespace {
 
-bool is_model(const std::filesystem::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".gltf" || ext == ".glb";
-}
-
 renderer::Integrator integrator_of(const std::string& name) {
   return name == "preview" ? renderer::Integrator::kPreview
          : name == "path"  ? renderer::Integrator::kPath
@@ -32,7 +26,7 @@ RenderJob prepare_job(const RenderOptions& opt) {
   job.source = opt.shot;
   scenes::Shot& shot = job.shot;
   std::vector<scenes::GltfCamera> cameras;
-  if (opt.shot && is_model(*opt.shot)) {
+  if (opt.shot && scenes::is_gltf_file(*opt.shot)) {
     // Just show me my model: load it once, frame it from its bounds.
     scenes::GltfScene g = scenes::load_gltf(*opt.shot);
     for (const std::string& w : g.warnings) std::fprintf(stderr, "flythrough: warning: %s: %s\n", opt.shot->c_str(), w.c_str());
@@ -46,7 +40,6 @@ RenderJob prepare_job(const RenderOptions& opt) {
     job.desc = scenes::load_scene(shot.scene, &cameras, &warnings, &job.animator);
     if (!shot.deform.empty()) {
       for (const std::string& w : job.animator.set_deformers(shot.deform, job.desc, shot.source)) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-      job.animator.mark_dynamic(job.desc);
     }
     for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
   }
@@ -66,7 +59,7 @@ RenderJob prepare_job(const RenderOptions& opt) {
     shot.output.integrator = *opt.integrator;
   }
   // After the fps override: an animated glTF camera is sampled at the frame times.
-  if (!(opt.shot && is_model(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
+  if (!(opt.shot && scenes::is_gltf_file(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
   job.hash = shot_hash(job.source, shot);
   return job;
 }

@@ -2,6 +2,7 @@
 
 #include "renderer/atomic_file.h"
 #include "renderer/error.h"
+#include "renderer/exr_file.h"
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfHeader.h>
@@ -109,11 +110,15 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrM
   add_float(image.object_id, "id.object");
   add_float(image.material_id, "id.material");
 
+  write_exr_file(path, header, fb, image.height);
+}
+
+void write_exr_file(const std::filesystem::path& path, const Imf::Header& header, const Imf::FrameBuffer& fb, int rows) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     try {
       Imf::OutputFile file(tmp.c_str(), header);
       file.setFrameBuffer(fb);
-      file.writePixels(image.height);
+      file.writePixels(rows);
     } catch (const std::exception& e) {
       throw Error(path.string() + ": cannot write EXR: " + e.what());
     }

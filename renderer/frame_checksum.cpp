@@ -1,7 +1,7 @@
 #include "renderer/frame_checksum.h"
 
-#include "renderer/atomic_file.h"
 #include "renderer/error.h"
+#include "renderer/exr_file.h"
 #include "renderer/sha256.h"
 
 #include <Imath/half.h>
@@ -9,7 +9,6 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
-#include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfTestFile.h>
 
 #include <algorithm>
@@ -213,15 +212,7 @@ void write_difference_exr(const std::filesystem::path& path, const FramePixels& 
     fb.insert(ca.name, Imf::Slice::Make(Imf::FLOAT, plane.data(), dw, sizeof(float),
                                         sizeof(float) * static_cast<std::size_t>(a.width)));
   }
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    try {
-      Imf::OutputFile file(tmp.c_str(), header);
-      file.setFrameBuffer(fb);
-      file.writePixels(a.height);
-    } catch (const std::exception& e) {
-      throw Error(path.string() + ": cannot write EXR: " + e.what());
-    }
-  });
+  write_exr_file(path, header, fb, a.height);
 }
 
 }  // namespace renderer

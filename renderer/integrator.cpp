@@ -88,13 +88,8 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const int width = camera.width(), height = camera.height();
   const int spp = std::max(settings.spp, 1);
   const int sky_n = std::max(settings.sky_samples, 0);
-  const glm::vec3 sun_dir = glm::normalize(desc.sun.direction);
-  const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
-
+  const auto [sun_dir, sun_cos_max, sun_on, forward, pixel_angle, pixel_size] = frame_constants(desc, camera);
   const AovSet& aovs = settings.aovs;
-  const glm::vec3 forward = camera.forward();
-  const float pixel_angle = camera.pixel_angle(), pixel_size = camera.pixel_size();
-  const bool sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
   Image image = make_image(width, height, aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;

@@ -53,11 +53,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   const int width = camera.width(), height = camera.height();
   const int spp = std::max(settings.spp, 1);
   const int max_bounces = std::clamp(settings.max_bounces, 0, 1024);
-  const glm::vec3 sun_dir = glm::normalize(desc.sun.direction);
-  const float sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
-  const bool sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
-  const glm::vec3 forward = camera.forward();
-  const float pixel_angle = camera.pixel_angle(), pixel_size = camera.pixel_size();
+  const auto [sun_dir, sun_cos_max, sun_on, forward, pixel_angle, pixel_size] = frame_constants(desc, camera);
   const AovSet& aovs = settings.aovs;
 
   Image image = make_image(width, height, aovs);

@@ -151,6 +151,17 @@ void combine_stats(tbb::combinable<FrameStats>& counts, FrameStats* stats) {
   });
 }
 
+FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera) {
+  FrameConstants c;
+  c.sun_dir = glm::normalize(desc.sun.direction);
+  c.sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
+  c.sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
+  c.forward = camera.forward();
+  c.pixel_angle = camera.pixel_angle();
+  c.pixel_size = camera.pixel_size();
+  return c;
+}
+
 SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before, float pixel_size) {
   static const Material kFallback;
   SurfacePoint sp;

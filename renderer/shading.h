@@ -8,6 +8,7 @@
 // else a cosine lobe; pdf() is the one-sample mixture of both, so weights are exact.
 #pragma once
 
+#include "renderer/camera.h"
 #include "renderer/image.h"
 #include "renderer/integrator.h"
 #include "renderer/ray_scene.h"
@@ -43,6 +44,17 @@ struct SurfacePoint {
 // radians per pixel (Camera::pixel_angle), pixel_size the orthographic pixel width
 // (Camera::pixel_size, 0 for pinhole), distance_before what the path travelled before `r`.
 SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before, float pixel_size = 0.0f);
+
+// What both integrators derive once per frame from the scene and the camera.
+struct FrameConstants {
+  glm::vec3 sun_dir{0.0f};   // unit, from the scene towards the sun
+  float sun_cos_max = 1.0f;  // cos of the sun's angular radius (at least 1e-5 rad)
+  bool sun_on = false;       // the sun has any irradiance
+  glm::vec3 forward{0.0f};   // the camera's unit view axis (depth AOV)
+  float pixel_angle = 0.0f;  // Camera::pixel_angle
+  float pixel_size = 0.0f;   // Camera::pixel_size
+};
+FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera);
 
 // Orthonormal basis around unit n; directions about n.
 void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b);

@@ -212,15 +212,20 @@ void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
   }
 }
 
+std::string lower_extension(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
 GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options) {
   const std::string name = file.string();
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string err, warn;
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = lower_extension(file);
   if (!std::filesystem::exists(file)) throw InputError(name, "", "no such file");
-  if (ext != ".gltf" && ext != ".glb") throw InputError(name, "", "expected a .gltf or .glb file");
+  if (!is_gltf_file(file)) throw InputError(name, "", "expected a .gltf or .glb file");
   const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, name) : loader.LoadASCIIFromFile(&model, &err, &warn, name);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
@@ -706,7 +711,8 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   // Ray tracing in float needs sane coordinates: refuse scenes beyond +-1e12 m (a corrupt or
   // absurdly scaled transform) instead of handing Embree infinities.
   constexpr double kMaxCoordinate = 1e12;
-  if (lo.x <= hi.x && !(glm::max(glm::max(glm::abs(lo), glm::abs(hi)).x, glm::max(glm::max(glm::abs(lo), glm::abs(hi)).y, glm::max(glm::abs(lo), glm::abs(hi)).z)) <= kMaxCoordinate)) {
+  const glm::dvec3 reach = glm::max(glm::abs(lo), glm::abs(hi));
+  if (lo.x <= hi.x && !(std::max({reach.x, reach.y, reach.z}) <= kMaxCoordinate)) {
     throw InputError(name, "nodes", "the scene reaches world coordinates beyond 1e12 m (a scale or translation out of range?)");
   }
   // The file's own lights replace the default sun (the sky stays as ambient light).

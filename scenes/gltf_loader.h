@@ -76,6 +76,13 @@ struct GltfScene {
 
 GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options = {});
 
+// The file name's extension in lower case (".glb"), and whether it names a glTF file (.gltf or .glb).
+std::string lower_extension(const std::filesystem::path& file);
+inline bool is_gltf_file(const std::filesystem::path& file) {
+  const std::string ext = lower_extension(file);
+  return ext == ".gltf" || ext == ".glb";
+}
+
 // Adds `g`'s meshes and materials to `desc` (material indices shifted).
 void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g);
 

@@ -1,5 +1,7 @@
 #include "scenes/gltf_writer.h"
 
+#include "scenes/gltf_loader.h"
+
 #include "renderer/atomic_file.h"
 #include "renderer/error.h"
 #include "scenes/error.h"
@@ -179,9 +181,8 @@ void validate(const CameraSamples& s, const std::string& file) {
 
 void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& scene, const ExportCamera& camera,
                 const CameraSamples* animation) {
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext != ".glb" && ext != ".gltf") throw InputError(file.string(), "", "expected a .glb or .gltf file name");
+  const std::string ext = lower_extension(file);
+  if (!is_gltf_file(file)) throw InputError(file.string(), "", "expected a .glb or .gltf file name");
   const bool binary = ext == ".glb";
   if (animation) validate(*animation, file.string());
 

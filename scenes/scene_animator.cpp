@@ -173,6 +173,7 @@ std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEn
     bool animated = false;
     for (std::size_t e : d.entries) animated |= entries_[e].is_blend ? entries_[e].weights.animated() : entries_[e].spec.animated();
     if (animated) {
+      rest.meshes[i].dynamic = true;
       deformed_.push_back(std::move(d));
     } else {
       // Constant in time: deform once; the mesh stays static.
@@ -228,13 +229,13 @@ SceneAnimator::State::Vertices SceneAnimator::deform_at(const Deformed& d, doubl
   return v;
 }
 
-void SceneAnimator::add_state(const GltfMotion& motion_, double t, State& s) const {
+void SceneAnimator::add_state(const GltfMotion& motion, double t, State& s) const {
   std::vector<std::vector<double>> weights;
-  const std::vector<glm::dmat4> world = motion_.world_transforms(t, &weights);
-  for (const GltfMotion::Binding& b : motion_.instances) {
+  const std::vector<glm::dmat4> world = motion.world_transforms(t, &weights);
+  for (const GltfMotion::Binding& b : motion.instances) {
     if (b.node >= 0 && static_cast<std::size_t>(b.node) < world.size()) s.instances.emplace_back(b.index, glm::mat4(world[static_cast<std::size_t>(b.node)]));
   }
-  for (const GltfMotion::Morph& m : motion_.morphs) {
+  for (const GltfMotion::Morph& m : motion.morphs) {
     if (!m.animated) continue;
     State::Vertices v;
     v.mesh = m.mesh;
@@ -253,9 +254,9 @@ void SceneAnimator::add_state(const GltfMotion& motion_, double t, State& s) con
     }
     s.meshes.push_back(std::move(v));
   }
-  if (!motion_.lights.empty()) {
+  if (!motion.lights.empty()) {
     if (!s.lights_changed) s.lights = rest_lights_;
-    for (const GltfMotion::Binding& b : motion_.lights) {
+    for (const GltfMotion::Binding& b : motion.lights) {
       if (b.index >= s.lights.size()) continue;
       const glm::dmat4& m = world[static_cast<std::size_t>(b.node)];
       s.lights[b.index].position = glm::vec3(m[3]);

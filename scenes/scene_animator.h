@@ -56,7 +56,8 @@ class SceneAnimator {
   // Per mesh: blends first (base + sum_j w_j(t) target_j, the affine combination with weights
   // summing to 1 with the base), then the deformers in list order, normals by the cofactor of
   // the Jacobian (animation/deform.h). Meshes whose entries are all constant in time are
-  // deformed once here and stay static; the others become dynamic (updated every frame).
+  // deformed once here and stay static; the others are marked dynamic in `rest` (updated
+  // every frame).
   // Throws InputError (file, /deform/i/target or /shapes) for unknown targets, instanced or
   // animated targets, and morph indices the mesh does not have. Returns warnings (e.g. "*"
   // passing over instanced meshes).

@@ -28,9 +28,7 @@ GltfFile parse_gltf_file(const JsonObject& o, const std::string& key, const std:
   GltfFile f;
   const std::filesystem::path p = o.string(key);
   f.path = p.is_absolute() ? p : base_dir / p;
-  std::string ext = f.path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext != ".gltf" && ext != ".glb") o.fail(key, "expected a .gltf or .glb file");
+  if (!is_gltf_file(f.path)) o.fail(key, "expected a .gltf or .glb file");
   if (!std::filesystem::exists(f.path)) o.fail(key, "no such file: " + f.path.string());
   if (o.has("gltf_scene")) {
     const nlohmann::json& v = o.raw("gltf_scene");
@@ -39,6 +37,14 @@ GltfFile parse_gltf_file(const JsonObject& o, const std::string& key, const std:
     else o.fail("gltf_scene", "expected a scene name or index");
   }
   return f;
+}
+
+// o["animation"]: "all", "none", a name, or an index (returned as text).
+std::string parse_animation_choice(const JsonObject& o) {
+  const nlohmann::json& a = o.raw("animation");
+  if (a.is_number_integer() && a.get<long long>() >= 0) return std::to_string(a.get<long long>());
+  if (a.is_string() && !a.get<std::string>().empty()) return a.get<std::string>();
+  o.fail("animation", "expected \"all\", \"none\", an animation name or an index >= 0");
 }
 
 SkySpec parse_sky(const JsonObject& o, const std::filesystem::path& base_dir) {
@@ -75,10 +81,7 @@ SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir)
   SceneRef s;
   if (o.has("animation")) {
     if (!o.has("gltf") && !o.has("files")) o.fail("animation", "animation needs a glTF scene ('gltf' or 'files')");
-    const nlohmann::json& a = o.raw("animation");
-    if (a.is_number_integer() && a.get<long long>() >= 0) s.animation = std::to_string(a.get<long long>());
-    else if (a.is_string() && !a.get<std::string>().empty()) s.animation = a.get<std::string>();
-    else o.fail("animation", "expected \"all\", \"none\", an animation name or an index >= 0");
+    s.animation = parse_animation_choice(o);
   }
   if (o.has("use_camera")) {
     if (!o.has("gltf") && !o.has("files")) o.fail("use_camera", "use_camera needs a glTF scene ('gltf' or 'files')");
@@ -102,12 +105,7 @@ SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir)
       } else {
         if (f.has("builtin")) f.fail("builtin", "expected one of 'gltf' or 'builtin' per entry");
         g = parse_gltf_file(f, "gltf", base_dir);
-        if (f.has("animation")) {
-          const nlohmann::json& a = f.raw("animation");
-          if (a.is_number_integer() && a.get<long long>() >= 0) g.animation = std::to_string(a.get<long long>());
-          else if (a.is_string() && !a.get<std::string>().empty()) g.animation = a.get<std::string>();
-          else f.fail("animation", "expected \"all\", \"none\", an animation name or an index >= 0");
-        }
+        if (f.has("animation")) g.animation = parse_animation_choice(f);
       }
       g.translate = f.vec3("translate", g.translate);
       g.rotate_deg = f.vec3("rotate_deg", g.rotate_deg);
@@ -657,10 +655,13 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras, const 
   throw InputError(shot.source, "/scene/use_camera", "no camera node named \"" + name + "\"; the scene has: " + (names.empty() ? "none" : names));
 }
 
+renderer::Camera pose_camera(const animation::Pose& pose, int width, int height) {
+  if (pose.ortho_height > 0.0) return renderer::Camera::orthographic(pose.position, pose.orientation, pose.ortho_height, width, height);
+  return renderer::Camera(pose.position, pose.orientation, pose.fov_y_rad, width, height);
+}
+
 renderer::Camera shot_camera(const Shot& shot, const animation::Pose& pose) {
-  const int w = shot.output.width, h = shot.output.height;
-  if (pose.ortho_height > 0.0) return renderer::Camera::orthographic(pose.position, pose.orientation, pose.ortho_height, w, h);
-  return renderer::Camera(pose.position, pose.orientation, pose.fov_y_rad, w, h);
+  return pose_camera(pose, shot.output.width, shot.output.height);
 }
 
 bool parse_aov_names(const std::vector<std::string>& names, std::vector<std::string>& out, std::string& error) {

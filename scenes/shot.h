@@ -149,8 +149,9 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras, const 
 // up. Output to out/<file stem>/.
 Shot model_shot(const std::filesystem::path& model, const glm::dvec3& bounds_min, const glm::dvec3& bounds_max);
 
-// The renderer's camera for a pose of the shot (pinhole, or orthographic when
-// pose.ortho_height > 0) at the shot's output resolution.
+// The renderer's camera for a pose (pinhole, or orthographic when pose.ortho_height > 0) at
+// width x height pixels, or at the shot's output resolution.
+renderer::Camera pose_camera(const animation::Pose& pose, int width, int height);
 renderer::Camera shot_camera(const Shot& shot, const animation::Pose& pose);
 
 // Replaces the run of '#' in `pattern` by the zero-padded frame number ("frame.####.exr", 7 ->
