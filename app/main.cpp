@@ -131,6 +131,14 @@ int main(int argc, char** argv) {
     return code == 0 ? app::kExitOk : app::kExitInput;
   }
 
+  // --frames TEXT into `out` (left alone when TEXT is empty); false, with the message, when malformed.
+  const auto frames_option = [](const std::string& text, std::optional<std::pair<int, int>>& out) {
+    if (text.empty()) return true;
+    out = app::parse_frame_range(text);
+    if (!out) std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B <= 9999999, got \"%s\"\n", text.c_str());
+    return out.has_value();
+  };
+
   try {
     if (r->parsed()) {
       if (!shot_path.empty()) render.shot = shot_path;
@@ -155,25 +163,13 @@ int main(int argc, char** argv) {
         render.shard = *shard;
       }
       if (!log_json.empty()) render.log_json = log_json;
-      if (!frames.empty()) {
-        render.frames = app::parse_frame_range(frames);
-        if (!render.frames) {
-          std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B <= 9999999, got \"%s\"\n", frames.c_str());
-          return app::kExitInput;
-        }
-      }
+      if (!frames_option(frames, render.frames)) return app::kExitInput;
       return app::run_render(render);
     }
     if (cmp->parsed()) {
       if (!compare_shot.empty()) compare.shot = compare_shot;
       if (!compare_out.empty()) compare.out_dir = compare_out;
-      if (!compare_frames.empty()) {
-        compare.frames = app::parse_frame_range(compare_frames);
-        if (!compare.frames) {
-          std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B <= 9999999, got \"%s\"\n", compare_frames.c_str());
-          return app::kExitInput;
-        }
-      }
+      if (!frames_option(compare_frames, compare.frames)) return app::kExitInput;
       return app::run_compare(compare);
     }
     if (c->parsed()) return app::run_checksum(checksum);
