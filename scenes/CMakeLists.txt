@@ -6,6 +6,7 @@ add_library(flythrough_scenes
   builtin_scenes.cpp
   mesh_builder.cpp
   gltf_loader.cpp
+  gltf_preflight.cpp
   gltf_motion.cpp
   scene_animator.cpp
   framing_variant.cpp

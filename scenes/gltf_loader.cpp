@@ -2,6 +2,7 @@
 
 #include "renderer/mesh_ops.h"
 #include "scenes/error.h"
+#include "scenes/gltf_preflight.h"
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <set>
 
@@ -55,7 +57,7 @@ class Reader {
       const tinygltf::BufferView& bv = buffer_view(a.sparse.values.bufferView, where + ".sparse.values");
       const std::size_t csize = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType)));
       const std::size_t esize = csize * static_cast<std::size_t>(components);
-      const unsigned char* base = buffer_bytes(bv, static_cast<std::size_t>(a.sparse.values.byteOffset), esize * idx.size(), where + ".sparse.values");
+      const unsigned char* base = buffer_bytes(bv, offset_of(a.sparse.values.byteOffset, where + ".sparse.values"), esize * idx.size(), where + ".sparse.values");
       for (std::size_t k = 0; k < idx.size(); ++k) {
         if (idx[k] >= a.count) fail(where + ".sparse.indices", "index " + std::to_string(idx[k]) + " past the accessor's count");
         for (int c = 0; c < components; ++c)
@@ -84,7 +86,7 @@ class Reader {
       const std::vector<std::uint32_t> idx = sparse_indices(a, where);
       const tinygltf::BufferView& bv = buffer_view(a.sparse.values.bufferView, where + ".sparse.values");
       const std::size_t csize = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.componentType)));
-      const unsigned char* base = buffer_bytes(bv, static_cast<std::size_t>(a.sparse.values.byteOffset), csize * idx.size(), where + ".sparse.values");
+      const unsigned char* base = buffer_bytes(bv, offset_of(a.sparse.values.byteOffset, where + ".sparse.values"), csize * idx.size(), where + ".sparse.values");
       for (std::size_t k = 0; k < idx.size(); ++k) {
         if (idx[k] >= a.count) fail(where + ".sparse.indices", "index past the accessor's count");
         out[idx[k]] = uint_component(base + k * csize, a.componentType, where);
@@ -111,10 +113,17 @@ class Reader {
                                     const std::string& where) const {
     if (bv.buffer < 0 || static_cast<std::size_t>(bv.buffer) >= m_.buffers.size()) fail(where, "refers to a missing buffer");
     const tinygltf::Buffer& b = m_.buffers[static_cast<std::size_t>(bv.buffer)];
-    if (offset + length > bv.byteLength || bv.byteOffset + bv.byteLength > b.data.size()) {
-      fail(where, "runs past the end of its bufferView or buffer");
+    // Each comparison is written so that it cannot wrap around (offsets near 2^64 are data).
+    if (bv.byteOffset > b.data.size() || bv.byteLength > b.data.size() - bv.byteOffset) {
+      fail(where, "its bufferView runs past the end of buffers[" + std::to_string(bv.buffer) + "]");
     }
+    if (offset > bv.byteLength || length > bv.byteLength - offset) fail(where, "runs past the end of its bufferView");
     return b.data.data() + bv.byteOffset + offset;
+  }
+  // A byte offset that the file gives as a signed integer (sparse accessors): negative is an error.
+  std::size_t offset_of(int byte_offset, const std::string& where) const {
+    if (byte_offset < 0) fail(where + ".byteOffset", "must not be negative, got " + std::to_string(byte_offset));
+    return static_cast<std::size_t>(byte_offset);
   }
   std::pair<const unsigned char*, std::size_t> view(const tinygltf::Accessor& a, const std::string& where) const {
     const tinygltf::BufferView& bv = buffer_view(a.bufferView, where);
@@ -127,9 +136,12 @@ class Reader {
   }
   std::vector<std::uint32_t> sparse_indices(const tinygltf::Accessor& a, const std::string& where) const {
     const tinygltf::BufferView& bv = buffer_view(a.sparse.indices.bufferView, where + ".sparse.indices");
-    const std::size_t n = static_cast<std::size_t>(std::max(a.sparse.count, 0));
+    if (a.sparse.count < 1 || static_cast<std::size_t>(a.sparse.count) > a.count) {
+      fail(where + ".sparse.count", "expected 1 to the accessor's count (" + std::to_string(a.count) + "), got " + std::to_string(a.sparse.count));
+    }
+    const auto n = static_cast<std::size_t>(a.sparse.count);
     const std::size_t csize = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(a.sparse.indices.componentType)));
-    const unsigned char* base = buffer_bytes(bv, static_cast<std::size_t>(a.sparse.indices.byteOffset), csize * n, where + ".sparse.indices");
+    const unsigned char* base = buffer_bytes(bv, offset_of(a.sparse.indices.byteOffset, where + ".sparse.indices"), csize * n, where + ".sparse.indices");
     std::vector<std::uint32_t> idx(n);
     for (std::size_t k = 0; k < n; ++k) idx[k] = uint_component(base + k * csize, a.sparse.indices.componentType, where);
     return idx;
@@ -175,6 +187,18 @@ class Reader {
   const tinygltf::Model& m_;
   std::string file_;
 };
+
+// The whole file; files of 4 GiB or more are refused (tinygltf's sizes are 32-bit).
+std::string read_file_bytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "cannot open for reading");
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec || size >= (std::uintmax_t{1} << 32)) throw InputError(file.string(), "", ec ? "cannot read its size" : "larger than 4 GiB");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) throw InputError(file.string(), "", "cannot read");
+  return bytes;
+}
 
 glm::dmat4 local_matrix(const tinygltf::Node& n) {
   if (n.matrix.size() == 16) return glm::make_mat4(n.matrix.data());  // column-major, as glTF
@@ -226,7 +250,14 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   const std::string ext = lower_extension(file);
   if (!std::filesystem::exists(file)) throw InputError(name, "", "no such file");
   if (!is_gltf_file(file)) throw InputError(name, "", "expected a .gltf or .glb file");
-  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, name) : loader.LoadASCIIFromFile(&model, &err, &warn, name);
+  // Read once; the JSON is checked (gltf_preflight.h) before tinygltf trusts its numbers.
+  const std::string bytes = read_file_bytes(file);
+  const bool glb = ext == ".glb";
+  preflight_gltf(glb ? glb_json_chunk(bytes, name) : std::string_view(bytes), name);
+  const std::string base_dir = file.parent_path().string();
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned int>(bytes.size()), base_dir)
+                      : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base_dir);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw InputError(name, "", "cannot load glTF: " + (err.empty() ? std::string("unknown error") : err));

@@ -5,6 +5,7 @@
 #include "scenes/scene_animator.h"
 
 #include <glm/geometric.hpp>
+#include "tests/gltf_bytes.h"
 #include "tests/scratch.h"
 
 #include <gtest/gtest.h>
@@ -21,27 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string base64(const std::vector<unsigned char>& bytes) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const unsigned v = (bytes[i] << 16) | ((i + 1 < bytes.size() ? bytes[i + 1] : 0) << 8) | (i + 2 < bytes.size() ? bytes[i + 2] : 0);
-    out += k[(v >> 18) & 63];
-    out += k[(v >> 12) & 63];
-    out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? k[v & 63] : '=';
-  }
-  return out;
-}
-
-template <typename T>
-void append(std::vector<unsigned char>& b, std::initializer_list<T> values) {
-  for (T v : values) {
-    unsigned char raw[sizeof(T)];
-    std::memcpy(raw, &v, sizeof(T));
-    b.insert(b.end(), raw, raw + sizeof(T));
-  }
-}
+using test_support::append;
+using test_support::base64;
 
 class Primitives : public test_support::ScratchDirTest {
  protected:
