@@ -13,7 +13,8 @@ add_library(flythrough_animation
   deform.cpp
   blend.cpp
   ffd2d.cpp
-  image_morph.cpp)
+  image_morph.cpp
+  skinning.cpp)
 add_library(flythrough::animation ALIAS flythrough_animation)
 target_include_directories(flythrough_animation PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(flythrough_animation PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)

@@ -22,24 +22,38 @@ static_assert(alignof(RayHit) >= alignof(RTCRayHit));
 
 namespace {
 
-// What an alpha filter needs about one mesh; owned by RayScene::Impl, pointing into its desc_.
+// What a hit filter needs about one mesh; owned by RayScene::Impl, pointing into its desc_.
 struct AlphaData {
   const Mesh* mesh = nullptr;
   const Material* material = nullptr;
   const Texture* texture = nullptr;  // base colour texture (alpha channel), or null
+  bool cull = false;                 // single-sided: back-face hits are rejected
+  bool alpha = false;                // MASK or BLEND: transparent hits are rejected
 };
 
 float coverage_at(const AlphaData& a, unsigned prim, float u, float v) {
   float alpha = a.material->base_alpha;
+  if (prim >= a.mesh->triangles.size()) return alpha;
+  const glm::uvec3 t = a.mesh->triangles[prim];
+  const float w = 1.0f - u - v;
   if (a.texture) {
     const TextureRef& ref = a.material->base_color_map;
     const std::vector<glm::vec2>& uvs = ref.uv == 1 ? a.mesh->uv1 : a.mesh->uv0;
-    if (!uvs.empty() && prim < a.mesh->triangles.size()) {
-      const glm::uvec3 t = a.mesh->triangles[prim];
-      alpha *= a.texture->sample(ref.apply((1.0f - u - v) * uvs[t.x] + u * uvs[t.y] + v * uvs[t.z]), 0.0f).a;
-    }
+    if (!uvs.empty()) alpha *= a.texture->sample(ref.apply(w * uvs[t.x] + u * uvs[t.y] + v * uvs[t.z]), 0.0f).a;
   }
+  const std::vector<glm::vec4>& c = a.mesh->colors;
+  if (!c.empty()) alpha *= w * c[t.x].a + u * c[t.y].a + v * c[t.z].a;
   return alpha;
+}
+
+// Whether the ray meets triangle `prim` from its back (the side where its vertices run
+// clockwise). Embree hands filters the ray in the space of the geometry hit (an instance's
+// object space), the space of the mesh's positions.
+bool back_facing(const Mesh& m, unsigned prim, const glm::vec3& dir) {
+  if (prim >= m.triangles.size()) return false;
+  const glm::uvec3 t = m.triangles[prim];
+  const glm::vec3 n = glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
+  return glm::dot(n, dir) > 0.0f;
 }
 
 std::uint32_t float_bits(float f) {
@@ -48,12 +62,21 @@ std::uint32_t float_bits(float f) {
   return b;
 }
 
-// Rejects hits on transparent parts (both for closest hits and occlusion).
+// Rejects back-face hits of single-sided meshes and hits on transparent parts (both for closest
+// hits and occlusion).
 void alpha_filter(const RTCFilterFunctionNArguments* args) {
   const auto* a = static_cast<const AlphaData*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    if (a->cull) {
+      const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i));
+      if (back_facing(*a->mesh, prim, dir)) {
+        args->valid[i] = 0;
+        continue;
+      }
+    }
+    if (!a->alpha) continue;
     const float alpha = coverage_at(*a, prim, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i));
     bool pass;
     if (a->material->alpha_mode == Material::Alpha::kMask) {
@@ -163,11 +186,12 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
       for (const glm::vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
       impl_->reference_diagonal[i] = glm::length(hi - lo);
     }
-    if (m.material < desc_.materials.size() && desc_.materials[m.material].alpha_mode != Material::Alpha::kOpaque) {
-      const Material& mat = desc_.materials[m.material];
-      const int tex = mat.base_color_map.texture;
+    const Material* mat = m.material < desc_.materials.size() ? &desc_.materials[m.material] : nullptr;
+    const bool alpha = mat && mat->alpha_mode != Material::Alpha::kOpaque, cull = mat && !mat->double_sided;
+    if (alpha || cull) {
+      const int tex = mat->base_color_map.texture;
       const bool textured = tex >= 0 && static_cast<std::size_t>(tex) < desc_.textures.size();
-      impl_->alpha.push_back({&m, &mat, textured ? &desc_.textures[static_cast<std::size_t>(tex)] : nullptr});
+      impl_->alpha.push_back({&m, mat, textured ? &desc_.textures[static_cast<std::size_t>(tex)] : nullptr, cull, alpha});
       rtcSetGeometryUserData(g, &impl_->alpha.back());
       rtcSetGeometryIntersectFilterFunction(g, &alpha_filter);
       rtcSetGeometryOccludedFilterFunction(g, &alpha_filter);

@@ -77,8 +77,9 @@ class RayScene {
   // for every instance an Embree instance (geometry id = meshes.size() + instance index) of its
   // prototype's own scene; instance hits report the prototype's geometry id 0 in geom_id and
   // the instance geometry id in inst_id.
-  // Meshes whose material uses alpha MASK or BLEND get intersection and occlusion filter
-  // functions that skip transparent hits (see Material::Alpha).
+  // Meshes whose material uses alpha MASK or BLEND, or is single-sided, get intersection and
+  // occlusion filter functions that skip transparent hits (see Material::Alpha; coverage
+  // includes Mesh::colors' alpha) and back-face hits (Material::double_sided).
   // `device_config` is passed to rtcNewDevice (e.g. "threads=1", "isa=sse4.2").
   explicit RayScene(const SceneDesc& desc, const std::string& device_config = "");
   ~RayScene();

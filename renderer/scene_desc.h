@@ -71,6 +71,11 @@ struct Material {
   enum class Alpha : std::uint8_t { kOpaque, kMask, kBlend } alpha_mode = Alpha::kOpaque;
   float base_alpha = 1.0f;
   float alpha_cutoff = 0.5f;
+  // false: back faces are not hit by any ray (camera, shadow, bounce): glTF's doubleSided false.
+  // The front is the side from which a triangle's stored vertices run counter-clockwise, in the
+  // mesh's own space (object space for prototypes: an instance's mirroring transform keeps
+  // the front, as glTF's determinant rule says; baked meshes were re-wound by the loader).
+  bool double_sided = true;
 };
 
 // A triangle mesh in world space. normals are optional (empty: flat shading from the geometric
@@ -82,6 +87,9 @@ struct Mesh {
   std::vector<glm::vec3> normals;
   std::vector<glm::uvec3> triangles;
   std::vector<glm::vec2> uv0, uv1;  // texture coordinates per position (optional)
+  // Vertex colours (glTF COLOR_0), linear RGBA per position (optional): multiply the base
+  // colour (rgb) and its alpha (a) in every integrator and the albedo AOV.
+  std::vector<glm::vec4> colors;
   // Tangent frame for normal maps (optional; one per position when given): xyz the unit
   // tangent along +u of the normal map's uv set, w = +-1 the handedness, bitangent =
   // w x cross(normal, tangent), pointing up the normal map's image (towards -v; glTF's TANGENT

@@ -221,6 +221,7 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
     return tex.sample(uv, std::log2(std::max(footprint * density, 1e-8f)));
   };
   if (auto c = lookup(mat.base_color_map)) sp.albedo *= glm::vec3(*c);
+  if (mesh.colors.size() == mesh.positions.size()) sp.albedo *= glm::vec3(b0 * mesh.colors[tri.x] + b1 * mesh.colors[tri.y] + b2 * mesh.colors[tri.z]);
   if (auto mr = lookup(mat.metallic_roughness_map)) {
     sp.roughness *= mr->g;
     sp.metallic *= mr->b;

@@ -7,6 +7,7 @@ add_library(flythrough_scenes
   mesh_builder.cpp
   gltf_loader.cpp
   gltf_preflight.cpp
+  gltf_coverage.cpp
   gltf_motion.cpp
   scene_animator.cpp
   framing_variant.cpp

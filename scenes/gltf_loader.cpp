@@ -2,6 +2,7 @@
 
 #include "renderer/mesh_ops.h"
 #include "scenes/error.h"
+#include "scenes/gltf_coverage.h"
 #include "scenes/gltf_preflight.h"
 
 #include <glm/geometric.hpp>
@@ -12,17 +13,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 
 namespace scenes {
 namespace {
 
-// Extensions whose absence from this loader would make a file render wrongly if required.
-// Extensions a file may require: those this loader implements.
-const std::set<std::string> kUnderstood = {"KHR_materials_emissive_strength", "KHR_lights_punctual", "KHR_texture_transform"};
 
 // Largest accessor element count accepted (2^27, ~134M: far beyond any renderable mesh here).
 constexpr std::size_t kMaxElements = std::size_t{1} << 27;
@@ -96,6 +96,7 @@ class Reader {
   }
 
   std::size_t count(int index) const { return accessor(index).count; }
+  int components(int index) const { return tinygltf::GetNumComponentsInType(static_cast<uint32_t>(accessor(index).type)); }
 
  private:
   const tinygltf::Accessor& accessor(int index) const {
@@ -212,6 +213,88 @@ glm::dmat4 local_matrix(const tinygltf::Node& n) {
   return t;
 }
 
+// COLOR_0 as linear RGBA (VEC3: alpha 1; float or normalised unsigned byte / short, which
+// floats() maps to [0, 1]).
+std::vector<glm::vec4> read_colors(const Reader& r, int index, std::size_t nv, const std::string& pwhere, const std::string& file) {
+  const std::string where = pwhere + ".attributes.COLOR_0";
+  const int n = r.components(index);
+  if (n != 3 && n != 4) throw InputError(file, where, "expected VEC3 or VEC4 colours");
+  if (r.count(index) != nv) throw InputError(file, where, "count differs from POSITION's");
+  const std::vector<float> c = r.floats(index, n);
+  std::vector<glm::vec4> out(nv);
+  for (std::size_t k = 0; k < nv; ++k) {
+    const float* v = c.data() + k * static_cast<std::size_t>(n);
+    out[k] = glm::clamp(glm::vec4(v[0], v[1], v[2], n == 4 ? v[3] : 1.0f), 0.0f, 1.0f);
+  }
+  return out;
+}
+
+// A skin's joints and inverse bind matrices (identity where the file gives none), checked.
+struct SkinSpec {
+  std::vector<int> joints;
+  std::vector<glm::dmat4> inverse_bind;
+};
+SkinSpec read_skin(const Reader& r, const tinygltf::Model& model, int index, const std::string& file) {
+  const std::string where = "skins[" + std::to_string(index) + "]";
+  if (index < 0 || static_cast<std::size_t>(index) >= model.skins.size()) throw InputError(file, where, "no such skin");
+  const tinygltf::Skin& skin = model.skins[static_cast<std::size_t>(index)];
+  if (skin.joints.empty() || skin.joints.size() > 65535) throw InputError(file, where + ".joints", "expected 1 to 65535 joints");
+  SkinSpec s;
+  for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+    const int n = skin.joints[j];
+    if (n < 0 || static_cast<std::size_t>(n) >= model.nodes.size()) throw InputError(file, where + ".joints[" + std::to_string(j) + "]", "no such node");
+    s.joints.push_back(n);
+  }
+  if (skin.skeleton >= 0 && static_cast<std::size_t>(skin.skeleton) >= model.nodes.size()) throw InputError(file, where + ".skeleton", "no such node");
+  s.inverse_bind.assign(s.joints.size(), glm::dmat4(1.0));
+  if (skin.inverseBindMatrices >= 0) {
+    const std::vector<float> m = r.floats(skin.inverseBindMatrices, 16);
+    if (m.size() < 16 * s.joints.size()) {
+      throw InputError(file, where + ".inverseBindMatrices", "has " + std::to_string(m.size() / 16) + " matrices for " + std::to_string(s.joints.size()) + " joints");
+    }
+    for (std::size_t j = 0; j < s.joints.size(); ++j) s.inverse_bind[j] = glm::dmat4(glm::make_mat4(m.data() + 16 * j));  // column-major
+  }
+  return s;
+}
+
+// The joint influences of a skinned primitive: every JOINTS_n / WEIGHTS_n pair (n = 0, 1, ...).
+animation::SkinWeights read_influences(const Reader& r, const tinygltf::Primitive& prim, std::size_t nv, std::size_t joint_count,
+                                       const std::string& pwhere, const std::string& file) {
+  std::vector<std::vector<std::uint32_t>> joints;
+  std::vector<std::vector<float>> weights;
+  for (int set = 0;; ++set) {
+    const auto j_it = prim.attributes.find("JOINTS_" + std::to_string(set));
+    const auto w_it = prim.attributes.find("WEIGHTS_" + std::to_string(set));
+    if (j_it == prim.attributes.end() && w_it == prim.attributes.end()) break;
+    const std::string jwhere = pwhere + ".attributes.JOINTS_" + std::to_string(set);
+    if (j_it == prim.attributes.end() || w_it == prim.attributes.end()) throw InputError(file, jwhere, "JOINTS_n and WEIGHTS_n come in pairs");
+    if (r.count(j_it->second) != nv || r.count(w_it->second) != nv) throw InputError(file, jwhere, "count differs from POSITION's");
+    const std::vector<float> jf = r.floats(j_it->second, 4);
+    std::vector<std::uint32_t> ji(jf.size());
+    for (std::size_t k = 0; k < jf.size(); ++k) {
+      if (!(jf[k] >= 0.0f) || jf[k] != std::floor(jf[k]) || jf[k] >= static_cast<float>(joint_count)) {
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", static_cast<double>(jf[k]));
+        throw InputError(file, jwhere, std::string("joint ") + value + " is not one of the skin's " + std::to_string(joint_count) + " joints");
+      }
+      ji[k] = static_cast<std::uint32_t>(jf[k]);
+    }
+    joints.push_back(std::move(ji));
+    weights.push_back(r.floats(w_it->second, 4));
+  }
+  if (joints.empty()) throw InputError(file, pwhere + ".attributes", "a skinned mesh needs JOINTS_0 and WEIGHTS_0");
+  return animation::SkinWeights::from_sets(nv, joints, weights);
+}
+
+// Poses a skinned mesh (object-space bind vertices in `m`) with joint matrices `matrices`.
+void pose_skinned(renderer::Mesh& m, const GltfMotion::Skin& skin, const std::vector<glm::dmat4>& matrices) {
+  animation::SkinnedVertices v;
+  animation::skin(*skin.influences, matrices, skin.base_positions, skin.base_normals, skin.base_tangents, v);
+  m.positions = std::move(v.positions);
+  if (!v.normals.empty()) m.normals = std::move(v.normals);
+  if (!v.tangents.empty()) m.tangents = std::move(v.tangents);
+}
+
 }  // namespace
 
 void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
@@ -263,11 +346,12 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     throw InputError(name, "", "cannot load glTF: " + (err.empty() ? std::string("unknown error") : err));
   }
   for (const std::string& req : model.extensionsRequired) {
-    if (!kUnderstood.count(req)) throw InputError(name, "extensionsRequired", "unsupported required extension " + req);
+    if (!extension_implemented(req)) throw InputError(name, "extensionsRequired", "unsupported required extension " + req);
   }
   const Reader r(model, name);
 
   GltfScene out;
+  out.warnings = coverage_warnings(model);
   // Textures are built on first use, decoded as sRGB (colour) or linear (data), and shared.
   std::vector<int> texture_slot[2] = {std::vector<int>(model.textures.size(), -2), std::vector<int>(model.textures.size(), -2)};
   auto texture = [&](int index, bool srgb) -> int {
@@ -341,6 +425,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
                      : m.alphaMode == "BLEND" ? renderer::Material::Alpha::kBlend
                                               : renderer::Material::Alpha::kOpaque;
     mat.alpha_cutoff = static_cast<float>(m.alphaCutoff);
+    mat.double_sided = m.doubleSided;
     mat.metallic = static_cast<float>(std::clamp(m.pbrMetallicRoughness.metallicFactor, 0.0, 1.0));
     mat.roughness = static_cast<float>(std::clamp(m.pbrMetallicRoughness.roughnessFactor, 0.0, 1.0));
     mat.specular = 1.0f;  // glTF's dielectric: F0 = 0.04
@@ -362,7 +447,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     out.desc.materials.push_back(mat);
   }
   const auto default_material = static_cast<std::uint32_t>(out.desc.materials.size());
-  out.desc.materials.push_back(renderer::Material{.base_color = glm::vec3(1.0f), .metallic = 1.0f, .roughness = 1.0f, .specular = 1.0f});
+  out.desc.materials.push_back(renderer::Material{.base_color = glm::vec3(1.0f), .metallic = 1.0f, .roughness = 1.0f, .specular = 1.0f, .double_sided = false});
 
   // Which scene.
   int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
@@ -484,6 +569,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     }
   }
 
+  std::vector<glm::dmat4> rest_world;  // every node at rest, computed when a skin needs it
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   // Depth-first walk with an explicit stack (cycles are rejected).
   struct Item {
@@ -501,7 +587,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       todo.pop_back();
       if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || depth > 1000) continue;  // reported below
       const tinygltf::Node& n = model.nodes[static_cast<std::size_t>(ni)];
-      if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < use_count.size() && n.weights.empty()) ++use_count[static_cast<std::size_t>(n.mesh)];
+      if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < use_count.size() && n.weights.empty() && n.skin < 0) ++use_count[static_cast<std::size_t>(n.mesh)];
       for (int c : n.children) todo.push_back({c, depth + 1});
     }
   }
@@ -564,7 +650,17 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     // prototype of their own when their weights are animated.
     const bool node_moves = dynamic[static_cast<std::size_t>(item.node)] != 0;
     const bool node_morphs = morphs[static_cast<std::size_t>(item.node)] != 0;
-    const bool instanced = (use_count[static_cast<std::size_t>(node.mesh)] > 1 && node.weights.empty()) || node_moves || node_morphs;
+    // A skinned mesh is baked in world space, posed by its joints (the node's transform is
+    // ignored, as glTF says): never an instance.
+    const bool skinned = node.skin >= 0;
+    const bool instanced = !skinned && ((use_count[static_cast<std::size_t>(node.mesh)] > 1 && node.weights.empty()) || node_moves || node_morphs);
+    std::optional<SkinSpec> skin_spec;
+    bool skin_animated = node_morphs;
+    if (skinned) {
+      skin_spec = read_skin(r, model, node.skin, name);
+      for (int j : skin_spec->joints) skin_animated |= dynamic[static_cast<std::size_t>(j)] != 0;
+      if (rest_world.empty()) rest_world = motion.rest_transforms();
+    }
     auto bind_instance = [&] {
       if (node_moves || node_morphs) motion.instances.push_back({static_cast<std::uint32_t>(out.desc.instances.size() - 1), item.node});
     };
@@ -575,7 +671,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       }
       continue;
     }
-    const glm::dmat4 xf = instanced ? glm::dmat4(1.0) : world;
+    const glm::dmat4 xf = instanced || skinned ? glm::dmat4(1.0) : world;
     const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(xf));
     const bool flip = glm::determinant(glm::dmat3(xf)) < 0.0;
     for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
@@ -607,10 +703,12 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
         if (r.count(t_it->second) != nv) throw InputError(name, pwhere + ".attributes.TEXCOORD_" + std::to_string(set), "count differs from POSITION's");
         uv[set] = r.floats(t_it->second, 2);
       }
+      std::vector<glm::vec4> colors;
+      if (const auto c_it = prim.attributes.find("COLOR_0"); c_it != prim.attributes.end()) colors = read_colors(r, c_it->second, nv, pwhere, name);
       // Morph targets: the default weights are baked into the rest state; animated nodes also
       // keep base and deltas (evaluated per frame).
       GltfMotion::Morph morph;
-      const bool keep_morph = node_morphs || (!instanced && !prim.targets.empty());
+      const bool keep_morph = node_morphs || (!instanced && !skinned && !prim.targets.empty());
       if (keep_morph) {
         morph.node = item.node;
         morph.animated = node_morphs;
@@ -671,6 +769,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
         const glm::dvec4 p = xf * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0);
         m.positions[k] = glm::vec3(p);
       }
+      m.colors = std::move(colors);
       for (int set = 0; set < 2; ++set) {
         if (uv[set].empty()) continue;
         std::vector<glm::vec2>& dst = set == 0 ? m.uv0 : m.uv1;
@@ -713,7 +812,26 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       const renderer::TextureRef& nmap = out.desc.materials[m.material].normal_map;
       if (m.tangents.empty() && nmap.texture >= 0) renderer::generate_tangents(m, nmap);
       m.prototype = instanced;
-      if (keep_morph) {
+      if (skinned) {
+        GltfMotion::Skin skin;
+        skin.mesh = static_cast<std::uint32_t>(out.desc.meshes.size());
+        skin.node = item.node;
+        skin.joints = skin_spec->joints;
+        skin.inverse_bind = skin_spec->inverse_bind;
+        skin.influences = std::make_shared<const animation::SkinWeights>(read_influences(r, prim, nv, skin.joints.size(), pwhere, name));
+        skin.base_positions = m.positions;
+        skin.base_normals = m.normals;
+        skin.base_tangents = m.tangents;
+        if (keep_morph) {  // animated weights: morph (from the base without default weights), then skin
+          skin.base_positions = std::move(morph.base_positions);
+          if (!morph.base_normals.empty()) skin.base_normals = std::move(morph.base_normals);
+          skin.position_deltas = std::move(morph.position_deltas);
+          skin.normal_deltas = std::move(morph.normal_deltas);
+        }
+        skin.animated = skin_animated;
+        pose_skinned(m, skin, skin.matrices(rest_world));
+        motion.skins.push_back(std::move(skin));
+      } else if (keep_morph) {
         morph.mesh = static_cast<std::uint32_t>(out.desc.meshes.size());
         motion.morphs.push_back(std::move(morph));
       }
@@ -752,6 +870,9 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     out.bounds_min = lo;
     out.bounds_max = hi;
   }
+  // Each warning once per file, in first-seen order.
+  std::set<std::string> seen;
+  std::erase_if(out.warnings, [&](const std::string& w) { return !seen.insert(w).second; });
   return out;
 }
 

@@ -7,7 +7,7 @@
 // Geometry: every mesh primitive of mode TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN, indexed or
 // not (any index component type), attributes of any component type (normalised integers
 // included) and sparse accessors; POINTS and LINES primitives are skipped (counted in
-// `skipped_primitives`). Nodes of the chosen scene are walked with their TRS or matrix
+// `skipped_primitives`, named in a warning). Nodes of the chosen scene are walked with their TRS or matrix
 // transforms; a node with a negative determinant flips the triangles' winding. A mesh used by
 // several nodes (without node morph weights) becomes object-space prototype meshes placed by
 // renderer::Instance entries (Embree instances, one BVH shared); a mesh used once is baked into
@@ -23,8 +23,19 @@
 // maps; MIP-mapped, the sampler's wrap modes, TEXCOORD_0 or _1; KHR_texture_transform per map
 // (renderer::TextureRef); TANGENT attributes, else generated tangents for normal maps. Alpha modes:
 // OPAQUE, MASK (alphaCutoff) and BLEND (stochastic transparency) on base colour alpha x
-// texture alpha (see renderer::Material); every surface is double-sided. A primitive without
-// material gets glTF's default (white rough metal). A texture whose image is missing or cannot
+// texture alpha x COLOR_0 alpha (see renderer::Material); doubleSided false culls back faces
+// (Material::double_sided). COLOR_0 (VEC3 / VEC4, float or normalised ubyte / ushort) becomes
+// Mesh::colors. A primitive without material gets glTF's default (white rough metal,
+// single-sided).
+// Skins: a node with `skin` bakes its mesh in world space, posed by linear blend skinning of
+// every JOINTS_n / WEIGHTS_n set (animation/skinning.h) with the joints' world matrices at
+// rest; GltfMotion::skins keeps the bind vertices so animated joints pose it per frame (the
+// node's own transform is ignored, as glTF says). Errors: joints or skeleton naming no node,
+// joint values past the skin's joints, unpaired JOINTS_n / WEIGHTS_n, too few inverse bind
+// matrices.
+// Warnings (GltfScene::warnings, each once): unimplemented extensions, ignored attributes and
+// primitive modes (scenes/gltf_coverage.h).
+// Before tinygltf parses the JSON, scenes/gltf_preflight.h checks buffer views and offsets. A texture whose image is missing or cannot
 // be decoded adds a warning and falls back to the factor alone.
 // Cameras: perspective and orthographic camera nodes are listed with their world transforms.
 // Lights: KHR_lights_punctual point, spot and directional lights at their nodes' world

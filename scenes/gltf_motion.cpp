@@ -48,4 +48,21 @@ std::vector<glm::dmat4> GltfMotion::world_transforms(double t, std::vector<std::
   return world;
 }
 
+std::vector<glm::dmat4> GltfMotion::rest_transforms() const {
+  GltfMotion still;
+  still.root = root;
+  still.nodes = nodes;
+  return still.world_transforms(0.0);
+}
+
+std::vector<glm::dmat4> GltfMotion::Skin::matrices(const std::vector<glm::dmat4>& world) const {
+  std::vector<glm::dmat4> m(joints.size() + 1, glm::dmat4(1.0));
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const auto n = static_cast<std::size_t>(joints[j]);
+    if (n < world.size()) m[j] = world[n] * inverse_bind[j];
+  }
+  if (static_cast<std::size_t>(node) < world.size()) m.back() = world[static_cast<std::size_t>(node)];
+  return m;
+}
+
 }  // namespace scenes

@@ -13,12 +13,14 @@
 #pragma once
 
 #include "animation/keyframes.h"
+#include "animation/skinning.h"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -51,6 +53,25 @@ struct GltfMotion {
     std::vector<glm::vec3> base_positions, base_normals;
     std::vector<std::vector<glm::vec3>> position_deltas, normal_deltas;  // per target (may be empty)
   };
+  // A skinned mesh (glTF skin; index into SceneDesc::meshes, baked in world space): its bind
+  // vertices in the mesh's object space (default morph weights applied), moved per vertex by
+  // sum_k w_k world(joint_k) x inverse_bind_k (animation/skinning.h). The node's own transform
+  // is ignored, as glTF says; a vertex without weights follows the node's world matrix. With
+  // animated morph weights, the deltas are added first (morph, then skin). Listed for every
+  // skinned mesh; `animated` when a joint (or an ancestor of one) moves or the weights change.
+  struct Skin {
+    std::uint32_t mesh = 0;
+    int node = 0;                          // the node holding mesh and skin
+    std::vector<int> joints;               // node index per joint slot
+    std::vector<glm::dmat4> inverse_bind;  // per joint slot (identity when the file has none)
+    std::shared_ptr<const animation::SkinWeights> influences;
+    std::vector<glm::vec3> base_positions, base_normals;
+    std::vector<glm::vec4> base_tangents;
+    std::vector<std::vector<glm::vec3>> position_deltas, normal_deltas;  // only when the weights are animated
+    bool animated = false;
+    // Joint matrices for world transforms `world` (world_transforms()), the fallback last.
+    std::vector<glm::dmat4> matrices(const std::vector<glm::dmat4>& world) const;
+  };
   struct Binding {
     std::uint32_t index = 0;  // instance, light or camera index
     int node = 0;
@@ -63,9 +84,12 @@ struct GltfMotion {
   double start = 0.0, end = 0.0;        // earliest and latest key time of the selected channels
   std::vector<Binding> instances, lights, cameras;
   std::vector<Morph> morphs;
+  std::vector<Skin> skins;
   // For lights: the light's own direction in its node's frame is -z.
 
   bool animated() const { return !channels.empty(); }
+  // World matrix of every node with no animation applied (the file's TRS / matrices).
+  std::vector<glm::dmat4> rest_transforms() const;
   // World matrix of every node at time t; weights (if non-null) gets every node's morph weights.
   std::vector<glm::dmat4> world_transforms(double t, std::vector<std::vector<double>>* weights = nullptr) const;
 };

@@ -253,7 +253,7 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
     const renderer::Material& src = scene.materials[mi];
     tinygltf::Material m;
     m.name = "material" + std::to_string(mi);
-    m.doubleSided = true;
+    m.doubleSided = src.double_sided;
     m.pbrMetallicRoughness.baseColorFactor = {src.base_color.r, src.base_color.g, src.base_color.b, src.base_alpha};
     m.pbrMetallicRoughness.metallicFactor = src.metallic;
     m.pbrMetallicRoughness.roughnessFactor = src.roughness;
@@ -330,6 +330,11 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
       flat.clear();
       for (const glm::vec2& p : uv) flat.insert(flat.end(), {p.x, p.y});
       prim.attributes["TEXCOORD_" + std::to_string(set)] = buffers.floats(flat, 2, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    }
+    if (src.colors.size() == nv) {
+      flat.clear();
+      for (const glm::vec4& c : src.colors) flat.insert(flat.end(), {c.r, c.g, c.b, c.a});
+      prim.attributes["COLOR_0"] = buffers.floats(flat, 4, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
     }
     std::vector<std::uint32_t> idx;
     idx.reserve(tris.size() * 3);

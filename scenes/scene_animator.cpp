@@ -31,6 +31,7 @@ void SceneAnimator::add_file(GltfMotion motion, std::vector<GltfCamera> cameras,
   for (GltfMotion::Binding& b : motion.instances) b.index += instance_base;
   for (GltfMotion::Binding& b : motion.lights) b.index += light_base;
   for (GltfMotion::Morph& m : motion.morphs) m.mesh += mesh_base;
+  for (GltfMotion::Skin& k : motion.skins) k.mesh += mesh_base;
   parts_.push_back({std::move(motion), std::move(cameras)});
 }
 
@@ -62,6 +63,9 @@ void SceneAnimator::mark_dynamic(renderer::SceneDesc& desc) const {
     for (const GltfMotion::Morph& m : p.motion.morphs) {
       if (m.animated && m.mesh < desc.meshes.size()) desc.meshes[m.mesh].dynamic = true;
     }
+    for (const GltfMotion::Skin& k : p.motion.skins) {
+      if (k.animated && k.mesh < desc.meshes.size()) desc.meshes[k.mesh].dynamic = true;
+    }
   }
   for (const Deformed& d : deformed_) {
     if (d.mesh < desc.meshes.size()) desc.meshes[d.mesh].dynamic = true;
@@ -73,7 +77,12 @@ SceneAnimator::State SceneAnimator::state_at(double t) const {
   for (const Part& p : parts_) {
     if (p.motion.animated()) add_state(p.motion, t, s);
   }
-  for (const Deformed& d : deformed_) s.meshes.push_back(deform_at(d, t));
+  for (const Deformed& d : deformed_) {
+    // Deformers apply after skinning: a skinned mesh's posed vertices are their input.
+    auto posed = std::find_if(s.meshes.begin(), s.meshes.end(), [&](const State::Vertices& v) { return v.mesh == d.mesh; });
+    if (posed != s.meshes.end()) *posed = deform_at(d, t, &*posed);
+    else s.meshes.push_back(deform_at(d, t, nullptr));
+  }
   return s;
 }
 
@@ -94,9 +103,13 @@ std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEn
   std::map<std::pair<std::size_t, std::size_t>, animation::Box> mesh_box;  // (entry, mesh) -> box
   std::vector<std::vector<std::size_t>> per_mesh(rest.meshes.size());  // entry indices, in order
   std::vector<const GltfMotion::Morph*> morph_of(rest.meshes.size(), nullptr);
-  for (const Part& p : parts_)
+  std::vector<char> skinned(rest.meshes.size(), 0);  // 1 posed by a skin at rest, 2 by an animated one
+  for (const Part& p : parts_) {
     for (const GltfMotion::Morph& m : p.motion.morphs)
       if (!m.animated && m.mesh < morph_of.size()) morph_of[m.mesh] = &m;
+    for (const GltfMotion::Skin& k : p.motion.skins)
+      if (k.mesh < skinned.size()) skinned[k.mesh] = k.animated ? 2 : 1;
+  }
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const DeformEntry& d = entries[e];
     std::vector<std::size_t> hit;
@@ -104,7 +117,7 @@ std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEn
     std::size_t skipped = 0;
     for (std::size_t i = 0; i < rest.meshes.size(); ++i) {
       if (!matches(rest.meshes[i], d.target)) continue;
-      if (rest.meshes[i].prototype || rest.meshes[i].dynamic) {
+      if (rest.meshes[i].prototype || (rest.meshes[i].dynamic && !skinned[i])) {
         instanced |= d.target != "*";
         ++skipped;
         continue;
@@ -130,6 +143,9 @@ std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEn
     }
     if (d.is_blend) {
       for (std::size_t i : hit) {
+        if (skinned[i]) {
+          throw InputError(file, d.where + "/target", "mesh \"" + rest.meshes[i].name + "\" is skinned; blend its morph targets through the glTF file's weights (deformers do apply after skinning)");
+        }
         const GltfMotion::Morph* m = morph_of[i];
         int max_shape = -1;
         for (int sh : d.shapes) max_shape = std::max(max_shape, sh);
@@ -172,12 +188,12 @@ std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEn
     if (morph_of[i]) d.morph = std::make_shared<const GltfMotion::Morph>(*morph_of[i]);
     bool animated = false;
     for (std::size_t e : d.entries) animated |= entries_[e].is_blend ? entries_[e].weights.animated() : entries_[e].spec.animated();
-    if (animated) {
+    if (animated || skinned[i] == 2) {  // an animated skin poses it every frame: deformed after that
       rest.meshes[i].dynamic = true;
       deformed_.push_back(std::move(d));
     } else {
       // Constant in time: deform once; the mesh stays static.
-      State::Vertices v = deform_at(d, 0.0);
+      State::Vertices v = deform_at(d, 0.0, nullptr);
       rest.meshes[i].positions = std::move(v.positions);
       if (!v.normals.empty()) rest.meshes[i].normals = std::move(v.normals);
     }
@@ -185,11 +201,15 @@ std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEn
   return warnings;
 }
 
-SceneAnimator::State::Vertices SceneAnimator::deform_at(const Deformed& d, double t) const {
+SceneAnimator::State::Vertices SceneAnimator::deform_at(const Deformed& d, double t, const State::Vertices* input) const {
   State::Vertices v;
-  v.mesh = d.mesh;
-  v.positions = d.rest_positions;
-  v.normals = d.rest_normals;
+  if (input) {
+    v = *input;
+  } else {
+    v.mesh = d.mesh;
+    v.positions = d.rest_positions;
+    v.normals = d.rest_normals;
+  }
   // Blends first (on the base shape: the affine combination of base and targets), then the
   // deformers in list order, in world space.
   for (std::size_t e : d.entries) {
@@ -229,6 +249,32 @@ SceneAnimator::State::Vertices SceneAnimator::deform_at(const Deformed& d, doubl
   return v;
 }
 
+SceneAnimator::State::Vertices SceneAnimator::pose(const GltfMotion::Skin& k, const std::vector<glm::dmat4>& world,
+                                                    const std::vector<std::vector<double>>& weights) const {
+  // Morph first (animated weights), then skin; chunks in parallel, each vertex a pure function
+  // of its inputs.
+  std::vector<glm::vec3> positions = k.base_positions, normals = k.base_normals;
+  const std::vector<double>& w = weights[static_cast<std::size_t>(k.node)];
+  for (std::size_t i = 0; i < w.size() && i < k.position_deltas.size(); ++i) {
+    const auto wi = static_cast<float>(w[i]);
+    if (wi == 0.0f) continue;
+    for (std::size_t j = 0; j < k.position_deltas[i].size() && j < positions.size(); ++j) positions[j] += wi * k.position_deltas[i][j];
+    if (i < k.normal_deltas.size())
+      for (std::size_t j = 0; j < k.normal_deltas[i].size() && j < normals.size(); ++j) normals[j] += wi * k.normal_deltas[i][j];
+  }
+  const std::vector<glm::dmat4> m = k.matrices(world);
+  animation::SkinnedVertices out;
+  const std::size_t n = positions.size();
+  out.positions.resize(n);
+  out.normals.resize(normals.empty() ? 0 : n);
+  out.tangents.resize(k.base_tangents.empty() ? 0 : n);
+  constexpr std::size_t kChunk = 4096;
+  tbb::parallel_for(std::size_t{0}, (n + kChunk - 1) / kChunk, [&](std::size_t c) {
+    animation::skin_range(*k.influences, m, positions, normals, k.base_tangents, c * kChunk, std::min(n, (c + 1) * kChunk), out);
+  });
+  return {k.mesh, std::move(out.positions), std::move(out.normals), std::move(out.tangents)};
+}
+
 void SceneAnimator::add_state(const GltfMotion& motion, double t, State& s) const {
   std::vector<std::vector<double>> weights;
   const std::vector<glm::dmat4> world = motion.world_transforms(t, &weights);
@@ -254,6 +300,9 @@ void SceneAnimator::add_state(const GltfMotion& motion, double t, State& s) cons
     }
     s.meshes.push_back(std::move(v));
   }
+  for (const GltfMotion::Skin& k : motion.skins) {
+    if (k.animated) s.meshes.push_back(pose(k, world, weights));
+  }
   if (!motion.lights.empty()) {
     if (!s.lights_changed) s.lights = rest_lights_;
     for (const GltfMotion::Binding& b : motion.lights) {
@@ -275,6 +324,7 @@ void SceneAnimator::evaluate(double t, renderer::SceneDesc& desc) const {
     if (v.mesh >= desc.meshes.size()) continue;
     desc.meshes[v.mesh].positions = std::move(v.positions);
     if (!v.normals.empty()) desc.meshes[v.mesh].normals = std::move(v.normals);
+    if (!v.tangents.empty()) desc.meshes[v.mesh].tangents = std::move(v.tangents);
   }
   if (s.lights_changed) desc.lights = s.lights;
 }
@@ -282,7 +332,7 @@ void SceneAnimator::evaluate(double t, renderer::SceneDesc& desc) const {
 renderer::UpdateStats SceneAnimator::apply(double t, renderer::RayScene& scene) const {
   const State s = state_at(t);
   for (const auto& [k, m] : s.instances) scene.set_instance_transform(k, m);
-  for (const State::Vertices& v : s.meshes) scene.set_mesh_vertices(v.mesh, v.positions, v.normals);
+  for (const State::Vertices& v : s.meshes) scene.set_mesh_vertices(v.mesh, v.positions, v.normals, v.tangents);
   if (s.lights_changed) scene.set_lights(s.lights);
   return scene.commit();
 }

@@ -8,7 +8,8 @@
 //
 // What changes per frame: instance transforms of animated nodes, the vertices of meshes whose
 // morph weights are animated (base + sum_i w_i delta_i; normals likewise, then normalised;
-// tangents keep their rest values), the positions and directions of lights on animated nodes,
+// tangents keep their rest values), skinned meshes whose joints move (morph, then linear
+// blend skinning of positions, normals and tangents: animation/skinning.h), the positions and directions of lights on animated nodes,
 // and animated cameras (camera()). Everything else is never touched. Evaluation is a pure
 // function of t: rendering frames in any order or process gives the same scene.
 #pragma once
@@ -73,6 +74,7 @@ class SceneAnimator {
     struct Vertices {
       std::size_t mesh = 0;
       std::vector<glm::vec3> positions, normals;
+      std::vector<glm::vec4> tangents;  // skinned meshes only (others keep their rest tangents)
     };
     std::vector<Vertices> meshes;
     std::vector<renderer::Light> lights;
@@ -86,7 +88,9 @@ class SceneAnimator {
     std::shared_ptr<const GltfMotion::Morph> morph;  // for blends (a copy of the mesh's targets)
   };
   State state_at(double t) const;
-  State::Vertices deform_at(const Deformed& d, double t) const;
+  // d's mesh at t: its rest vertices (or `input`, the mesh as skinned at t) deformed.
+  State::Vertices deform_at(const Deformed& d, double t, const State::Vertices* input) const;
+  State::Vertices pose(const GltfMotion::Skin& k, const std::vector<glm::dmat4>& world, const std::vector<std::vector<double>>& weights) const;
   void add_state(const GltfMotion& motion, double t, State& s) const;
 
   struct Part {

@@ -13,20 +13,21 @@ flythrough_test(animation_tests
   SOURCES animation/curve_test.cpp animation/arc_length_test.cpp animation/timing_test.cpp
           animation/rotation_test.cpp animation/camera_rig_test.cpp animation/orientation_track_test.cpp
           animation/frames_test.cpp animation/keyframes_test.cpp animation/framing_metrics_test.cpp
-          animation/deform_test.cpp animation/blend_test.cpp animation/ffd2d_test.cpp animation/image_morph_test.cpp
+          animation/deform_test.cpp animation/blend_test.cpp animation/ffd2d_test.cpp animation/image_morph_test.cpp animation/skinning_test.cpp
   LIBS flythrough::animation)
 
 flythrough_test(renderer_tests
   SOURCES renderer/camera_test.cpp renderer/sampler_test.cpp renderer/integrator_test.cpp
           renderer/exr_writer_test.cpp renderer/contact_sheet_test.cpp renderer/texture_test.cpp renderer/shading_test.cpp renderer/sky_test.cpp
           renderer/mesh_ops_test.cpp renderer/plot_test.cpp renderer/frame_checksum_test.cpp renderer/ray_scene_update_test.cpp
+          renderer/surface_features_test.cpp
   LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO OpenEXR::OpenEXR TBB::tbb)
 
 flythrough_test(scenes_tests
   SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
           scenes/framing_variant_test.cpp scenes/gltf_animation_test.cpp scenes/deform_parse_test.cpp
           scenes/gltf_writer_test.cpp scenes/morph_lattice_test.cpp scenes/scene_deform_test.cpp scenes/gltf_primitives_test.cpp
-          scenes/gltf_hostile_test.cpp
+          scenes/gltf_hostile_test.cpp scenes/gltf_skin_test.cpp scenes/gltf_coverage_test.cpp
   LIBS flythrough::scenes flythrough::renderer TinyGLTF::TinyGLTF)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -87,8 +87,8 @@ TEST_F(Hostile, AnImageInABufferViewOutsideItsBufferIsNeverDecoded) {
   {
     std::ifstream in(file);
     std::string s((std::istreambuf_iterator<char>(in)), {});
-    s.replace(s.find(R"({"buffer": 0, "byteOffset": 40, "byteLength": 12}])"), 51,
-              R"({"buffer": 0, "byteOffset": 40, "byteLength": 12}, {"buffer": 0, "byteOffset": 4000000, "byteLength": 100}])");
+    const std::string last = R"({"buffer": 0, "byteOffset": 40, "byteLength": 12}])";
+    s.replace(s.find(last), last.size(), R"({"buffer": 0, "byteOffset": 40, "byteLength": 12}, {"buffer": 0, "byteOffset": 4000000, "byteLength": 100}])");
     std::ofstream(file) << s;
   }
   EXPECT_NE(refused_at(file).find("bufferViews[3]: bytes 4000000 + 100 run past"), std::string::npos);

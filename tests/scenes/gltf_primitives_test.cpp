@@ -128,6 +128,13 @@ TEST(GltfSamples, TriangleCountsMatchTheAccessors) {
     const std::string ext = entry.path().extension().string();
     if (ext != ".gltf" && ext != ".glb") continue;
     SCOPED_TRACE(entry.path().string());
+    {
+      // Compressed copies (Draco, meshopt) cannot be counted from tinygltf's accessors alone;
+      // their tests compare them with the uncompressed originals.
+      std::ifstream in(entry.path(), std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+      if (bytes.find("KHR_draco_mesh_compression") != std::string::npos || bytes.find("EXT_meshopt_compression") != std::string::npos) continue;
+    }
     tinygltf::Model m;
     tinygltf::TinyGLTF loader;
     std::string err, warn;

@@ -1,0 +1,27 @@
+// scenes/gltf_coverage.h (internal to scenes/): what the glTF loader implements, and one
+// warning for each thing a file uses that it does not.
+//
+//   if (!extension_implemented(name)) ...            // extensionsRequired: an InputError
+//   for (const std::string& w : coverage_warnings(model)) out.warnings.push_back(w);
+//
+// Warnings, each once per file, naming the first element that uses the feature and how many
+// more do:
+//   - every extensionsUsed entry (or extension found on a material, mesh or node) not
+//     implemented, with what is left out (e.g. transmission renders opaque);
+//   - every vertex attribute that is ignored (TEXCOORD_2 and up, COLOR_1 and up, custom
+//     "_NAME" attributes, JOINTS_n / WEIGHTS_n of meshes no skinned node uses) and morph-target
+//     attributes other than POSITION and NORMAL;
+//   - primitive modes that are not rendered (POINTS, LINES, LINE_LOOP, LINE_STRIP).
+#pragma once
+
+#include <tiny_gltf.h>
+
+#include <string>
+#include <vector>
+
+namespace scenes {
+
+bool extension_implemented(const std::string& name);
+std::vector<std::string> coverage_warnings(const tinygltf::Model& model);
+
+}  // namespace scenes
