@@ -33,7 +33,21 @@ constexpr std::uint32_t kDimSky = 4;    // 4, 5 (sample index: camera sample * s
 float fract(float x) { return x - std::floor(x); }
 
 // What the shading pass keeps per camera sample that hit something.
+constexpr int kSeeThroughLayers = 8;  // camera-ray layers through transmissive surfaces
+
+// What a camera ray sees straight through a transmissive hit (the approximation of `direct`
+// and `preview`: no refraction and no reflection, the glass part tinted by the base colour
+// and the Fresnel transmittance at the view angle), and the weight of its own surface.
+glm::vec3 see_through(const SurfacePoint& sp, const glm::vec3& dir, float& surface) {
+  const float a_g = glass_weight(sp);
+  surface = 1.0f - a_g;
+  if (!(a_g > 0.0f)) return glm::vec3(0.0f);
+  const float f = sp.material->ior == 1.0f ? 0.0f : dielectric_fresnel(glm::dot(sp.ns, -dir), sp.front ? sp.material->ior : 1.0f / sp.material->ior);
+  return a_g * (1.0f - f) * sp.albedo;
+}
+
 struct Shade {
+  glm::vec3 weight{1.0f};  // what reaches the camera of this surface's light (< 1 behind glass)
   int pixel = 0;        // index within the tile
   std::uint32_t lights = 0;  // light rays traced for this sample (their contributions in light_value)
   float occlusion = 1.0f;  // ambient occlusion map: scales the sky light
@@ -43,7 +57,10 @@ struct Shade {
 
 struct Scratch {
   TileFilm film;
-  std::vector<RayHit> camera;
+  std::vector<RayHit> camera, behind;          // camera rays of this layer and the next
+  std::vector<int> camera_pixel, behind_pixel;  // their pixels within the tile
+  std::vector<glm::vec3> camera_weight, behind_weight;
+  std::vector<glm::vec3> shadow_value, sky_value, light_transmit;  // shadow rays' transmittance
   std::vector<Shade> shade;
   std::vector<Ray> shadow;
   std::vector<Ray> sky;
@@ -118,34 +135,61 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
       scene.intersect(s.camera, /*coherent=*/true);
       count.camera_rays += static_cast<std::uint64_t>(n);
 
-      // 2. Shade hits; build shadow and sky rays. Misses see the background.
+      // 2. Shade hits; build shadow and sky rays. Misses see the background. Transmissive
+      // hits also send the camera ray on behind them (see_through), layer by layer.
       s.shade.clear();
       s.shadow.clear();
       s.sky.clear();
       s.light.clear();
       s.light_value.clear();
-      for (int k = 0; k < n; ++k) {
-        const RayHit& r = s.camera[static_cast<std::size_t>(k)];
+      s.camera_pixel.resize(static_cast<std::size_t>(n));
+      for (int k = 0; k < n; ++k) s.camera_pixel[static_cast<std::size_t>(k)] = k;
+      s.camera_weight.assign(static_cast<std::size_t>(n), glm::vec3(1.0f));
+      for (int layer = 0; !s.camera.empty(); ++layer) {
+      if (layer > 0) {
+        scene.intersect(s.camera, /*coherent=*/false);
+        count.camera_rays += s.camera.size();
+      }
+      s.behind.clear();
+      s.behind_pixel.clear();
+      s.behind_weight.clear();
+      for (std::size_t c = 0; c < s.camera.size(); ++c) {
+        const int k = s.camera_pixel[c];
+        const glm::vec3 w = s.camera_weight[c];
+        const RayHit& r = s.camera[c];
         const glm::vec3 dir = r.ray.direction;
         if (r.hit.geom_id == kNoHit) {
-          film.sum[static_cast<std::size_t>(k)] += background_radiance(desc.sky, desc.sun, dir);
+          film.sum[static_cast<std::size_t>(k)] += w * background_radiance(desc.sky, desc.sun, dir);
           continue;
         }
         const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f, pixel_size);
         const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin;
-        film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, ns,
-                         sp.albedo);
+        if (layer == 0) {
+          film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, ns, sp.albedo);
+        }
+        float surface = 1.0f;
+        const glm::vec3 through = see_through(sp, dir, surface);
+        if (through != glm::vec3(0.0f) && layer + 1 < kSeeThroughLayers) {
+          RayHit next{};
+          next.ray.origin = sp.origin_back;
+          next.ray.direction = dir;
+          next.ray.tfar = kInf;
+          s.behind.push_back(next);
+          s.behind_pixel.push_back(k);
+          s.behind_weight.push_back(w * through);
+        }
         const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
         const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
 
         Shade sh;
+        sh.weight = w * surface;
         sh.pixel = k;
         sh.albedo = sp.albedo;
         sh.occlusion = sp.occlusion;
-        film.sum[static_cast<std::size_t>(k)] += sp.emission;
+        film.sum[static_cast<std::size_t>(k)] += w * sp.emission;
         if (settings.integrator == Integrator::kPreview) {
           // Headlight: no secondary rays; enough to check framing.
-          film.sum[static_cast<std::size_t>(k)] += sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir)));
+          film.sum[static_cast<std::size_t>(k)] += sh.weight * (sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir))));
           continue;
         }
         const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
@@ -185,32 +229,41 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         }
         s.shade.push_back(sh);
       }
+      s.camera.swap(s.behind);
+      s.camera_pixel.swap(s.behind_pixel);
+      s.camera_weight.swap(s.behind_weight);
+      }
 
-      // 3. Shadow rays (coherent: all towards the sun) and sky rays (incoherent).
-      scene.occluded(s.shadow, /*coherent=*/true);
-      scene.occluded(s.sky, /*coherent=*/false);
-      scene.occluded(s.light, /*coherent=*/true);
-      count.shadow_rays += s.shadow.size() + s.light.size();
-      count.sky_rays += s.sky.size();
+      // 3. Shadow rays (coherent: all towards the sun) and sky rays (incoherent); thin glass
+      // lets them through, attenuated (shadow_transmittance).
+      s.shadow_value.assign(s.shadow.size(), glm::vec3(1.0f));
+      s.sky_value.assign(s.sky.size(), glm::vec3(1.0f));
+      s.light_transmit.assign(s.light.size(), glm::vec3(1.0f));
+      FrameStats sky_count;
+      shadow_transmittance(scene, s.shadow, s.shadow_value, /*coherent=*/true, count);
+      shadow_transmittance(scene, s.sky, s.sky_value, /*coherent=*/false, sky_count);
+      shadow_transmittance(scene, s.light, s.light_transmit, /*coherent=*/true, count);
+      count.sky_rays += sky_count.shadow_rays;
 
       // 4. Accumulate in a fixed order.
       std::size_t shadow_i = 0, sky_i = 0, light_i = 0;
       for (const Shade& sh : s.shade) {
         glm::vec3 l(0.0f);
         if (sh.sun_cos > 0.0f) {
-          const Ray& r = s.shadow[shadow_i++];
-          if (r.tfar >= 0.0f) l += desc.sun.irradiance * (sh.sun_cos / kPi);
+          const Ray& r = s.shadow[shadow_i];
+          if (r.tfar >= 0.0f) l += s.shadow_value[shadow_i] * (desc.sun.irradiance * (sh.sun_cos / kPi));
+          ++shadow_i;
         }
         glm::vec3 sky_sum(0.0f);
-        for (int j = 0; j < sky_n; ++j) {
-          const Ray& r = s.sky[sky_i++];
-          if (r.tfar >= 0.0f) sky_sum += sky_radiance(desc.sky, desc.sun, r.direction);
+        for (int j = 0; j < sky_n; ++j, ++sky_i) {
+          const Ray& r = s.sky[sky_i];
+          if (r.tfar >= 0.0f) sky_sum += s.sky_value[sky_i] * sky_radiance(desc.sky, desc.sun, r.direction);
         }
         if (sky_n > 0) l += sh.occlusion * sky_sum / static_cast<float>(sky_n);
         for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
-          if (s.light[light_i].tfar >= 0.0f) l += s.light_value[light_i];
+          if (s.light[light_i].tfar >= 0.0f) l += s.light_transmit[light_i] * s.light_value[light_i];
         }
-        film.sum[static_cast<std::size_t>(sh.pixel)] += sh.albedo * l;
+        film.sum[static_cast<std::size_t>(sh.pixel)] += sh.weight * (sh.albedo * l);
       }
     }
 

@@ -5,6 +5,7 @@
 #include "renderer/sky.h"
 
 #include <glm/common.hpp>
+#include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <tbb/blocked_range.h>
@@ -25,12 +26,16 @@ constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::uint32_t kDimsPerBounce = 8;  // sun 2, sky 2, lobe 1, direction 2, roulette 1
 
+constexpr int kMaxPasses = 32;  // straight pass-throughs (thin glass) a path may make besides its bounces
+
 struct Path {
   glm::vec3 throughput{1.0f}, radiance{0.0f};
   glm::vec3 prev_normal{0.0f};
   float prev_pdf = 0.0f;  // solid-angle pdf of the BSDF sample that made the current ray
   float travelled = 0.0f;
   int pixel = 0;
+  int depth = 0;           // scattering events so far (pass-throughs do not count)
+  glm::vec3 sigma{0.0f};   // absorption (1/m) of the volume the ray travels in (0: none)
 };
 
 struct Pending {  // a next-event shadow ray's contribution, added when unoccluded
@@ -44,6 +49,7 @@ struct Scratch {
   std::vector<RayHit> rays;
   std::vector<Ray> shadow;
   std::vector<Pending> pending;
+  std::vector<glm::vec3> values;  // pending values times their shadow rays' transmittance
 };
 
 }  // namespace
@@ -96,8 +102,9 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           const RayHit& r = s.rays[i];
           const glm::vec3 dir = r.ray.direction;
           const auto pk = static_cast<std::size_t>(p.pixel);
+          if (p.sigma != glm::vec3(0.0f)) p.throughput *= glm::exp(-p.sigma * r.ray.tfar);  // Beer-Lambert inside a volume
           if (r.hit.geom_id == kNoHit) {
-            if (bounce == 0) {
+            if (p.depth == 0) {  // a camera ray (maybe through thin glass): sky and sun disc
               p.radiance += background_radiance(desc.sky, desc.sun, dir);
             } else {
               // The sky was also sampled by next-event estimation: MIS weight of the BSDF sample.
@@ -144,17 +151,20 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
               shadow_ray(wi, kInf, p.throughput * bsdf.eval(wi) * sky_radiance(desc.sky, desc.sun, wi) * (w / pdf_light));
             }
           }
-          // Continue the path.
-          bool alive = bounce < max_bounces;
+          // Continue the path: a scattering event, or a straight pass through thin glass (which
+          // keeps the MIS state of the last scattering vertex: it is no event).
+          const bool glass = glass_weight(sp) > 0.0f;
+          bool alive = p.depth < max_bounces || (glass && bounce < max_bounces + kMaxPasses);
           BsdfSample bs;
           if (alive) {
             bs = bsdf.sample(u(p, dim + 4), u(p, dim + 5), u(p, dim + 6));
-            alive = bs.pdf > 0.0f && glm::dot(sp.ng, bs.wi) > 0.0f;
+            const bool side_ok = bs.transmitted ? glm::dot(sp.ng, bs.wi) < 0.0f : glm::dot(sp.ng, bs.wi) > 0.0f;
+            alive = bs.pdf > 0.0f && side_ok && (bs.pass ? bounce < max_bounces + kMaxPasses : p.depth < max_bounces);
           }
           Path q = p;
           if (alive) {
             q.throughput *= bs.weight;
-            if (bounce >= 3) {
+            if (!bs.pass && p.depth >= 3) {
               const float survive = std::min(std::max({q.throughput.x, q.throughput.y, q.throughput.z}), 0.95f);
               if (!(u(p, dim + 7) < survive)) alive = false;
               else q.throughput /= survive;
@@ -163,11 +173,15 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           // Pending shadow contributions refer to path i of this bounce; radiance is settled
           // below, before paths are compacted.
           if (alive) {
-            q.prev_pdf = bs.pdf;
-            q.prev_normal = sp.ns;
+            if (!bs.pass) {
+              q.prev_pdf = bs.pdf;
+              q.prev_normal = sp.ns;
+              ++q.depth;
+              if (bs.transmitted) q.sigma = sp.front ? absorption(*sp.material) : glm::vec3(0.0f);  // entering or leaving a volume
+            }
             q.travelled = p.travelled + r.ray.tfar;
             RayHit nr{};
-            nr.ray.origin = sp.origin;
+            nr.ray.origin = bs.transmitted ? sp.origin_back : sp.origin;
             nr.ray.direction = bs.wi;
             nr.ray.tfar = kInf;
             next_rays.push_back(nr);
@@ -178,12 +192,13 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             next_rays.push_back(RayHit{});
           }
         }
-        scene.occluded(s.shadow, /*coherent=*/false);
-        count.shadow_rays += s.shadow.size();
+        s.values.resize(s.pending.size());
+        for (std::size_t j = 0; j < s.pending.size(); ++j) s.values[j] = s.pending[j].value;
+        shadow_transmittance(scene, s.shadow, s.values, /*coherent=*/false, count);
         // Settle NEE contributions onto this bounce's paths, in a fixed order.
         std::vector<glm::vec3> add(s.paths.size(), glm::vec3(0.0f));
         for (std::size_t j = 0; j < s.pending.size(); ++j) {
-          if (s.shadow[j].tfar >= 0.0f) add[static_cast<std::size_t>(s.pending[j].path)] += s.pending[j].value;
+          if (s.shadow[j].tfar >= 0.0f) add[static_cast<std::size_t>(s.pending[j].path)] += s.values[j];
         }
         // Map: path i of this bounce -> its continuation (if it hit something) in s.next.
         std::vector<Path> alive_paths;

@@ -9,6 +9,12 @@
 // disc; escaping bounce rays see the sky only (the sun is counted by next-event estimation)
 // with their MIS weight. Russian roulette from the fourth bounce (survival = max throughput,
 // at most 0.95); at most `max_bounces` bounces.
+// Glass (shading.h): refraction starts the next ray on the far side and, entering a volume
+// through its front, absorbs exp(-sigma d) over each segment inside until it leaves; a
+// pass-through of thin glass continues the ray unchanged and keeps the MIS state of the last
+// scattering vertex (it is no scattering event: it counts against max_bounces + 32 passes,
+// not against max_bounces). Next-event shadow rays pass thin glass, attenuated
+// (shadow_transmittance), and stop at anything else.
 #pragma once
 
 #include "renderer/integrator.h"

@@ -16,6 +16,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -71,11 +72,41 @@ struct Material {
   enum class Alpha : std::uint8_t { kOpaque, kMask, kBlend } alpha_mode = Alpha::kOpaque;
   float base_alpha = 1.0f;
   float alpha_cutoff = 0.5f;
+  // Layers of glTF's PBR extensions (path integrator; see shading.h for the model and for what
+  // `direct` and `preview` approximate). Defaults leave a material as above.
+  glm::vec3 specular_color{1.0f};  // KHR_materials_specular: dielectric F0 tint (F0 = min(f0(ior) x colour, 1) x specular)
+  TextureRef specular_map{};       // A: specular weight
+  TextureRef specular_color_map{};  // RGB (sRGB): specular colour
+  float ior = 1.5f;                // KHR_materials_ior, >= 1 (1: no reflection, no refraction)
+  float transmission = 0.0f;       // KHR_materials_transmission, [0, 1]: the dielectric part that transmits
+  TextureRef transmission_map{};   // R
+  // KHR_materials_volume: thickness 0 is thin-walled (light passes straight through, tinted by
+  // base colour); > 0 refracts into a closed volume absorbing sigma = -ln(colour) / distance per
+  // metre (Beer-Lambert; attenuation_distance infinite: clear).
+  float thickness = 0.0f;
+  TextureRef thickness_map{};      // G, multiplies `thickness`
+  glm::vec3 attenuation_color{1.0f};
+  float attenuation_distance = 0.0f;  // metres; 0: infinite (no absorption)
+  float clearcoat = 0.0f;             // KHR_materials_clearcoat: weight of a GGX coat (ior 1.5) over everything
+  TextureRef clearcoat_map{};         // R
+  float clearcoat_roughness = 0.0f;
+  TextureRef clearcoat_roughness_map{};  // G
+  TextureRef clearcoat_normal_map{};     // the coat's own normal map (else the interpolated vertex normal)
+  glm::vec3 sheen_color{0.0f};        // KHR_materials_sheen: Charlie sheen over the base (0: none)
+  TextureRef sheen_color_map{};       // RGB (sRGB)
+  float sheen_roughness = 0.0f;
+  TextureRef sheen_roughness_map{};   // A
   // false: back faces are not hit by any ray (camera, shadow, bounce): glTF's doubleSided false.
   // The front is the side from which a triangle's stored vertices run counter-clockwise, in the
   // mesh's own space (object space for prototypes: an instance's mirroring transform keeps
   // the front, as glTF's determinant rule says; baked meshes were re-wound by the loader).
   bool double_sided = true;
+
+  // Every texture reference of the material (e.g. to shift texture indices when scenes merge).
+  std::array<TextureRef*, 14> maps() {
+    return {&base_color_map, &metallic_roughness_map, &normal_map, &occlusion_map, &emissive_map, &specular_map, &specular_color_map,
+            &transmission_map, &thickness_map, &clearcoat_map, &clearcoat_roughness_map, &sheen_color_map, &sheen_roughness_map, &clearcoat_normal_map};
+  }
 };
 
 // A triangle mesh in world space. normals are optional (empty: flat shading from the geometric

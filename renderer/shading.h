@@ -1,11 +1,27 @@
 // renderer/shading.h (internal to renderer/): what the integrators share about a hit point,
 // sampling helpers, and the glTF-style metallic-roughness BSDF.
 //
-// BSDF (used by `path`): f = (1 - metallic) (1 - F) base / pi + D G F / (4 |n.wo| |n.wi|) with
-// GGX D (alpha = roughness^2), separable Smith G, Schlick F with F0 = mix(0.04 specular, base,
-// metallic) and F90 = mix(specular, 1, metallic) (specular 0 and metallic 0: pure Lambert).
-// Sampling picks the specular lobe (GGX normal sampling) with a Fresnel-based probability,
-// else a cosine lobe; pdf() is the one-sample mixture of both, so weights are exact.
+// BSDF (used by `path`), glTF's layering of its PBR extensions:
+//   f = coat + (1 - clearcoat F_c(n_c.wo)) [sheen + (1 - max(sheen) E_s(n.wo)) base]
+//   base = a_o opaque + a_g glass, a_g = (1 - metallic) transmission, a_o = 1 - a_g
+//   opaque = (1 - m') (1 - F) base / pi + D G F / (4 |n.wo| |n.wi|), m' = metallic / a_o
+// with GGX D (alpha = roughness^2, roughness >= 0.03), separable Smith G, Schlick F with
+// F0 = mix(min(f0(ior) specular_color, 1) specular, base, m'), F90 = mix(specular, 1, m'),
+// f0(ior) = ((ior - 1) / (ior + 1))^2 (0.04 at 1.5; specular 0 and metallic 0: pure Lambert).
+// coat: GGX (alpha = clearcoat_roughness^2) on the coat normal, Schlick F_c with F0 = 0.04.
+// sheen: Charlie D (alpha = sheen_roughness^2) with Ashikhmin's visibility, times sheen_color;
+// E_s is its directional albedo (a table integrated once), so sheen never adds energy.
+// glass (KHR_materials_transmission): a rough dielectric with the exact Fresnel factor F_x of
+// the ior (total internal reflection included; KHR_materials_specular does not change it):
+//   volumetric (thickness > 0): GGX reflection F_x + GGX refraction (1 - F_x) x base colour
+//   (Walter et al. 2007, in importance form: no eta^2 radiance scaling, which cancels for
+//   paths that leave the volume); the path absorbs exp(-sigma d) inside (path_tracer.h).
+//   thin-walled (thickness 0): GGX reflection F_x(n.wo) + a straight pass-through of weight
+//   (1 - F_x(n.wo)) x base colour: roughness does not blur what is seen through it.
+//   ior 1 volumetric: a pass-through of weight base colour (nothing bends or reflects).
+// Sampling picks coat, sheen (cosine), opaque specular (GGX normals), diffuse (cosine) or
+// glass by Fresnel-based probabilities; pdf() is the one-sample mixture of all non-delta lobes,
+// so weights are exact. Pass-throughs are delta events (BsdfSample::pass), not in eval/pdf.
 #pragma once
 
 #include "renderer/camera.h"
@@ -21,6 +37,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <span>
 #include <vector>
 
 namespace renderer {
@@ -37,7 +54,36 @@ struct SurfacePoint {
   const Material* material = nullptr;
   const Mesh* mesh = nullptr;
   std::uint32_t object = 0;  // object id (see SceneDesc::triangle_count's note)
+  // The PBR extensions' values at the hit (factors x textures; Material for the rest).
+  glm::vec3 origin_back{0.0f};  // p offset against ng: start of rays leaving on the far side
+  glm::vec3 nc{0.0f};           // unit coat normal (vertex normal or the coat's normal map), ng's side
+  bool front = true;            // the ray met the front (counter-clockwise) side: it enters a volume
+  float specular = 0.0f;        // Material::specular x specular texture alpha
+  glm::vec3 specular_color{1.0f};
+  float transmission = 0.0f, thickness = 0.0f;
+  float clearcoat = 0.0f, clearcoat_roughness = 0.0f;
+  glm::vec3 sheen_color{0.0f};
+  float sheen_roughness = 0.0f;
 };
+
+// The glass part a_g of a hit's BSDF (0: opaque), and whether it is thin-walled.
+inline float glass_weight(const SurfacePoint& sp) { return (1.0f - sp.metallic) * sp.transmission; }
+inline bool thin_walled(const SurfacePoint& sp) { return !(sp.thickness > 0.0f) || sp.material->ior == 1.0f; }
+// What a shadow ray keeps after passing straight through a thin-walled transmissive hit along
+// `dir` (the weight of the BSDF's pass-through lobe); 0 for opaque or volumetric surfaces.
+glm::vec3 pass_through_weight(const SurfacePoint& sp, const glm::vec3& dir);
+// Exact Fresnel reflectance of a dielectric interface for |cos_i| on the incident side and
+// eta = n_transmitted / n_incident (1 beyond the critical angle).
+float dielectric_fresnel(float cos_i, float eta);
+// The volume absorption coefficient (1/m) of a material (0: clear).
+glm::vec3 absorption(const Material& m);
+
+// Transmittance of shadow rays: for scenes with thin-walled transmissive materials, rays pass
+// through them (weighted by pass_through_weight) until they meet an opaque surface (0) or
+// their end. `value[i]` is multiplied by ray i's transmittance. Without such materials this
+// is RayScene::occluded (value 0 where occluded). Pure function of the rays: deterministic.
+void shadow_transmittance(const RayScene& scene, std::span<Ray> rays, std::span<glm::vec3> value, bool coherent, FrameStats& count);
+bool has_thin_glass(const SceneDesc& desc);
 
 // Shading data of a hit of `r` (which must have hit). The texture filter width at the hit is
 // pixel_size + pixel_angle x (distance_before + r's hit distance), metres: pixel_angle in
@@ -101,21 +147,36 @@ void combine_stats(tbb::combinable<FrameStats>& counts, FrameStats* stats);
 
 struct BsdfSample {
   glm::vec3 wi{0.0f};
-  glm::vec3 weight{0.0f};  // f cos / pdf
-  float pdf = 0.0f;        // solid angle; 0: no sample
+  glm::vec3 weight{0.0f};  // f cos / pdf (pass: the pass-through weight / its probability)
+  float pdf = 0.0f;        // solid angle; 0: no sample (pass: the lobe's probability)
+  bool transmitted = false;  // wi leaves on the far side (refraction or pass-through)
+  bool pass = false;         // a delta pass-through: wi = -wo, no scattering
 };
 
 class Bsdf {
  public:
   Bsdf(const SurfacePoint& sp, const glm::vec3& wo);
-  glm::vec3 eval(const glm::vec3& wi) const;  // f(wo, wi) |n.wi|, 0 below the surface
+  // f(wo, wi) |n.wi| for every non-delta lobe (refraction: wi on the far side).
+  glm::vec3 eval(const glm::vec3& wi) const;
   float pdf(const glm::vec3& wi) const;
   BsdfSample sample(float u_lobe, float u1, float u2) const;
 
  private:
   glm::vec3 fresnel(float cos_theta) const;
+  glm::vec3 eval_opaque(const glm::vec3& wi) const;
+  float pdf_opaque(const glm::vec3& wi) const;
+  glm::vec3 eval_glass(const glm::vec3& wi, float* pdf) const;
+  BsdfSample sample_opaque(float u_lobe, float u1, float u2) const;
+  BsdfSample sample_glass(float u_lobe, float u1, float u2) const;
+  glm::vec3 eval_layers(const glm::vec3& wi, float* pdf) const;  // coat + sheen (pdf: their share)
   glm::vec3 n_, wo_, base_, f0_, f90_;
   float metallic_ = 0.0f, alpha_ = 1.0f, p_spec_ = 0.0f;
+  // Layers and glass (zero for plain materials: then only the opaque part above is used).
+  glm::vec3 nc_{0.0f}, ng_{0.0f}, sheen_{0.0f};
+  float coat_ = 0.0f, coat_alpha_ = 0.0f, sheen_alpha_ = 0.0f, under_ = 1.0f;  // under_: what coat and sheen leave
+  float a_glass_ = 0.0f, eta_ = 1.5f, f_thin_ = 0.0f;
+  bool thin_ = true;
+  float p_coat_ = 0.0f, p_sheen_ = 0.0f, p_glass_ = 0.0f;  // lobe probabilities (the rest: opaque)
 };
 
 }  // namespace renderer

@@ -7,7 +7,20 @@ namespace scenes {
 namespace {
 
 // Implemented extensions (files may require them).
-const std::set<std::string> kImplemented = {"KHR_materials_emissive_strength", "KHR_lights_punctual", "KHR_texture_transform"};
+const std::set<std::string> kImplemented = {"KHR_materials_emissive_strength", "KHR_lights_punctual", "KHR_texture_transform",
+                                            "KHR_materials_ior",          "KHR_materials_transmission", "KHR_materials_volume",
+                                            "KHR_materials_clearcoat",    "KHR_materials_sheen",        "KHR_materials_specular"};
+
+// Implemented extensions whose rendering is approximated somewhere: what a user should know.
+const std::map<std::string, std::string> kApproximated = {
+    {"KHR_materials_transmission",
+     "rendered by the path integrator (thin-walled surfaces pass light straight through, unblurred by roughness; "
+     "volumes refract; caustics are not sampled); direct and preview show what lies behind without refraction or reflections"},
+    {"KHR_materials_volume", "absorption follows the path inside one volume at a time (nested volumes are not tracked)"},
+    {"KHR_materials_clearcoat", "the coat is rendered by the path integrator only (direct and preview shade the base)"},
+    {"KHR_materials_sheen", "the sheen is rendered by the path integrator only (direct and preview shade the base)"},
+    {"KHR_materials_specular", "the specular strength and colour are rendered by the path integrator only (not on transmissive parts)"},
+};
 
 // What leaving out a known extension does to the picture.
 std::string consequence(const std::string& ext) {
@@ -107,6 +120,9 @@ bool extension_implemented(const std::string& name) { return kImplemented.count(
 std::vector<std::string> coverage_warnings(const tinygltf::Model& model) {
   std::vector<std::string> out;
   for (const auto& [name, u] : extension_uses(model)) {
+    if (const auto a = kApproximated.find(name); a != kApproximated.end()) {
+      out.push_back("extension " + name + " is approximated: " + a->second + (u.count ? " (" + u.text() + ")" : ""));
+    }
     if (extension_implemented(name)) continue;
     out.push_back("extension " + name + " is not implemented: " + consequence(name) + (u.count ? " (" + u.text() + ")" : ""));
   }

@@ -7,7 +7,8 @@
 // Warnings, each once per file, naming the first element that uses the feature and how many
 // more do:
 //   - every extensionsUsed entry (or extension found on a material, mesh or node) not
-//     implemented, with what is left out (e.g. transmission renders opaque);
+//     implemented, with what is left out (e.g. KHR_materials_iridescence), and every implemented
+//     one that is approximated, with how (e.g. transmission in the direct integrator);
 //   - every vertex attribute that is ignored (TEXCOORD_2 and up, COLOR_1 and up, custom
 //     "_NAME" attributes, JOINTS_n / WEIGHTS_n of meshes no skinned node uses) and morph-target
 //     attributes other than POSITION and NORMAL;

@@ -213,6 +213,74 @@ glm::dmat4 local_matrix(const tinygltf::Node& n) {
   return t;
 }
 
+// Numbers, colours and texture references inside an extension object.
+double number(const tinygltf::Value& v, const char* key, double fallback) {
+  return v.Has(key) && v.Get(key).IsNumber() ? v.Get(key).GetNumberAsDouble() : fallback;
+}
+glm::vec3 colour(const tinygltf::Value& v, const char* key, glm::vec3 fallback) {
+  if (!v.Has(key) || !v.Get(key).IsArray() || v.Get(key).ArrayLen() != 3) return fallback;
+  const tinygltf::Value& a = v.Get(key);
+  for (int c = 0; c < 3; ++c) fallback[c] = static_cast<float>(a.Get(c).IsNumber() ? a.Get(c).GetNumberAsDouble() : fallback[c]);
+  return fallback;
+}
+std::optional<tinygltf::TextureInfo> texture_info(const tinygltf::Value& v, const char* key) {
+  if (!v.Has(key) || !v.Get(key).IsObject()) return std::nullopt;
+  const tinygltf::Value& t = v.Get(key);
+  tinygltf::TextureInfo info;
+  info.index = t.Has("index") && t.Get("index").IsInt() ? t.Get("index").GetNumberAsInt() : -1;
+  info.texCoord = t.Has("texCoord") && t.Get("texCoord").IsInt() ? t.Get("texCoord").GetNumberAsInt() : 0;
+  if (t.Has("extensions") && t.Get("extensions").IsObject()) {
+    const tinygltf::Value& e = t.Get("extensions");
+    for (const std::string& k : e.Keys()) info.extensions[k] = e.Get(k);
+  }
+  return info;
+}
+
+// The PBR extensions a material carries (transmission, ior, volume, clearcoat, sheen,
+// specular), factors clamped to their ranges. `tex(info, srgb)` resolves a texture reference.
+template <typename TexRef>
+void read_pbr_extensions(const tinygltf::ExtensionMap& ext, renderer::Material& mat, TexRef&& tex) {
+  auto map = [&](const tinygltf::Value& v, const char* key, bool srgb) {
+    const std::optional<tinygltf::TextureInfo> info = texture_info(v, key);
+    return info ? tex(*info, srgb) : renderer::TextureRef{};
+  };
+  auto unit = [](double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); };
+  if (const auto e = ext.find("KHR_materials_ior"); e != ext.end()) {
+    const double ior = number(e->second, "ior", 1.5);
+    mat.ior = ior == 0.0 ? 1e6f : static_cast<float>(std::clamp(ior, 1.0, 10.0));  // glTF: 0 means infinitely reflective
+  }
+  if (const auto e = ext.find("KHR_materials_transmission"); e != ext.end()) {
+    mat.transmission = unit(number(e->second, "transmissionFactor", 0.0));
+    mat.transmission_map = map(e->second, "transmissionTexture", false);
+  }
+  if (const auto e = ext.find("KHR_materials_volume"); e != ext.end()) {
+    mat.thickness = static_cast<float>(std::max(number(e->second, "thicknessFactor", 0.0), 0.0));
+    mat.thickness_map = map(e->second, "thicknessTexture", false);
+    mat.attenuation_color = glm::clamp(colour(e->second, "attenuationColor", glm::vec3(1.0f)), 0.0f, 1.0f);
+    const double d = number(e->second, "attenuationDistance", 0.0);
+    mat.attenuation_distance = d > 0.0 && std::isfinite(d) ? static_cast<float>(d) : 0.0f;
+  }
+  if (const auto e = ext.find("KHR_materials_clearcoat"); e != ext.end()) {
+    mat.clearcoat = unit(number(e->second, "clearcoatFactor", 0.0));
+    mat.clearcoat_map = map(e->second, "clearcoatTexture", false);
+    mat.clearcoat_roughness = unit(number(e->second, "clearcoatRoughnessFactor", 0.0));
+    mat.clearcoat_roughness_map = map(e->second, "clearcoatRoughnessTexture", false);
+    mat.clearcoat_normal_map = map(e->second, "clearcoatNormalTexture", false);
+  }
+  if (const auto e = ext.find("KHR_materials_sheen"); e != ext.end()) {
+    mat.sheen_color = glm::clamp(colour(e->second, "sheenColorFactor", glm::vec3(0.0f)), 0.0f, 1.0f);
+    mat.sheen_color_map = map(e->second, "sheenColorTexture", true);
+    mat.sheen_roughness = unit(number(e->second, "sheenRoughnessFactor", 0.0));
+    mat.sheen_roughness_map = map(e->second, "sheenRoughnessTexture", false);
+  }
+  if (const auto e = ext.find("KHR_materials_specular"); e != ext.end()) {
+    mat.specular = unit(number(e->second, "specularFactor", 1.0));
+    mat.specular_map = map(e->second, "specularTexture", false);
+    mat.specular_color = glm::clamp(colour(e->second, "specularColorFactor", glm::vec3(1.0f)), 0.0f, 10.0f);
+    mat.specular_color_map = map(e->second, "specularColorTexture", true);
+  }
+}
+
 // COLOR_0 as linear RGBA (VEC3: alpha 1; float or normalised unsigned byte / short, which
 // floats() maps to [0, 1]).
 std::vector<glm::vec4> read_colors(const Reader& r, int index, std::size_t nv, const std::string& pwhere, const std::string& file) {
@@ -308,7 +376,7 @@ void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
   desc.textures.insert(desc.textures.end(), g.textures.begin(), g.textures.end());
   desc.lights.insert(desc.lights.end(), g.lights.begin(), g.lights.end());
   for (renderer::Material m : g.materials) {
-    for (renderer::TextureRef* ref : {&m.base_color_map, &m.metallic_roughness_map, &m.normal_map, &m.occlusion_map, &m.emissive_map}) {
+    for (renderer::TextureRef* ref : m.maps()) {
       if (ref->texture >= 0) ref->texture += tex_base;
     }
     desc.materials.push_back(m);
@@ -444,6 +512,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
                                static_cast<float>(m.emissiveFactor[2] * strength));
     }
     mat.emissive_map = texture_ref(m.emissiveTexture, true);
+    read_pbr_extensions(m.extensions, mat, texture_ref);
     out.desc.materials.push_back(mat);
   }
   const auto default_material = static_cast<std::uint32_t>(out.desc.materials.size());

@@ -18,6 +18,15 @@ SurfacePoint flat_point(const Material& m) {
   sp.metallic = m.metallic;
   sp.roughness = m.roughness;
   sp.material = &m;
+  sp.nc = sp.ns;
+  sp.specular = m.specular;
+  sp.specular_color = m.specular_color;
+  sp.transmission = m.transmission;
+  sp.thickness = m.thickness;
+  sp.clearcoat = m.clearcoat;
+  sp.clearcoat_roughness = m.clearcoat_roughness;
+  sp.sheen_color = m.sheen_color;
+  sp.sheen_roughness = m.sheen_roughness;
   return sp;
 }
 

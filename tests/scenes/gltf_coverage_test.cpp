@@ -86,13 +86,42 @@ TEST_F(Coverage, SingleSidedMaterialsAreCulledFromBehindAndDoubleSidedOnesAreNot
   for (const glm::vec4& p : look(two, false).pixels) EXPECT_EQ(p.a, 1.0f);
 }
 
+TEST_F(Coverage, PbrExtensionFactorsAreRead) {
+  const std::string materials = R"([{"extensions": {
+      "KHR_materials_ior": {"ior": 1.33},
+      "KHR_materials_transmission": {"transmissionFactor": 0.8},
+      "KHR_materials_volume": {"thicknessFactor": 0.5, "attenuationColor": [0.5, 0.6, 0.7], "attenuationDistance": 2},
+      "KHR_materials_clearcoat": {"clearcoatFactor": 0.9, "clearcoatRoughnessFactor": 0.2},
+      "KHR_materials_sheen": {"sheenColorFactor": [0.3, 0.2, 0.1], "sheenRoughnessFactor": 0.4},
+      "KHR_materials_specular": {"specularFactor": 0.7, "specularColorFactor": [1, 0.5, 0.25]}}},
+    {"extensions": {"KHR_materials_ior": {"ior": 0}}}])";
+  const GltfScene g = load_gltf(quad("", materials));
+  const renderer::Material& m = g.desc.materials[0];
+  EXPECT_FLOAT_EQ(m.ior, 1.33f);
+  EXPECT_FLOAT_EQ(m.transmission, 0.8f);
+  EXPECT_FLOAT_EQ(m.thickness, 0.5f);
+  EXPECT_EQ(m.attenuation_color, glm::vec3(0.5f, 0.6f, 0.7f));
+  EXPECT_FLOAT_EQ(m.attenuation_distance, 2.0f);
+  EXPECT_FLOAT_EQ(m.clearcoat, 0.9f);
+  EXPECT_FLOAT_EQ(m.clearcoat_roughness, 0.2f);
+  EXPECT_EQ(m.sheen_color, glm::vec3(0.3f, 0.2f, 0.1f));
+  EXPECT_FLOAT_EQ(m.sheen_roughness, 0.4f);
+  EXPECT_FLOAT_EQ(m.specular, 0.7f);
+  EXPECT_EQ(m.specular_color, glm::vec3(1.0f, 0.5f, 0.25f));
+  EXPECT_GT(g.desc.materials[1].ior, 1e5f);  // ior 0: glTF's "infinitely reflective"
+  EXPECT_EQ(g.desc.materials[1].transmission, 0.0f);
+  // The lamp shade of LightsPunctualLamp is glass now.
+  const GltfScene lamp = load_gltf(sample("LightsPunctualLamp/LightsPunctualLamp.gltf"));
+  EXPECT_TRUE(std::any_of(lamp.desc.materials.begin(), lamp.desc.materials.end(), [](const renderer::Material& x) { return x.transmission > 0.0f; }));
+}
+
 TEST_F(Coverage, EveryUnimplementedThingIsOneWarningNamingIt) {
-  const std::string materials = R"([{"extensions": {"KHR_materials_transmission": {"transmissionFactor": 1}}},
-                                    {"extensions": {"KHR_materials_transmission": {"transmissionFactor": 0.5}}}])";
-  const std::string more = R"(, "extensionsUsed": ["KHR_materials_transmission", "EXT_made_up"])";
+  const std::string materials = R"([{"extensions": {"KHR_materials_iridescence": {"iridescenceFactor": 1}}},
+                                    {"extensions": {"KHR_materials_iridescence": {"iridescenceFactor": 0.5}}}])";
+  const std::string more = R"(, "extensionsUsed": ["KHR_materials_iridescence", "EXT_made_up"])";
   const GltfScene g = load_gltf(quad(R"(, "TEXCOORD_4": 0, "_TEMPERATURE": 0, "JOINTS_0": 2, "WEIGHTS_0": 2)", materials, more));
   const auto& w = g.warnings;
-  EXPECT_EQ(count_containing(w, "extension KHR_materials_transmission is not implemented: transmissive surfaces (glass) render opaque (materials[0] and 1 more)"), 1u);
+  EXPECT_EQ(count_containing(w, "extension KHR_materials_iridescence is not implemented: iridescence is left out (materials[0] and 1 more)"), 1u);
   EXPECT_EQ(count_containing(w, "extension EXT_made_up is not implemented"), 1u);
   EXPECT_EQ(count_containing(w, "attribute TEXCOORD_4 is ignored (meshes[0].primitives[0])"), 1u);
   EXPECT_EQ(count_containing(w, "attribute _TEMPERATURE is ignored"), 1u);
@@ -113,8 +142,9 @@ TEST_F(Coverage, PointsAndLinesAreNamedOncePerModeAndTheSampleModelsSayWhatTheyL
     EXPECT_EQ(count_containing(modes.warnings, std::string("primitive mode ") + mode + " is not rendered"), 1u) << mode;
   }
   const GltfScene glass = load_gltf(sample("TransmissionRoughnessTest/TransmissionRoughnessTest.glb"));
-  for (const char* ext : {"KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"}) {
-    EXPECT_EQ(count_containing(glass.warnings, std::string("extension ") + ext + " is not implemented"), 1u) << ext;
+  EXPECT_EQ(count_containing(glass.warnings, "is not implemented"), 0u);
+  for (const char* ext : {"KHR_materials_transmission", "KHR_materials_volume"}) {
+    EXPECT_EQ(count_containing(glass.warnings, std::string("extension ") + ext + " is approximated"), 1u) << ext;
   }
   // A skinned model's JOINTS/WEIGHTS are read, not ignored.
   EXPECT_EQ(count_containing(load_gltf(sample("CesiumMan/CesiumMan.glb")).warnings, "JOINTS_0"), 0u);

@@ -265,7 +265,7 @@ TEST(GltfLoader, BadFilesAreClearErrors) {
     EXPECT_EQ(e.where(), "nodes") << e.what();
   }
   // Extensions this loader does not implement may not be required.
-  std::ofstream(dir / "ior.gltf") << R"({"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_materials_ior"], "extensionsUsed": ["KHR_materials_ior"]})";
+  std::ofstream(dir / "ior.gltf") << R"({"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_materials_iridescence"], "extensionsUsed": ["KHR_materials_iridescence"]})";
   EXPECT_THROW(load_gltf(dir / "ior.gltf"), InputError);
   fs::remove_all(dir);
 }

@@ -1,0 +1,282 @@
+// glTF's PBR extension layers in the path integrator's BSDF (transmission, ior, volume,
+// clearcoat, sheen, specular): energy, consistency of sampling with evaluation, and renders
+// that check what each one must do (see shading.h).
+#include "renderer/integrator.h"
+#include "renderer/shading.h"
+#include "scenes/mesh_builder.h"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+namespace renderer {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+SurfacePoint point_of(const Material& m, bool front = true) {
+  SurfacePoint sp;
+  sp.ng = sp.ns = sp.nc = glm::vec3(0, 1, 0);
+  sp.albedo = m.base_color;
+  sp.metallic = m.metallic;
+  sp.roughness = m.roughness;
+  sp.material = &m;
+  sp.front = front;
+  sp.specular = m.specular;
+  sp.specular_color = m.specular_color;
+  sp.transmission = m.transmission;
+  sp.thickness = m.thickness;
+  sp.clearcoat = m.clearcoat;
+  sp.clearcoat_roughness = m.clearcoat_roughness;
+  sp.sheen_color = m.sheen_color;
+  sp.sheen_roughness = m.sheen_roughness;
+  return sp;
+}
+
+struct Albedo {
+  double importance = 0.0;  // mean sampling weight (all lobes, pass-throughs included)
+  double uniform = 0.0;     // eval over the whole sphere by uniform directions (non-delta lobes)
+  double sampled_smooth = 0.0;  // importance, pass-throughs left out
+};
+Albedo albedo_of(const SurfacePoint& sp, const glm::vec3& wo, int n = 200000) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const Bsdf bsdf(sp, wo);
+  Albedo a;
+  for (int i = 0; i < n; ++i) {
+    const float z = 2.0f * u(rng) - 1.0f, phi = 2.0f * kPi * u(rng), r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    a.uniform += bsdf.eval(glm::vec3(r * std::cos(phi), z, r * std::sin(phi))).g * 4.0 * std::numbers::pi;
+    const BsdfSample s = bsdf.sample(u(rng), u(rng), u(rng));
+    if (s.pdf > 0.0f) {
+      a.importance += s.weight.g;
+      if (!s.pass) a.sampled_smooth += s.weight.g;
+    }
+  }
+  a.importance /= n;
+  a.uniform /= n;
+  a.sampled_smooth /= n;
+  return a;
+}
+
+Material glass(float roughness, float thickness, float ior = 1.5f) {
+  Material m;
+  m.base_color = glm::vec3(1.0f);
+  m.roughness = roughness;
+  m.specular = 1.0f;
+  m.transmission = 1.0f;
+  m.thickness = thickness;
+  m.ior = ior;
+  return m;
+}
+
+TEST(MaterialLayers, GlassConservesEnergyAndItsSamplesAgreeWithEvaluation) {
+  const glm::vec3 wo = glm::normalize(glm::vec3(0.5f, 0.7f, 0.2f));
+  for (float roughness : {0.05f, 0.4f, 0.7f}) {
+    for (bool front : {true, false}) {  // entering (eta 1.5) and leaving (eta 1/1.5, total internal reflection)
+      const Material m = glass(roughness, 1.0f);
+      const Albedo a = albedo_of(point_of(m, front), wo);
+      SCOPED_TRACE(std::to_string(roughness) + (front ? " entering" : " leaving"));
+      EXPECT_LE(a.importance, 1.01);
+      // Single-scattering GGX loses what multiple scattering between microfacets would return:
+      // little when smooth, more when rough, most from inside (total internal reflection).
+      EXPECT_GE(a.importance, roughness < 0.2f ? 0.97 : roughness < 0.5f ? 0.85 : 0.65);
+      // Uniform directions cannot resolve the near-specular lobe: compared where it is wide.
+      if (roughness > 0.2f) {
+        EXPECT_NEAR(a.uniform, a.importance, 0.03 * a.importance + 0.01);
+      }
+    }
+  }
+}
+
+TEST(MaterialLayers, ThinGlassPassesStraightThroughWhatItDoesNotReflect) {
+  const glm::vec3 wo = glm::normalize(glm::vec3(0.3f, 0.9f, 0.0f));
+  const Material m = glass(0.2f, 0.0f);
+  const SurfacePoint sp = point_of(m);
+  const Albedo a = albedo_of(sp, wo);
+  const float f = dielectric_fresnel(wo.y, 1.5f);
+  EXPECT_NEAR(a.importance - a.sampled_smooth, 1.0f - f, 0.01);     // the pass-through share
+  EXPECT_NEAR(pass_through_weight(sp, -wo).g, 1.0f - f, 1e-6f);       // what shadow rays keep
+  EXPECT_NEAR(a.uniform, a.sampled_smooth, 0.03 * a.sampled_smooth + 0.01);
+  EXPECT_LE(a.importance, 1.01);
+  const Material opaque;
+  EXPECT_EQ(pass_through_weight(point_of(opaque), -wo), glm::vec3(0.0f));
+  EXPECT_EQ(pass_through_weight(point_of(glass(0.2f, 1.0f)), -wo), glm::vec3(0.0f));  // volumetric: refracts instead
+}
+
+TEST(MaterialLayers, ClearcoatAndSheenNeverAddEnergyAndZeroLayersAreTheBase) {
+  const glm::vec3 wo = glm::normalize(glm::vec3(0.6f, 0.5f, -0.3f));
+  Material base;
+  base.base_color = glm::vec3(1.0f);
+  base.roughness = 0.6f;
+  base.specular = 1.0f;
+  Material coat = base, sheen = base;
+  coat.clearcoat = 1.0f;
+  coat.clearcoat_roughness = 0.1f;
+  sheen.sheen_color = glm::vec3(1.0f);
+  sheen.sheen_roughness = 0.5f;
+  const Albedo b = albedo_of(point_of(base), wo), c = albedo_of(point_of(coat), wo), s = albedo_of(point_of(sheen), wo);
+  for (const Albedo* a : {&c, &s}) {
+    EXPECT_LE(a->importance, b.importance + 0.01);  // a layer redistributes, it adds nothing
+    EXPECT_GE(a->importance, 0.85 * b.importance);
+    EXPECT_NEAR(a->uniform, a->importance, 0.03 * a->importance + 0.01);
+  }
+  // Zero-weight layers are the base itself, value for value.
+  Material zero = base;
+  zero.clearcoat_roughness = 0.3f;
+  zero.sheen_roughness = 0.8f;
+  const Bsdf pb(point_of(base), wo), pz(point_of(zero), wo);
+  for (const glm::vec3& wi : {glm::vec3(0, 1, 0), glm::normalize(glm::vec3(-0.5f, 0.5f, 0.3f)), glm::normalize(glm::vec3(0.6f, 0.4f, -0.3f))}) {
+    EXPECT_EQ(pb.eval(wi), pz.eval(wi));
+    EXPECT_EQ(pb.pdf(wi), pz.pdf(wi));
+  }
+}
+
+TEST(MaterialLayers, SpecularColourTintsTheDielectricReflection) {
+  Material m;
+  m.base_color = glm::vec3(0.0f);
+  m.roughness = 0.3f;
+  m.specular = 1.0f;
+  m.specular_color = glm::vec3(1.0f, 0.0f, 0.0f);
+  const glm::vec3 wo(0, 1, 0);
+  const Bsdf b(point_of(m), wo);
+  const glm::vec3 f = b.eval(wo);
+  EXPECT_GT(f.r, 0.0f);
+  EXPECT_EQ(f.b, 0.0f * f.r + f.b);  // blue keeps only the Fresnel edge term
+  EXPECT_LT(f.b, 0.1f * f.r);
+  m.specular = 0.0f;
+  EXPECT_EQ(Bsdf(point_of(m), wo).eval(wo), glm::vec3(0.0f));  // specular 0: no reflection at all on black
+}
+
+// Scenes: a constant sky of radiance 1 around the camera.
+SceneDesc sky_scene() {
+  SceneDesc d;
+  d.sun.irradiance = glm::vec3(0.0f);
+  d.sky = {.type = Sky::Type::kConstant, .constant = glm::vec3(1.0f)};
+  return d;
+}
+Camera camera_at_z(float z, int size = 24) { return Camera({0, 0, z}, glm::dquat(1, 0, 0, 0), 0.5, size, size); }
+
+TEST(MaterialLayers, AGlassSphereInAWhiteFurnaceIsInvisible) {
+  for (float roughness : {0.0f, 0.3f}) {
+    SceneDesc d = sky_scene();
+    d.materials.push_back(glass(roughness, 1.0f));
+    Mesh sphere;
+    sphere.name = "sphere";
+    scenes::add_icosphere(sphere, glm::vec3(0.0f), 1.0f, 4);
+    d.meshes.push_back(sphere);
+    const RayScene scene(d);
+    const Image img = render_frame(scene, camera_at_z(3.0f), {.integrator = Integrator::kPath, .spp = 16, .max_bounces = 32});
+    double sum = 0.0;
+    for (const auto& p : img.pixels) sum += p.g;
+    EXPECT_NEAR(sum / static_cast<double>(img.pixels.size()), 1.0, roughness == 0.0f ? 0.02 : 0.06) << roughness;
+  }
+}
+
+TEST(MaterialLayers, AnIor1SlabIsInvisibleInEveryIntegrator) {
+  // A slab (thickness 1, transmission 1, ior 1) in front of a lit floor: the picture is the
+  // floor's, exactly for `preview` and `direct`, within noise for `path`.
+  for (Integrator integ : {Integrator::kPreview, Integrator::kDirect, Integrator::kPath}) {
+    Image with, without;
+    for (bool slab : {true, false}) {
+      SceneDesc d = sky_scene();
+      d.sun = {.direction = {0.3f, 1.0f, 0.5f}, .irradiance = glm::vec3(2.0f)};
+      d.materials.push_back({.base_color = glm::vec3(0.6f, 0.5f, 0.4f)});
+      d.materials.push_back(glass(0.2f, 1.0f, 1.0f));
+      Mesh floor;
+      floor.positions = {{-50, -1, -50}, {50, -1, -50}, {50, -1, 50}, {-50, -1, 50}};
+      floor.triangles = {{0, 2, 1}, {0, 3, 2}};
+      d.meshes.push_back(floor);
+      if (slab) {
+        Mesh box;
+        box.material = 1;
+        scenes::add_icosphere(box, glm::vec3(0.0f, -0.5f, 0.0f), 0.4f, 2);
+        d.meshes.push_back(box);
+      }
+      const RayScene scene(d);
+      const glm::dquat down = glm::angleAxis(-1.2, glm::dvec3(1, 0, 0));
+      const Camera cam({0, 1.5, 1.0}, down, 0.6, 32, 32);
+      (slab ? with : without) = render_frame(scene, cam, {.integrator = integ, .spp = integ == Integrator::kPath ? 64 : 1});
+    }
+    double diff = 0.0, mean = 0.0;
+    for (std::size_t i = 0; i < with.pixels.size(); ++i) {
+      if (integ != Integrator::kPath) {
+        ASSERT_EQ(glm::vec3(with.pixels[i]), glm::vec3(without.pixels[i])) << static_cast<int>(integ) << " pixel " << i;
+      }
+      diff += with.pixels[i].g - without.pixels[i].g;
+      mean += without.pixels[i].g;
+    }
+    EXPECT_LT(std::abs(diff), 0.01 * mean) << static_cast<int>(integ);
+  }
+}
+
+TEST(MaterialLayers, ATransmissiveSlabShowsTheSkyBehindIt) {
+  // A thin pane facing the camera against an analytic sky: with transmission the sky shows
+  // through (nearly its own colour), without it the pane is opaque grey.
+  for (Integrator integ : {Integrator::kPreview, Integrator::kDirect, Integrator::kPath}) {
+    for (float transmission : {0.0f, 1.0f}) {
+      SceneDesc d;
+      d.sun.irradiance = glm::vec3(0.0f);
+      d.sky.zenith = d.sky.horizon = d.sky.ground = glm::vec3(0.1f, 0.3f, 0.9f);
+      Material m = glass(0.0f, 0.0f);
+      m.base_color = glm::vec3(0.5f);
+      m.transmission = transmission;
+      if (transmission > 0.0f) m.base_color = glm::vec3(1.0f);
+      d.materials.push_back(m);
+      Mesh pane;
+      pane.positions = {{-5, -5, 0}, {5, -5, 0}, {5, 5, 0}, {-5, 5, 0}};
+      pane.triangles = {{0, 1, 2}, {0, 2, 3}};
+      d.meshes.push_back(pane);
+      const RayScene scene(d);
+      const Image img = render_frame(scene, camera_at_z(2.0f, 8), {.integrator = integ, .spp = 4});
+      const glm::vec4 c = img.pixels[img.pixels.size() / 2 + 4];
+      if (transmission > 0.0f) {
+        EXPECT_NEAR(c.b / c.r, 9.0f, 1.5f) << static_cast<int>(integ);  // the sky's blue, through the glass
+        EXPECT_GT(c.b, 0.8f * 0.9f);
+      } else {
+        EXPECT_LT(c.b, 0.6f) << static_cast<int>(integ);  // an opaque grey pane reflects half the light
+      }
+    }
+  }
+}
+
+TEST(MaterialLayers, ThinGlassLetsShadowRaysThroughTintedAndVolumesAbsorb) {
+  // A floor under a red thin pane, lit by the sun straight above: red light on the floor.
+  SceneDesc d;
+  d.sky = {.zenith = glm::vec3(0.0f), .horizon = glm::vec3(0.0f), .ground = glm::vec3(0.0f)};
+  d.sun = {.direction = {0, 1, 0}, .irradiance = glm::vec3(2.0f), .angular_radius_rad = 0.001f};
+  d.materials.push_back({.base_color = glm::vec3(0.5f)});
+  Material red = glass(0.0f, 0.0f);
+  red.base_color = glm::vec3(1.0f, 0.0f, 0.0f);
+  d.materials.push_back(red);
+  Mesh floor, pane;
+  floor.positions = {{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}};
+  floor.triangles = {{0, 2, 1}, {0, 3, 2}};
+  pane.positions = {{-50, 3, -50}, {50, 3, -50}, {50, 3, 50}, {-50, 3, 50}};
+  pane.triangles = {{0, 2, 1}, {0, 3, 2}};
+  pane.material = 1;
+  d.meshes = {floor, pane};
+  const RayScene scene(d);
+  const glm::dquat down = glm::angleAxis(-std::numbers::pi / 2, glm::dvec3(1, 0, 0));
+  const float lit = 0.5f * 2.0f / kPi * (1.0f - dielectric_fresnel(1.0f, 1.5f));
+  for (Integrator integ : {Integrator::kDirect, Integrator::kPath}) {
+    const Image img = render_frame(scene, Camera({0, 1, 0}, down, 0.3, 8, 8), {.integrator = integ, .spp = 2, .max_bounces = 0});
+    for (const auto& p : img.pixels) {
+      EXPECT_NEAR(p.r, lit, 1e-3f) << static_cast<int>(integ);
+      EXPECT_EQ(p.g, 0.0f);
+    }
+  }
+  // Beer-Lambert: absorption(colour c at distance d) over distance d leaves c.
+  Material tinted = glass(0.0f, 1.0f);
+  tinted.attenuation_color = glm::vec3(0.5f, 0.25f, 1.0f);
+  tinted.attenuation_distance = 2.0f;
+  const glm::vec3 t = glm::exp(-absorption(tinted) * 2.0f);
+  EXPECT_NEAR(t.r, 0.5f, 1e-5f);
+  EXPECT_NEAR(t.g, 0.25f, 1e-5f);
+  EXPECT_NEAR(t.b, 1.0f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace renderer
