@@ -100,6 +100,7 @@ glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm::vec3&
 
 Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
   check_tile_size(settings.tile_size);
+  scene.face(camera);  // points and lines sized for this camera
   if (settings.integrator == Integrator::kPath) return render_path(scene, camera, settings, stats);
   const SceneDesc& desc = scene.desc();
   const int width = camera.width(), height = camera.height();

@@ -1,5 +1,6 @@
 #include "renderer/ray_scene.h"
 
+#include "renderer/camera.h"
 #include "renderer/error.h"
 #include "renderer/sampler.h"
 
@@ -8,6 +9,8 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
+#include <optional>
 #include <chrono>
 #include <limits>
 #include <cstring>
@@ -96,8 +99,18 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
 
 }  // namespace
 
+// Points and lines: Embree geometries whose radii follow the camera (RayScene::face).
+struct Strand {
+  std::size_t mesh = 0;
+  RTCGeometry geometry = nullptr;
+  float* vertices = nullptr;        // x y z r per Embree vertex
+  std::vector<glm::vec3> centres;   // world positions of those vertices
+};
+
 struct RayScene::Impl {
   std::vector<AlphaData> alpha;  // per mesh that needs an alpha filter (stable addresses)
+  std::vector<Strand> strands;
+  std::optional<std::array<float, 9>> faced;  // the camera the strands were last sized for
   std::vector<RTCScene> prototypes;  // per mesh: its own scene when it is a prototype
   bool two_level = false;
   // Per mesh: its geometry and vertex buffer (dynamic meshes), the reference positions of the
@@ -134,6 +147,8 @@ struct RayScene::Impl {
   }
 
   ~Impl() {
+    for (Strand& st : strands)
+      if (st.geometry) rtcReleaseGeometry(st.geometry);
     for (RTCGeometry g : geometries)
       if (g) rtcReleaseGeometry(g);
     for (RTCScene p : prototypes)
@@ -152,7 +167,7 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
   }
   rtcSetDeviceErrorFunction(impl_->device, &Impl::on_error, impl_.get());
 
-  for (const Mesh& m : desc_.meshes) impl_->two_level |= m.dynamic;
+  for (const Mesh& m : desc_.meshes) impl_->two_level |= m.dynamic || m.kind != Mesh::Kind::kTriangles;
   for (const Instance& i : desc_.instances) impl_->two_level |= i.dynamic;
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, impl_->two_level ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_HIGH);
@@ -166,6 +181,10 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
   impl_->alpha.reserve(desc_.meshes.size());
   for (std::size_t i = 0; i < desc_.meshes.size(); ++i) {
     const Mesh& m = desc_.meshes[i];
+    if (m.kind != Mesh::Kind::kTriangles) {
+      add_strand(i);
+      continue;
+    }
     if (m.positions.empty() || m.triangles.empty()) continue;
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // rtcSetNewGeometryBuffer pads the allocation so 16-byte loads past the end are safe.
@@ -226,6 +245,70 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
   }
   rtcCommitScene(impl_->scene);
   impl_->check("rtcCommitScene");
+}
+
+void RayScene::add_strand(std::size_t i) {
+  const Mesh& m = desc_.meshes[i];
+  if (m.prototype || m.dynamic) throw Error("mesh '" + m.name + "': points and lines are drawn baked in world space (not as prototypes or dynamic meshes)");
+  Strand st;
+  st.mesh = i;
+  if (m.kind == Mesh::Kind::kPoints) {
+    st.centres = m.positions;
+  } else {
+    for (const glm::uvec2& sg : m.segments) {  // Embree's linear curves join vertices i and i + 1
+      if (sg.x >= m.positions.size() || sg.y >= m.positions.size()) throw Error("mesh '" + m.name + "': a segment indexes past the positions");
+      st.centres.push_back(m.positions[sg.x]);
+      st.centres.push_back(m.positions[sg.y]);
+    }
+  }
+  if (st.centres.empty()) return;
+  const bool points = m.kind == Mesh::Kind::kPoints;
+  RTCGeometry g = rtcNewGeometry(impl_->device, points ? RTC_GEOMETRY_TYPE_DISC_POINT : RTC_GEOMETRY_TYPE_FLAT_LINEAR_CURVE);
+  st.vertices = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), st.centres.size()));
+  if (!points) {
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned), m.segments.size()));
+    for (std::size_t k = 0; k < m.segments.size(); ++k) idx[k] = static_cast<unsigned>(2 * k);
+  }
+  impl_->check("points / lines geometry");
+  for (std::size_t k = 0; k < st.centres.size(); ++k) {
+    std::memcpy(st.vertices + 4 * k, &st.centres[k], sizeof(glm::vec3));
+    st.vertices[4 * k + 3] = 0.0f;  // sized by face()
+  }
+  rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
+  rtcCommitGeometry(g);
+  rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(i));
+  st.geometry = g;  // released by ~Impl
+  impl_->strands.push_back(std::move(st));
+  impl_->check(("geometry of mesh '" + m.name + "'").c_str());
+}
+
+bool RayScene::face(const Camera& camera) const {
+  if (impl_->strands.empty()) return false;
+  const glm::vec3 eye(camera.position());
+  const std::array<float, 9> key = {eye.x, eye.y, eye.z, camera.pixel_angle(), camera.pixel_size(), 0, 0, 0, 0};
+  std::lock_guard lock(impl_->mutex);
+  if (impl_->faced == key) return false;
+  for (Strand& st : impl_->strands) {
+    const Mesh& m = desc_.meshes[st.mesh];
+    // Radius: half the pixel footprint (pinhole: at the distance of the point, or of a
+    // segment's point nearest the camera, for both its ends; orthographic: the pixel size).
+    auto radius = [&](float distance) { return 0.5f * m.width_px * (camera.pixel_size() + camera.pixel_angle() * distance); };
+    if (m.kind == Mesh::Kind::kPoints) {
+      for (std::size_t k = 0; k < st.centres.size(); ++k) st.vertices[4 * k + 3] = radius(glm::distance(eye, st.centres[k]));
+    } else {
+      for (std::size_t k = 0; k + 1 < st.centres.size(); k += 2) {
+        const glm::vec3 a = st.centres[k], ab = st.centres[k + 1] - a;
+        const float len2 = glm::dot(ab, ab);
+        const float u = len2 > 0.0f ? std::clamp(glm::dot(eye - a, ab) / len2, 0.0f, 1.0f) : 0.0f;
+        st.vertices[4 * k + 3] = st.vertices[4 * k + 7] = radius(glm::distance(eye, a + u * ab));
+      }
+    }
+    rtcUpdateGeometryBuffer(st.geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(st.geometry);
+  }
+  rtcCommitScene(impl_->scene);
+  impl_->faced = key;
+  return true;
 }
 
 RayScene::~RayScene() = default;

@@ -33,6 +33,8 @@
 
 namespace renderer {
 
+class Camera;
+
 // One ray (and its hit) in the layout the batch calls use. tfar shrinks to the hit distance;
 // geom_id is kNoHit where nothing was hit.
 struct alignas(16) Ray {
@@ -110,7 +112,16 @@ class RayScene {
   // The threshold of the refit rule above, as a fraction of the bounding-box diagonal.
   static constexpr float kRebuildFraction = 0.1f;
 
+  // Sizes points and lines (Mesh::Kind) for `camera`: a point's radius is half its pixel
+  // footprint times Mesh::width_px; a segment takes the radius of its point nearest the
+  // camera for its whole length (so a long segment narrows in pixels with distance, as a
+  // ribbon of constant world width). render_frame calls it; a no-op when the scene has none
+  // or the camera's position and pixel size are unchanged. Returns whether it changed anything.
+  // Not to be called while another thread queries the scene.
+  bool face(const Camera& camera) const;
+
  private:
+  void add_strand(std::size_t mesh);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   SceneDesc desc_;

@@ -112,6 +112,14 @@ struct Material {
 // A triangle mesh in world space. normals are optional (empty: flat shading from the geometric
 // normal); when given they have one entry per position. Triangles index positions.
 struct Mesh {
+  // What it draws: triangles, or glTF points and lines as Embree ray-facing discs and flat
+  // linear curves `width_px` pixels across at each frame's camera (RayScene::face). Points
+  // draw every position, lines every `segments` pair; both are shaded by base colour x
+  // COLOR_0 (and emission) with a normal facing the ray, never culled or alpha-tested, and
+  // are baked in world space (no prototypes, no deformers).
+  enum class Kind : std::uint8_t { kTriangles, kPoints, kLines } kind = Kind::kTriangles;
+  std::vector<glm::uvec2> segments;  // kLines: position index pairs
+  float width_px = 1.0f;             // kPoints / kLines: diameter on screen, pixels (> 0)
   std::string name;
   std::string node;  // the scene node it belongs to (glTF node name, else "nodes[i]"), may be empty
   std::vector<glm::vec3> positions;

@@ -162,6 +162,39 @@ FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera) {
   return c;
 }
 
+namespace {
+
+// A hit on points or lines: a ray-facing disc or ribbon, shaded by base colour x COLOR_0
+// (interpolated along a segment) and emission; no textures, no layers.
+SurfacePoint strand_at(const SceneDesc& desc, const Mesh& mesh, const RayHit& r, SurfacePoint sp) {
+  static const Material kFallback;
+  const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
+  const glm::vec3 dir = r.ray.direction;
+  sp.p = r.ray.origin + r.ray.tfar * dir;
+  sp.ng = sp.ns = sp.nc = -glm::normalize(dir);
+  sp.material = &mat;
+  const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
+  sp.origin = sp.p + sp.ng * (2e-5f * scale);
+  sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
+  sp.albedo = mat.base_color;
+  if (mesh.colors.size() == mesh.positions.size()) {
+    glm::vec4 c = mesh.colors[std::min<std::size_t>(r.hit.prim_id, mesh.colors.size() - 1)];
+    if (mesh.kind == Mesh::Kind::kLines && r.hit.prim_id < mesh.segments.size()) {
+      const glm::uvec2 sg = mesh.segments[r.hit.prim_id];
+      c = glm::mix(mesh.colors[sg.x], mesh.colors[sg.y], std::clamp(r.hit.uv.x, 0.0f, 1.0f));
+    }
+    sp.albedo *= glm::vec3(c);
+  }
+  sp.metallic = mat.metallic;
+  sp.roughness = mat.roughness;
+  sp.specular = mat.specular;
+  sp.specular_color = mat.specular_color;
+  sp.emission = mat.emissive;
+  return sp;
+}
+
+}  // namespace
+
 SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before, float pixel_size) {
   static const Material kFallback;
   SurfacePoint sp;
@@ -173,6 +206,7 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   sp.object = instanced ? r.hit.inst_id : r.hit.geom_id;
   const glm::vec3 dir = r.ray.direction;
   sp.p = r.ray.origin + r.ray.tfar * dir;
+  if (mesh.kind != Mesh::Kind::kTriangles) return strand_at(desc, mesh, r, sp);
   const glm::uvec3 tri = mesh.triangles[r.hit.prim_id];
   const float b1 = r.hit.uv.x, b2 = r.hit.uv.y, b0 = 1.0f - b1 - b2;
   auto world_point = [&](const glm::vec3& q) { return instanced ? glm::vec3(inst->transform * glm::vec4(q, 1.0f)) : q; };

@@ -73,19 +73,13 @@ std::map<std::string, Uses> extension_uses(const tinygltf::Model& m) {
   return uses;
 }
 
-bool attribute_read(const std::string& a, bool skinned) {
-  if (a == "POSITION" || a == "NORMAL" || a == "TANGENT" || a == "TEXCOORD_0" || a == "TEXCOORD_1" || a == "COLOR_0") return true;
-  return skinned && (a.rfind("JOINTS_", 0) == 0 || a.rfind("WEIGHTS_", 0) == 0);
-}
+bool strand_mode(int mode) { return mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP; }
 
-const char* mode_name(int mode) {
-  switch (mode) {
-    case TINYGLTF_MODE_POINTS: return "POINTS";
-    case TINYGLTF_MODE_LINE: return "LINES";
-    case TINYGLTF_MODE_LINE_LOOP: return "LINE_LOOP";
-    case TINYGLTF_MODE_LINE_STRIP: return "LINE_STRIP";
-    default: return nullptr;
-  }
+bool attribute_read(const std::string& a, bool skinned, int mode) {
+  if (a == "POSITION" || a == "COLOR_0") return true;
+  if (strand_mode(mode)) return false;  // points and lines: position and colour only
+  if (a == "NORMAL" || a == "TANGENT" || a == "TEXCOORD_0" || a == "TEXCOORD_1") return true;
+  return skinned && (a.rfind("JOINTS_", 0) == 0 || a.rfind("WEIGHTS_", 0) == 0);
 }
 
 void geometry_warnings(const tinygltf::Model& m, std::vector<std::string>& out) {
@@ -97,12 +91,13 @@ void geometry_warnings(const tinygltf::Model& m, std::vector<std::string>& out) 
     for (std::size_t p = 0; p < m.meshes[i].primitives.size(); ++p) {
       const tinygltf::Primitive& prim = m.meshes[i].primitives[p];
       const std::string where = "meshes[" + std::to_string(i) + "].primitives[" + std::to_string(p) + "]";
+      const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
       for (const auto& [name, acc] : prim.attributes)
-        if (!attribute_read(name, skinned.count(static_cast<int>(i)) > 0)) attributes[name].add(where);
+        if (!attribute_read(name, skinned.count(static_cast<int>(i)) > 0, mode)) attributes[name + (strand_mode(mode) ? " (on points or lines)" : "")].add(where);
       for (const auto& target : prim.targets)
         for (const auto& [name, acc] : target)
-          if (name != "POSITION" && name != "NORMAL") target_attributes[name].add(where);
-      if (const char* mode = mode_name(prim.mode)) modes[mode].add(where);
+          if ((name != "POSITION" && name != "NORMAL") || strand_mode(mode)) target_attributes[name].add(where);
+      if (mode > TINYGLTF_MODE_TRIANGLE_FAN) modes[std::to_string(mode)].add(where);
     }
   }
   for (const auto& [name, u] : attributes) {
@@ -110,7 +105,7 @@ void geometry_warnings(const tinygltf::Model& m, std::vector<std::string>& out) 
     out.push_back("attribute " + name + " is ignored (" + u.text() + ")" + (skin_attr ? ": no skinned node draws that mesh" : ""));
   }
   for (const auto& [name, u] : target_attributes) out.push_back("morph target attribute " + name + " is ignored (" + u.text() + "); POSITION and NORMAL targets are applied");
-  for (const auto& [mode, u] : modes) out.push_back("primitive mode " + mode + " is not rendered (" + u.text() + " skipped); only triangles are drawn");
+  for (const auto& [mode, u] : modes) out.push_back("primitive mode " + mode + " is not a glTF mode (" + u.text() + " skipped)");
 }
 
 }  // namespace

@@ -10,9 +10,10 @@
 //     implemented, with what is left out (e.g. KHR_materials_iridescence), and every implemented
 //     one that is approximated, with how (e.g. transmission in the direct integrator);
 //   - every vertex attribute that is ignored (TEXCOORD_2 and up, COLOR_1 and up, custom
-//     "_NAME" attributes, JOINTS_n / WEIGHTS_n of meshes no skinned node uses) and morph-target
-//     attributes other than POSITION and NORMAL;
-//   - primitive modes that are not rendered (POINTS, LINES, LINE_LOOP, LINE_STRIP).
+//     "_NAME" attributes, JOINTS_n / WEIGHTS_n of meshes no skinned node uses, anything but
+//     POSITION and COLOR_0 on points and lines) and morph-target attributes other than
+//     POSITION and NORMAL (any on points and lines);
+//   - primitive modes that glTF does not define (skipped).
 #pragma once
 
 #include <tiny_gltf.h>

@@ -354,6 +354,46 @@ animation::SkinWeights read_influences(const Reader& r, const tinygltf::Primitiv
   return animation::SkinWeights::from_sets(nv, joints, weights);
 }
 
+// A POINTS / LINES / LINE_LOOP / LINE_STRIP primitive as a renderer mesh of points or
+// segments, baked in world space by `world`.
+renderer::Mesh strand_mesh(const Reader& r, const tinygltf::Primitive& prim, int mode, const glm::dmat4& world, const std::string& pwhere,
+                           const std::string& file) {
+  renderer::Mesh m;
+  m.kind = mode == TINYGLTF_MODE_POINTS ? renderer::Mesh::Kind::kPoints : renderer::Mesh::Kind::kLines;
+  const auto pos_it = prim.attributes.find("POSITION");
+  if (pos_it == prim.attributes.end()) throw InputError(file, pwhere + ".attributes", "missing POSITION");
+  const std::vector<float> pos = r.floats(pos_it->second, 3);
+  const std::size_t nv = pos.size() / 3;
+  std::vector<std::uint32_t> idx;
+  if (prim.indices >= 0) {
+    idx = r.indices(prim.indices);
+    for (std::uint32_t v : idx)
+      if (v >= nv) throw InputError(file, "accessors[" + std::to_string(prim.indices) + "]", "index " + std::to_string(v) + " past the vertex count " + std::to_string(nv));
+  } else {
+    idx.resize(nv);
+    for (std::size_t k = 0; k < nv; ++k) idx[k] = static_cast<std::uint32_t>(k);
+  }
+  std::vector<glm::vec4> colors;
+  if (const auto c_it = prim.attributes.find("COLOR_0"); c_it != prim.attributes.end()) colors = read_colors(r, c_it->second, nv, pwhere, file);
+  // Points: the indexed vertices, in order. Lines: pairs, a strip, or a closed loop.
+  for (std::uint32_t v : (mode == TINYGLTF_MODE_POINTS ? idx : std::vector<std::uint32_t>{})) {
+    m.positions.push_back(glm::vec3(world * glm::dvec4(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2], 1.0)));
+    if (!colors.empty()) m.colors.push_back(colors[v]);
+  }
+  if (mode != TINYGLTF_MODE_POINTS) {
+    for (std::size_t k = 0; k < nv; ++k) m.positions.push_back(glm::vec3(world * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0)));
+    m.colors = std::move(colors);
+    const std::size_t n = idx.size();
+    if (mode == TINYGLTF_MODE_LINE) {
+      for (std::size_t k = 0; k + 1 < n; k += 2) m.segments.push_back({idx[k], idx[k + 1]});
+    } else {
+      for (std::size_t k = 0; k + 1 < n; ++k) m.segments.push_back({idx[k], idx[k + 1]});
+      if (mode == TINYGLTF_MODE_LINE_LOOP && n > 2) m.segments.push_back({idx[n - 1], idx[0]});
+    }
+  }
+  return m;
+}
+
 // Poses a skinned mesh (object-space bind vertices in `m`) with joint matrices `matrices`.
 void pose_skinned(renderer::Mesh& m, const GltfMotion::Skin& skin, const std::vector<glm::dmat4>& matrices) {
   animation::SkinnedVertices v;
@@ -712,6 +752,22 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     if (node.mesh < 0) continue;
     if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) throw InputError(name, nwhere + ".mesh", "refers to a missing mesh");
     const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
+    // Points and lines: baked in world space for every node that draws them (at rest).
+    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+      const int mode = mesh.primitives[pi].mode;
+      if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_LINE_STRIP) continue;
+      const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
+      renderer::Mesh m = strand_mesh(r, mesh.primitives[pi], mode, world, pwhere, name);
+      m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
+      m.node = node.name.empty() ? nwhere : node.name;
+      m.width_px = m.kind == renderer::Mesh::Kind::kPoints ? options.point_size_px : options.line_width_px;
+      const int mat = mesh.primitives[pi].material;
+      m.material = mat >= 0 && static_cast<std::size_t>(mat) < model.materials.size() ? static_cast<std::uint32_t>(mat) : default_material;
+      if (dynamic[static_cast<std::size_t>(item.node)] || node.skin >= 0) {
+        out.warnings.push_back(pwhere + ": points and lines are drawn at the node's rest pose (animation and skins apply to triangles)");
+      }
+      if (!m.positions.empty()) out.desc.meshes.push_back(std::move(m));
+    }
     const std::vector<double>& weights = !node.weights.empty() ? node.weights : mesh.weights;
     // A mesh used by several nodes becomes prototypes in object space (one per primitive),
     // placed by Embree instances; a mesh used once is baked into world space.
@@ -748,7 +804,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
       const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
       if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-        ++out.skipped_primitives;
+        if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_LINE_STRIP) ++out.skipped_primitives;  // points and lines: above
         continue;
       }
       const auto pos_it = prim.attributes.find("POSITION");

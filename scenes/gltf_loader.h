@@ -6,7 +6,9 @@
 //
 // Geometry: every mesh primitive of mode TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN, indexed or
 // not (any index component type), attributes of any component type (normalised integers
-// included) and sparse accessors; POINTS and LINES primitives are skipped (counted in
+// included) and sparse accessors; POINTS, LINES, LINE_LOOP and LINE_STRIP primitives become
+// renderer::Mesh::Kind::kPoints / kLines meshes baked in world space at rest, width from
+// GltfOptions (only POSITION and COLOR_0 are read); undefined modes are skipped (counted in
 // `skipped_primitives`, named in a warning). Nodes of the chosen scene are walked with their TRS or matrix
 // transforms; a node with a negative determinant flips the triangles' winding. A mesh used by
 // several nodes (without node morph weights) becomes object-space prototype meshes placed by
@@ -65,6 +67,8 @@ struct GltfOptions {
   glm::dmat4 transform{1.0};         // applied on top of the file's root nodes
   // Which animations play: "all" (default, on one timeline), "none", or one by name or index.
   std::optional<std::string> animation;
+  // POINTS are drawn as discs, LINES / LINE_LOOP / LINE_STRIP as ribbons, this many pixels across.
+  float point_size_px = 4.0f, line_width_px = 1.5f;
 };
 
 struct GltfCamera {

@@ -113,10 +113,14 @@ std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEn
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const DeformEntry& d = entries[e];
     std::vector<std::size_t> hit;
-    bool instanced = false;
+    bool instanced = false, strands = false;
     std::size_t skipped = 0;
     for (std::size_t i = 0; i < rest.meshes.size(); ++i) {
       if (!matches(rest.meshes[i], d.target)) continue;
+      if (rest.meshes[i].kind != renderer::Mesh::Kind::kTriangles) {
+        strands = true;
+        continue;
+      }
       if (rest.meshes[i].prototype || (rest.meshes[i].dynamic && !skinned[i])) {
         instanced |= d.target != "*";
         ++skipped;
@@ -129,6 +133,7 @@ std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEn
                          " instanced or animated mesh(es) undeformed (deformers apply to meshes baked in world space)");
     }
     if (hit.empty()) {
+      if (strands && d.target != "*") throw InputError(file, d.where + "/target", "\"" + d.target + "\" draws points or lines; deformers and blends apply to triangle meshes");
       if (instanced) {
         throw InputError(file, d.where + "/target", "\"" + d.target + "\" is an instanced or animated mesh; deformers and blends apply to meshes baked in world space (static nodes used once)");
       }

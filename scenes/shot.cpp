@@ -88,6 +88,12 @@ SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir)
     s.use_camera = o.string("use_camera");
   }
   if (auto sky = o.optional_object("sky")) s.sky = parse_sky(*sky, base_dir);
+  for (const char* key : {"point_size_px", "line_width_px"}) {
+    if (!o.has(key)) continue;
+    const double px = o.number(key, 1.0);
+    if (!(px > 0.0 && px <= 64.0)) o.fail(key, "expected a width in pixels in (0, 64]");
+    (std::string(key) == "point_size_px" ? s.point_size_px : s.line_width_px) = px;
+  }
   const int ways = o.has("builtin") + o.has("gltf") + o.has("files");
   if (ways != 1) o.fail(o.has("builtin") ? "builtin" : "gltf", "expected exactly one of 'builtin', 'gltf' or 'files'");
   if (o.has("gltf")) {
@@ -574,6 +580,8 @@ renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* 
   for (const GltfFile& f : ref.files) {
     GltfOptions opt;
     opt.scene = f.scene;
+    opt.point_size_px = static_cast<float>(ref.point_size_px);
+    opt.line_width_px = static_cast<float>(ref.line_width_px);
     opt.animation = f.animation.value_or(ref.animation);
     const glm::dvec3 r = glm::radians(f.rotate_deg);
     opt.transform = glm::translate(glm::dmat4(1.0), f.translate) * glm::rotate(glm::dmat4(1.0), r.z, glm::dvec3(0, 0, 1)) *

@@ -8,7 +8,7 @@
 //   scene.builtin | scene.gltf (+ gltf_scene) | scene.files [{gltf | builtin, gltf_scene,
 //     translate, rotate_deg, scale, animation}]; scene.animation (all | none | name | index);
 //     scene.use_camera; scene.sky {type analytic | constant | environment, zenith, horizon,
-//     ground, color, file, intensity, sun};
+//     ground, color, file, intensity, sun}; scene.point_size_px, scene.line_width_px;
 //   camera.path {type linear | catmull-rom | kochanek-bartels | bspline | bezier, points, alpha,
 //     tcb, interpolate, closed, arc_length {method newton | table-u | table-s | polyline,
 //     tolerance, table_size}};
@@ -79,6 +79,8 @@ struct SceneRef {
   // Which of the glTF files' animations play: "all" (default), "none", a name or an index
   // (as text); a files entry may override it with its own "animation".
   std::string animation = "all";
+  // glTF POINTS and LINES primitives: drawn this many pixels across (> 0, at most 64).
+  double point_size_px = 4.0, line_width_px = 1.5;
 };
 
 // The renderer's scene for a SceneRef: the built-in scene, or the glTF files composed (each

@@ -134,5 +134,49 @@ TEST(SurfaceFeatures, VertexColourAlphaIsCoverageForMaskedMaterials) {
   EXPECT_EQ(coverage(render_frame(scene, looking(3.0, true), {.integrator = Integrator::kPreview, .spp = 1})), 0.0);
 }
 
+// Coverage (sum of alpha) per image row and column.
+std::vector<double> row_coverage(const Image& img) {
+  std::vector<double> rows(static_cast<std::size_t>(img.height), 0.0);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) rows[static_cast<std::size_t>(y)] += img.at(x, y).a;
+  return rows;
+}
+
+TEST(SurfaceFeatures, PointsAndLinesAreDrawnAtTheirWidthInPixelsAtAnyDistance) {
+  for (double distance : {3.0, 30.0}) {
+    for (bool ortho : {false, true}) {
+      SceneDesc d;
+      d.materials.push_back({.base_color = glm::vec3(1.0f)});
+      Mesh pts;
+      pts.kind = Mesh::Kind::kPoints;
+      pts.width_px = 6.0f;
+      pts.positions = {{0, 0, 0}};
+      pts.colors = {{1, 0, 0, 1}};
+      d.meshes.push_back(pts);
+      Mesh line;
+      line.kind = Mesh::Kind::kLines;
+      line.width_px = 3.0f;
+      line.positions = {{-1000, 0.25f * static_cast<float>(distance), 0}, {1000, 0.25f * static_cast<float>(distance), 0}};
+      line.segments = {{0, 1}};
+      d.meshes.push_back(line);
+      const RayScene scene(d);
+      const glm::dvec3 eye(0, 0, distance);
+      const Camera cam = ortho ? Camera::orthographic(eye, glm::dquat(1, 0, 0, 0), distance, 64, 64) : Camera(eye, glm::dquat(1, 0, 0, 0), 2 * std::atan(0.5), 64, 64);
+      RenderSettings s{.integrator = Integrator::kPreview, .spp = 16};
+      s.aovs.albedo = true;
+      const Image img = render_frame(scene, cam, s);
+      // The line: 3 pixels tall wherever it crosses the image (rows sum to 64 x 3).
+      const std::vector<double> rows = row_coverage(img);
+      double line_px = 0.0, point_px = 0.0;
+      for (std::size_t y = 0; y < rows.size(); ++y) (y < 24 ? line_px : point_px) += rows[y];
+      SCOPED_TRACE(std::to_string(distance) + (ortho ? " ortho" : " pinhole"));
+      EXPECT_NEAR(line_px / 64.0, 3.0, 0.2);
+      EXPECT_NEAR(point_px, std::numbers::pi * 9.0, 2.5);  // a 6-pixel disc
+      EXPECT_NEAR(img.albedo[static_cast<std::size_t>(32 * 64 + 32)].r, 1.0f, 1e-3f);  // its COLOR_0
+      EXPECT_NEAR(img.albedo[static_cast<std::size_t>(32 * 64 + 32)].g, 0.0f, 1e-3f);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace renderer

@@ -6,6 +6,7 @@
 #include "scenes/gltf_loader.h"
 
 #include "tests/gltf_bytes.h"
+#include "tests/gltf_reference.h"
 #include "tests/scratch.h"
 
 #include <glm/geometric.hpp>
@@ -14,6 +15,8 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
+#include <set>
 #include <numbers>
 
 namespace scenes {
@@ -136,11 +139,43 @@ TEST_F(Coverage, EveryUnimplementedThingIsOneWarningNamingIt) {
   }
 }
 
-TEST_F(Coverage, PointsAndLinesAreNamedOncePerModeAndTheSampleModelsSayWhatTheyLeaveOut) {
-  const GltfScene modes = load_gltf(sample("MeshPrimitiveModes/MeshPrimitiveModes.gltf"));
-  for (const char* mode : {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"}) {
-    EXPECT_EQ(count_containing(modes.warnings, std::string("primitive mode ") + mode + " is not rendered"), 1u) << mode;
+TEST_F(Coverage, PointsAndLinesLoadAsTheirModesSayAndTheSampleModelsSayWhatTheyLeaveOut) {
+  const tinygltf::Model raw = test_support::read_model(sample("MeshPrimitiveModes/MeshPrimitiveModes.gltf"));
+  GltfOptions opt;
+  opt.point_size_px = 5.0f;
+  const GltfScene modes = load_gltf(sample("MeshPrimitiveModes/MeshPrimitiveModes.gltf"), opt);
+  std::map<int, const renderer::Mesh*> by_mode;  // the mesh loaded for each primitive mode
+  std::map<int, const tinygltf::Primitive*> source;
+  for (std::size_t i = 0; i < raw.meshes.size(); ++i) {
+    const std::string name = (raw.meshes[i].name.empty() ? "mesh" + std::to_string(i) : raw.meshes[i].name) + "/0";
+    const int mode = raw.meshes[i].primitives[0].mode;
+    source[mode] = &raw.meshes[i].primitives[0];
+    for (const renderer::Mesh& m : modes.desc.meshes)
+      if (m.name == name) by_mode[mode] = &m;
   }
+  for (int mode = 0; mode <= 6; ++mode) {
+    ASSERT_TRUE(by_mode.count(mode)) << mode;
+    const tinygltf::Primitive& p = *source[mode];
+    const std::size_t n = p.indices >= 0 ? raw.accessors[static_cast<std::size_t>(p.indices)].count : raw.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count;
+    const renderer::Mesh& m = *by_mode[mode];
+    switch (mode) {
+      case 0: EXPECT_EQ(m.kind, renderer::Mesh::Kind::kPoints); EXPECT_EQ(m.positions.size(), n); EXPECT_EQ(m.width_px, 5.0f); break;
+      case 1: EXPECT_EQ(m.kind, renderer::Mesh::Kind::kLines); EXPECT_EQ(m.segments.size(), n / 2); break;
+      case 2: EXPECT_EQ(m.kind, renderer::Mesh::Kind::kLines); EXPECT_EQ(m.segments.size(), n); EXPECT_EQ(m.segments.back().y, m.segments.front().x); break;
+      case 3: EXPECT_EQ(m.kind, renderer::Mesh::Kind::kLines); EXPECT_EQ(m.segments.size(), n - 1); break;
+      default: EXPECT_EQ(m.kind, renderer::Mesh::Kind::kTriangles); break;
+    }
+  }
+  EXPECT_EQ(count_containing(modes.warnings, "primitive mode"), 0u);
+  // Drawn: a preview frame of the file shows every mesh.
+  const renderer::RayScene scene(modes.desc);
+  const glm::dvec3 centre = 0.5 * (modes.bounds_min + modes.bounds_max);
+  const double size = glm::length(modes.bounds_max - modes.bounds_min);
+  renderer::RenderSettings s{.integrator = renderer::Integrator::kPreview, .spp = 1};
+  s.aovs.id = true;
+  const renderer::Image img = renderer::render_frame(scene, renderer::Camera(centre + glm::dvec3(0, 0, size), glm::dquat(1, 0, 0, 0), 0.9, 96, 96), s);
+  std::set<float> seen(img.object_id.begin(), img.object_id.end());
+  EXPECT_EQ(seen.size(), modes.desc.meshes.size() + 1);  // every mesh, and the background
   const GltfScene glass = load_gltf(sample("TransmissionRoughnessTest/TransmissionRoughnessTest.glb"));
   EXPECT_EQ(count_containing(glass.warnings, "is not implemented"), 0u);
   for (const char* ext : {"KHR_materials_transmission", "KHR_materials_volume"}) {
