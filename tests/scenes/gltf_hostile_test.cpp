@@ -87,7 +87,8 @@ TEST_F(Hostile, AnImageInABufferViewOutsideItsBufferIsNeverDecoded) {
   {
     std::ifstream in(file);
     std::string s((std::istreambuf_iterator<char>(in)), {});
-    s.replace(s.find(R"({"buffer": 0, "byteOffset": 40, "byteLength": 12}])"), 51,
+    const std::string last_view = R"({"buffer": 0, "byteOffset": 40, "byteLength": 12}])";
+    s.replace(s.find(last_view), last_view.size(),
               R"({"buffer": 0, "byteOffset": 40, "byteLength": 12}, {"buffer": 0, "byteOffset": 4000000, "byteLength": 100}])");
     std::ofstream(file) << s;
   }
