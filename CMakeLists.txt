@@ -42,6 +42,8 @@ find_package(TinyGLTF CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 for frame checksums
+find_package(draco CONFIG REQUIRED)          # KHR_draco_mesh_compression (libdraco-dev)
+find_package(meshoptimizer CONFIG REQUIRED)  # EXT_meshopt_compression (libmeshoptimizer-dev)
 
 add_subdirectory(animation)
 add_subdirectory(renderer)

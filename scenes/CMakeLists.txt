@@ -7,6 +7,7 @@ add_library(flythrough_scenes
   mesh_builder.cpp
   gltf_loader.cpp
   gltf_preflight.cpp
+  gltf_compression.cpp
   gltf_motion.cpp
   scene_animator.cpp
   framing_variant.cpp
@@ -17,4 +18,5 @@ add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes
   PUBLIC flythrough::animation flythrough::renderer
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF TBB::tbb OpenImageIO::OpenImageIO flythrough_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF TBB::tbb OpenImageIO::OpenImageIO
+          draco::draco meshoptimizer::meshoptimizer flythrough_warnings)

@@ -2,6 +2,7 @@
 
 #include "renderer/mesh_ops.h"
 #include "scenes/error.h"
+#include "scenes/gltf_compression.h"
 #include "scenes/gltf_preflight.h"
 
 #include <glm/geometric.hpp>
@@ -22,7 +23,9 @@ namespace {
 
 // Extensions whose absence from this loader would make a file render wrongly if required.
 // Extensions a file may require: those this loader implements.
-const std::set<std::string> kUnderstood = {"KHR_materials_emissive_strength", "KHR_lights_punctual", "KHR_texture_transform"};
+const std::set<std::string> kUnderstood = {"KHR_materials_emissive_strength", "KHR_lights_punctual", "KHR_texture_transform",
+                                           "KHR_mesh_quantization", "KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                           "KHR_meshopt_compression"};
 
 // Largest accessor element count accepted (2^27, ~134M: far beyond any renderable mesh here).
 constexpr std::size_t kMaxElements = std::size_t{1} << 27;
@@ -251,11 +254,16 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   if (!std::filesystem::exists(file)) throw InputError(name, "", "no such file");
   if (!is_gltf_file(file)) throw InputError(name, "", "expected a .gltf or .glb file");
   // Read once; the JSON is checked (gltf_preflight.h) before tinygltf trusts its numbers.
-  const std::string bytes = read_file_bytes(file);
+  const std::string file_bytes = read_file_bytes(file);
   const bool glb = ext == ".glb";
-  preflight_gltf(glb ? glb_json_chunk(bytes, name) : std::string_view(bytes), name);
+  preflight_gltf(glb ? glb_json_chunk(file_bytes, name) : std::string_view(file_bytes), name);
+  // Meshopt placeholder buffers and Draco index accessors get stand-ins tinygltf accepts (gltf_compression.h).
+  const std::optional<LoadPatch> patch = patch_for_tinygltf(file_bytes, glb, name);
+  const std::string& bytes = patch ? patch->bytes : file_bytes;
   const std::string base_dir = file.parent_path().string();
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  loader.SetStoreOriginalJSONForExtrasAndExtensions(true);  // compression extensions are re-read exactly
+  if (bytes.size() >= (std::size_t{1} << 32)) throw InputError(name, "", "larger than 4 GiB");
   const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned int>(bytes.size()), base_dir)
                       : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base_dir);
   if (!ok) {
@@ -265,9 +273,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   for (const std::string& req : model.extensionsRequired) {
     if (!kUnderstood.count(req)) throw InputError(name, "extensionsRequired", "unsupported required extension " + req);
   }
+  GltfScene out;
+  // Draco primitives and meshopt views become plain accessors and views before anything is read.
+  decompress_gltf(model, patch ? *patch : LoadPatch{}, name, out.warnings);
   const Reader r(model, name);
 
-  GltfScene out;
   // Textures are built on first use, decoded as sRGB (colour) or linear (data), and shared.
   std::vector<int> texture_slot[2] = {std::vector<int>(model.textures.size(), -2), std::vector<int>(model.textures.size(), -2)};
   auto texture = [&](int index, bool srgb) -> int {

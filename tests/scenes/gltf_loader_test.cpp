@@ -217,13 +217,13 @@ TEST(GltfLoader, BadFilesAreClearErrors) {
   fs::create_directories(dir);
   std::ofstream(dir / "broken.gltf") << "{ \"asset\": {\"version\": \"2.0\"}, \"accessors\": [ ";
   EXPECT_THROW(load_gltf(dir / "broken.gltf"), InputError);
-  std::ofstream(dir / "ext.gltf") << R"({"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_draco_mesh_compression"],
-                                          "extensionsUsed": ["KHR_draco_mesh_compression"]})";
+  std::ofstream(dir / "ext.gltf") << R"({"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_texture_basisu"],
+                                          "extensionsUsed": ["KHR_texture_basisu"]})";
   try {
     load_gltf(dir / "ext.gltf");
     ADD_FAILURE() << "expected an error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("KHR_texture_basisu"), std::string::npos) << e.what();
   }
   // An accessor running past its buffer.
   std::ofstream(dir / "range.gltf") << R"({"asset": {"version": "2.0"},

@@ -2,6 +2,7 @@
 // animated lights; and triangle counts of every sample model computed from its accessors.
 #include "scenes/error.h"
 #include "scenes/gltf_loader.h"
+#include "scenes/gltf_preflight.h"
 #include "scenes/scene_animator.h"
 
 #include <glm/geometric.hpp>
@@ -9,13 +10,15 @@
 #include "tests/scratch.h"
 
 #include <gtest/gtest.h>
-#include <tiny_gltf.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
+#include <string_view>
 
 namespace scenes {
 namespace {
@@ -120,7 +123,8 @@ TEST_F(Primitives, LightsOnAnimatedNodesMove) {
 
 // Triangles of every sample model from its accessors: per primitive, indices (or POSITION)
 // count / 3 for TRIANGLES and count - 2 for strips and fans, times the uses of the mesh by the
-// default scene's nodes.
+// default scene's nodes. The counts are read from the JSON itself (tinygltf refuses Draco files,
+// whose index accessors have no bufferView).
 TEST(GltfSamples, TriangleCountsMatchTheAccessors) {
   const fs::path root = fs::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf";
   int checked = 0;
@@ -128,28 +132,26 @@ TEST(GltfSamples, TriangleCountsMatchTheAccessors) {
     const std::string ext = entry.path().extension().string();
     if (ext != ".gltf" && ext != ".glb") continue;
     SCOPED_TRACE(entry.path().string());
-    tinygltf::Model m;
-    tinygltf::TinyGLTF loader;
-    std::string err, warn;
-    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&m, &err, &warn, entry.path().string())
-                                  : loader.LoadASCIIFromFile(&m, &err, &warn, entry.path().string());
-    ASSERT_TRUE(ok) << err;
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string_view text = ext == ".glb" ? glb_json_chunk(bytes, entry.path().string()) : std::string_view(bytes);
+    const nlohmann::json m = nlohmann::json::parse(text);
     std::size_t want = 0;
-    std::function<void(int)> walk = [&](int n) {
-      const tinygltf::Node& node = m.nodes[static_cast<std::size_t>(n)];
-      if (node.mesh >= 0) {
-        for (const tinygltf::Primitive& p : m.meshes[static_cast<std::size_t>(node.mesh)].primitives) {
-          const std::size_t count = p.indices >= 0 ? m.accessors[static_cast<std::size_t>(p.indices)].count
-                                                   : m.accessors[static_cast<std::size_t>(p.attributes.at("POSITION"))].count;
-          const int mode = p.mode < 0 ? 4 : p.mode;
+    std::function<void(std::size_t)> walk = [&](std::size_t n) {
+      const nlohmann::json& node = m["nodes"][n];
+      if (node.contains("mesh")) {
+        for (const nlohmann::json& p : m["meshes"][node["mesh"].get<std::size_t>()]["primitives"]) {
+          const std::size_t acc = p.contains("indices") ? p["indices"].get<std::size_t>() : p["attributes"]["POSITION"].get<std::size_t>();
+          const std::size_t count = m["accessors"][acc]["count"].get<std::size_t>();
+          const int mode = p.value("mode", 4);
           if (mode == 4) want += count / 3;
           else if (mode == 5 || mode == 6) want += count >= 2 ? count - 2 : 0;
         }
       }
-      for (int c : node.children) walk(c);
+      for (const nlohmann::json& c : node.value("children", nlohmann::json::array())) walk(c.get<std::size_t>());
     };
-    const int scene = m.defaultScene >= 0 ? m.defaultScene : 0;
-    for (int n : m.scenes[static_cast<std::size_t>(scene)].nodes) walk(n);
+    const std::size_t scene = m.value("scene", std::size_t{0});
+    for (const nlohmann::json& n : m["scenes"][scene]["nodes"]) walk(n.get<std::size_t>());
     EXPECT_EQ(load_gltf(entry.path()).desc.triangle_count(), want);
     ++checked;
   }
