@@ -18,6 +18,13 @@
 // their cameras and lights are bound to them (GltfMotion). Channels on unsupported paths add a
 // warning; bad samplers (times not increasing, wrong value counts) are InputErrors. Normals are transformed by the inverse transpose; primitives without NORMAL are shaded
 // flat.
+// Compressed and quantised geometry (files that require these extensions load):
+// KHR_draco_mesh_compression primitives (Draco) and EXT_meshopt_compression /
+// KHR_meshopt_compression buffer views (meshoptimizer; placeholder buffers without a uri) are
+// decoded into plain accessors before anything is read, by our own range-checked code rather
+// than tinygltf's (scenes/gltf_compression.h); KHR_mesh_quantization's BYTE / SHORT (normalised
+// or not) and UNSIGNED_BYTE / UNSIGNED_SHORT positions, normals, tangents and uvs are read as
+// any normalised or integer attribute, the node transforms dequantising them.
 // Materials: metallic-roughness with baseColor (sRGB) and metallicRoughness (linear) textures,
 // normal (scale), occlusion (strength) and emissive (sRGB, with KHR_materials_emissive_strength)
 // maps; MIP-mapped, the sampler's wrap modes, TEXCOORD_0 or _1; KHR_texture_transform per map
@@ -32,7 +39,9 @@
 // the default sun off (the sky remains).
 // Errors (InputError naming the file and the glTF element, e.g. "accessors[3]"): missing or
 // unreadable files, JSON or binary chunk errors, unsupported required extensions, accessors
-// or buffer views out of range, indices past the vertex count, an unknown scene name/index.
+// or buffer views out of range, indices past the vertex count, an unknown scene name/index,
+// compressed data that is out of range, claims absurd sizes or does not decode. Decoded Draco
+// counts that differ from the accessors' add a warning (the decoded data is used).
 #pragma once
 
 #include "renderer/scene_desc.h"
