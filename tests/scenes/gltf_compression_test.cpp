@@ -307,6 +307,35 @@ TEST_F(CompressionFile, MeshoptFileWithoutTheExtensionRequiredStillDecodes) {
   expect_grid(load_gltf(write("grid.gltf", json)), g);
 }
 
+TEST_F(CompressionFile, MeshoptExponentialFilterDecodesAsMeshoptDoes) {
+  // Positions through the EXPONENTIAL filter (15-bit mantissas), no indices: the loaded
+  // positions are exactly meshoptimizer's own decoding, and near the originals.
+  const Grid g;
+  const std::size_t nv = g.vertices();
+  std::vector<std::uint32_t> encoded(nv * 3);
+  meshopt_encodeFilterExp(encoded.data(), nv, 12, 15, g.positions.data());
+  std::vector<std::uint32_t> want = encoded;
+  meshopt_decodeFilterExp(want.data(), nv, 12);
+  MeshoptViews v;
+  v.add(encode_vertices(encoded.data(), nv, 12), nv, 12, "ATTRIBUTES", "EXPONENTIAL");
+  const std::string json = meshopt_header() + R"("buffers": [{"byteLength": )" + std::to_string(v.compressed.size()) + R"(, "uri": ")" +
+                           data_uri(v.compressed) + R"("}, {"byteLength": )" + std::to_string(v.fallback) + R"(}],
+    "bufferViews": [)" + v.json + R"(],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(nv) + R"(, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  const GltfScene s = load_gltf(write("exp.gltf", json));
+  ASSERT_EQ(s.desc.meshes.size(), 1u);
+  ASSERT_EQ(s.desc.meshes[0].positions.size(), nv);
+  for (std::size_t k = 0; k < nv; ++k) {
+    float f[3];
+    std::memcpy(f, want.data() + 3 * k, sizeof f);
+    const glm::vec3 w(f[0], f[1], f[2]);
+    EXPECT_EQ(s.desc.meshes[0].positions[k], w) << "vertex " << k;
+    EXPECT_LT(glm::distance(w, glm::vec3(g.positions[3 * k], g.positions[3 * k + 1], g.positions[3 * k + 2])), 1e-3f) << "vertex " << k;
+  }
+  EXPECT_EQ(s.desc.meshes[0].triangles.size(), nv / 3);
+}
+
 // ---- KHR_mesh_quantization --------------------------------------------------------------------
 
 TEST_F(CompressionFile, QuantizedTriangleDequantisesThroughItsNode) {
