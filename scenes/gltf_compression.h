@@ -9,19 +9,24 @@
 // the extension is decoded with meshoptimizer (mode ATTRIBUTES, TRIANGLES or INDICES; filter NONE,
 // OCTAHEDRAL, QUATERNION or EXPONENTIAL) from its byte range of the source buffer into a new
 // buffer that the view then points at (byteOffset 0; byteStride the extension's for
-// ATTRIBUTES). Bitstreams of the version meshoptimizer 0.18 reads (attributes v0, indices v0/v1).
-// KHR_draco_mesh_compression: every TRIANGLES primitive with the extension is decoded with Draco;
-// its indices and the attributes the extension lists get new accessors (copies of the declared
-// ones: componentType, normalized and type as glTF says, count the decoded one, byteOffset 0, not
-// sparse) over new buffers and views, and the primitive points at them. Attributes the primitive
-// has but the extension does not list are left as they are (uncompressed).
+// ATTRIBUTES). Bitstreams are those meshoptimizer 0.18 reads (attributes v0, indices v0 and v1);
+// newer ones (KHR_meshopt_compression's later attribute codec, its COLOR filter) are InputErrors.
+// KHR_draco_mesh_compression: every TRIANGLES or TRIANGLE_STRIP primitive with the extension is
+// decoded with Draco (and becomes TRIANGLES: Draco decodes triangle lists; points and lines are
+// left alone, the loader skips them). Its indices (UNSIGNED_INT) and the attributes the extension
+// lists get new accessors (copies of the declared ones: componentType, normalized and type as
+// glTF says, count the decoded one, byteOffset 0, not sparse) over new buffers and views, and the
+// primitive points at them. Attributes the primitive has but the extension does not list are
+// left as they are (uncompressed); ones the extension lists that the primitive lacks add a warning.
 //
 // Both leave `model` as if the file had been written uncompressed; the extension entries they
 // decoded are removed. Fallback ("placeholder") buffers without a uri stay empty: a view still
 // pointing into one afterwards fails the loader's usual range checks.
 //
 // Hostile input: every index, offset, length and count is checked (without wrap-around) before
-// anything is read or allocated; element counts are bounded by 2^27 and decoded views by 2 GiB.
+// anything is read or allocated, and meshopt layouts against the rules the decoders assert;
+// element counts are bounded by 2^27 and decoded views by 2 GiB. Draco's decoder is given exactly
+// its view's checked bytes, and its output is bounded the same way before it is copied.
 // Failures are InputError(file, element, what), the element being e.g. "bufferViews[3].extensions.
 // EXT_meshopt_compression.count" or "meshes[0].primitives[1].extensions.KHR_draco_mesh_compression".
 #pragma once
