@@ -8,6 +8,7 @@ add_library(flythrough_scenes
   gltf_loader.cpp
   gltf_preflight.cpp
   gltf_coverage.cpp
+  gltf_compression.cpp
   gltf_motion.cpp
   scene_animator.cpp
   framing_variant.cpp
@@ -18,4 +19,5 @@ add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes
   PUBLIC flythrough::animation flythrough::renderer
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF TBB::tbb OpenImageIO::OpenImageIO flythrough_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF TBB::tbb OpenImageIO::OpenImageIO
+          draco::draco meshoptimizer::meshoptimizer flythrough_warnings)

@@ -9,7 +9,9 @@ namespace {
 // Implemented extensions (files may require them).
 const std::set<std::string> kImplemented = {"KHR_materials_emissive_strength", "KHR_lights_punctual", "KHR_texture_transform",
                                             "KHR_materials_ior",          "KHR_materials_transmission", "KHR_materials_volume",
-                                            "KHR_materials_clearcoat",    "KHR_materials_sheen",        "KHR_materials_specular"};
+                                            "KHR_materials_clearcoat",    "KHR_materials_sheen",        "KHR_materials_specular",
+                                            "KHR_mesh_quantization",      "KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                            "KHR_meshopt_compression"};
 
 // Implemented extensions whose rendering is approximated somewhere: what a user should know.
 const std::map<std::string, std::string> kApproximated = {

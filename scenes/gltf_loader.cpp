@@ -3,6 +3,7 @@
 #include "renderer/mesh_ops.h"
 #include "scenes/error.h"
 #include "scenes/gltf_coverage.h"
+#include "scenes/gltf_compression.h"
 #include "scenes/gltf_preflight.h"
 
 #include <glm/geometric.hpp>
@@ -442,11 +443,16 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   if (!std::filesystem::exists(file)) throw InputError(name, "", "no such file");
   if (!is_gltf_file(file)) throw InputError(name, "", "expected a .gltf or .glb file");
   // Read once; the JSON is checked (gltf_preflight.h) before tinygltf trusts its numbers.
-  const std::string bytes = read_file_bytes(file);
+  const std::string file_bytes = read_file_bytes(file);
   const bool glb = ext == ".glb";
-  preflight_gltf(glb ? glb_json_chunk(bytes, name) : std::string_view(bytes), name);
+  preflight_gltf(glb ? glb_json_chunk(file_bytes, name) : std::string_view(file_bytes), name);
+  // Meshopt placeholder buffers and Draco index accessors get stand-ins tinygltf accepts (gltf_compression.h).
+  const std::optional<LoadPatch> patch = patch_for_tinygltf(file_bytes, glb, name);
+  const std::string& bytes = patch ? patch->bytes : file_bytes;
   const std::string base_dir = file.parent_path().string();
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  loader.SetStoreOriginalJSONForExtrasAndExtensions(true);  // compression extensions are re-read exactly
+  if (bytes.size() >= (std::size_t{1} << 32)) throw InputError(name, "", "larger than 4 GiB");
   const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned int>(bytes.size()), base_dir)
                       : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base_dir);
   if (!ok) {
@@ -456,10 +462,12 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   for (const std::string& req : model.extensionsRequired) {
     if (!extension_implemented(req)) throw InputError(name, "extensionsRequired", "unsupported required extension " + req);
   }
-  const Reader r(model, name);
-
   GltfScene out;
   out.warnings = coverage_warnings(model);
+  // Draco primitives and meshopt views become plain accessors and views before anything is read.
+  decompress_gltf(model, patch ? *patch : LoadPatch{}, name, out.warnings);
+  const Reader r(model, name);
+
   // Textures are built on first use, decoded as sRGB (colour) or linear (data), and shared.
   std::vector<int> texture_slot[2] = {std::vector<int>(model.textures.size(), -2), std::vector<int>(model.textures.size(), -2)};
   auto texture = [&](int index, bool srgb) -> int {
@@ -757,6 +765,10 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       const int mode = mesh.primitives[pi].mode;
       if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_LINE_STRIP) continue;
       const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
+      if (mesh.primitives[pi].extensions.count("KHR_draco_mesh_compression")) {
+        out.warnings.push_back(pwhere + ": Draco-compressed points and lines are not decoded; skipped");
+        continue;
+      }
       renderer::Mesh m = strand_mesh(r, mesh.primitives[pi], mode, world, pwhere, name);
       m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
       m.node = node.name.empty() ? nwhere : node.name;
