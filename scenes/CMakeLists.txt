@@ -13,7 +13,8 @@ add_library(flythrough_scenes
   framing_variant.cpp
   deform_parse.cpp
   morph_lattice.cpp
-  gltf_writer.cpp)
+  gltf_writer.cpp
+  pattern_bake.cpp)
 add_library(flythrough::scenes ALIAS flythrough_scenes)
 target_include_directories(flythrough_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flythrough_scenes

@@ -27,7 +27,7 @@ flythrough_test(scenes_tests
   SOURCES scenes/shot_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
           scenes/framing_variant_test.cpp scenes/gltf_animation_test.cpp scenes/deform_parse_test.cpp
           scenes/gltf_writer_test.cpp scenes/morph_lattice_test.cpp scenes/scene_deform_test.cpp scenes/gltf_primitives_test.cpp
-          scenes/gltf_hostile_test.cpp scenes/gltf_skin_test.cpp scenes/gltf_coverage_test.cpp
+          scenes/gltf_hostile_test.cpp scenes/gltf_skin_test.cpp scenes/gltf_coverage_test.cpp scenes/pattern_bake_test.cpp
   LIBS flythrough::scenes flythrough::renderer TinyGLTF::TinyGLTF)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
