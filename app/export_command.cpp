@@ -1,4 +1,5 @@
-// flythrough export: the scene as the renderer sees it at one time, as glTF, with the camera.
+// flythrough export: the scene as the renderer sees it at one time, as glTF, with the camera
+// (procedural materials baked to textures by the writer: see scenes/gltf_writer.h).
 #include "animation/camera_rig.h"
 #include "app/commands.h"
 #include "app/render_job.h"

@@ -1,6 +1,7 @@
 #include "scenes/gltf_writer.h"
 
 #include "scenes/gltf_loader.h"
+#include "scenes/pattern_bake.h"
 
 #include "renderer/atomic_file.h"
 #include "renderer/error.h"
@@ -146,6 +147,46 @@ std::vector<glm::vec3> clean_normals(const std::vector<glm::vec3>& normals, cons
   return out;
 }
 
+// `src` in world space through `xf` (identity for meshes already there): positions; normals by
+// the inverse transpose; tangents by the linear part, handedness and winding flipped by a
+// mirroring transform. Attributes without one entry per position are dropped (tangents too
+// without normals); a triangle indexing past the vertex count is an error naming `where`.
+renderer::Mesh to_world(const renderer::Mesh& src, const glm::dmat4& xf, const std::string& where) {
+  const std::size_t nv = src.positions.size();
+  const glm::dmat3 lin(xf);
+  const glm::dmat3 normal_matrix = glm::inverseTranspose(lin);
+  const bool flip = glm::determinant(lin) < 0.0;
+  renderer::Mesh m;
+  m.name = src.name;
+  m.material = src.material;
+  m.positions.resize(nv);
+  for (std::size_t k = 0; k < nv; ++k) m.positions[k] = glm::vec3(xf * glm::dvec4(glm::dvec3(src.positions[k]), 1.0));
+  m.triangles = src.triangles;
+  for (glm::uvec3& t : m.triangles) {
+    if (t.x >= nv || t.y >= nv || t.z >= nv) throw renderer::Error(where + ": a triangle indexes past the vertex count");
+    if (flip) std::swap(t.y, t.z);
+  }
+  if (src.normals.size() == nv) {
+    m.normals.resize(nv);
+    for (std::size_t k = 0; k < nv; ++k) m.normals[k] = glm::vec3(normal_matrix * glm::dvec3(src.normals[k]));
+    if (src.tangents.size() == nv) {
+      m.tangents.resize(nv);
+      for (std::size_t k = 0; k < nv; ++k) {
+        const glm::vec4& t = src.tangents[k];
+        glm::dvec3 d = lin * glm::dvec3(t);
+        const double l = glm::length(d);
+        d = l > 0.0 && std::isfinite(l) ? d / l : glm::dvec3(1.0, 0.0, 0.0);
+        const float w = (t.w < 0.0f ? -1.0f : 1.0f) * (flip ? -1.0f : 1.0f);
+        m.tangents[k] = glm::vec4(glm::vec3(d), w);
+      }
+    }
+  }
+  if (src.uv0.size() == nv) m.uv0 = src.uv0;
+  if (src.uv1.size() == nv) m.uv1 = src.uv1;
+  if (src.colors.size() == nv) m.colors = src.colors;
+  return m;
+}
+
 std::vector<double> quat_xyzw(const glm::dquat& q) { return {q.x, q.y, q.z, q.w}; }
 
 // The rotation taking -z to `dir` (unit), for light nodes.
@@ -195,17 +236,12 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
     if (std::find(used.begin(), used.end(), e) == used.end()) used.push_back(e);
   };
 
-  // Textures: one image + texture per (scene texture, colour encoding), on first use.
-  std::map<std::pair<int, bool>, int> texture_index;
+  // One image and texture (and, when new, sampler) per call; returns the texture's index.
   std::map<std::pair<int, int>, int> sampler_index;
-  auto texture = [&](int t, bool srgb) -> int {
-    if (t < 0 || static_cast<std::size_t>(t) >= scene.textures.size() || scene.textures[static_cast<std::size_t>(t)].empty()) return -1;
-    const auto key = std::make_pair(t, srgb);
-    if (const auto it = texture_index.find(key); it != texture_index.end()) return it->second;
-    const renderer::Texture& tex = scene.textures[static_cast<std::size_t>(t)];
+  auto add_texture = [&](const renderer::Texture& tex, bool srgb, const std::string& name) -> int {
     const std::vector<unsigned char> png = encode_png(tex, srgb);
     tinygltf::Image img;
-    img.name = "texture" + std::to_string(t) + (srgb ? "_srgb" : "_linear");
+    img.name = name;
     img.mimeType = "image/png";
     img.bufferView = buffers.view(png.data(), png.size(), 0);
     model.images.push_back(img);
@@ -224,8 +260,17 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
     gt.source = static_cast<int>(model.images.size()) - 1;
     gt.sampler = s->second;
     model.textures.push_back(gt);
-    texture_index[key] = static_cast<int>(model.textures.size()) - 1;
-    return texture_index[key];
+    return static_cast<int>(model.textures.size()) - 1;
+  };
+  // Scene textures: one image + texture per (scene texture, colour encoding), on first use.
+  std::map<std::pair<int, bool>, int> texture_index;
+  auto texture = [&](int t, bool srgb) -> int {
+    if (t < 0 || static_cast<std::size_t>(t) >= scene.textures.size() || scene.textures[static_cast<std::size_t>(t)].empty()) return -1;
+    const auto key = std::make_pair(t, srgb);
+    if (const auto it = texture_index.find(key); it != texture_index.end()) return it->second;
+    const int index = add_texture(scene.textures[static_cast<std::size_t>(t)], srgb, "texture" + std::to_string(t) + (srgb ? "_srgb" : "_linear"));
+    texture_index[key] = index;
+    return index;
   };
   // A texture reference's uv set and KHR_texture_transform (the loader's T R S convention:
   // linear part R S with R = [cos sin; -sin cos] in columns (cos, -sin), (sin, cos)).
@@ -249,12 +294,16 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
     return true;
   };
 
+  PatternBaker baker(scene);
   for (std::size_t mi = 0; mi < scene.materials.size(); ++mi) {
     const renderer::Material& src = scene.materials[mi];
+    // A baked pattern holds the colours itself (its texture is added once the meshes are baked).
+    const bool baked = baker.bakes(static_cast<std::uint32_t>(mi));
+    const glm::vec3 factor = baked ? glm::vec3(1.0f) : src.base_color;
     tinygltf::Material m;
     m.name = "material" + std::to_string(mi);
     m.doubleSided = src.double_sided;
-    m.pbrMetallicRoughness.baseColorFactor = {src.base_color.r, src.base_color.g, src.base_color.b, src.base_alpha};
+    m.pbrMetallicRoughness.baseColorFactor = {factor.r, factor.g, factor.b, src.base_alpha};
     m.pbrMetallicRoughness.metallicFactor = src.metallic;
     m.pbrMetallicRoughness.roughnessFactor = src.roughness;
     const double peak = std::max({src.emissive.r, src.emissive.g, src.emissive.b});
@@ -271,7 +320,7 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
                   : src.alpha_mode == renderer::Material::Alpha::kBlend ? "BLEND"
                                                                         : "OPAQUE";
     if (src.alpha_mode == renderer::Material::Alpha::kMask) m.alphaCutoff = src.alpha_cutoff;
-    fill_info(m.pbrMetallicRoughness.baseColorTexture, src.base_color_map, true);
+    if (!baked) fill_info(m.pbrMetallicRoughness.baseColorTexture, src.base_color_map, true);
     fill_info(m.pbrMetallicRoughness.metallicRoughnessTexture, src.metallic_roughness_map, false);
     if (fill_info(m.normalTexture, src.normal_map, false)) m.normalTexture.scale = src.normal_scale;
     if (fill_info(m.occlusionTexture, src.occlusion_map, false)) m.occlusionTexture.strength = src.occlusion_strength;
@@ -282,63 +331,52 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
   tinygltf::Scene gscene;
   gscene.name = "flythrough";
   glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
-  // One baked mesh: positions and attributes through `xf` (identity for meshes in world space).
+  // One mesh in world space: positions and attributes through `xf` (identity for meshes
+  // already there), then a procedural material baked to uvs.
   auto add_mesh = [&](const renderer::Mesh& src, const glm::dmat4& xf, const std::string& name) {
     if (src.triangles.empty() || src.positions.empty()) return;
-    const std::size_t nv = src.positions.size();
-    const glm::dmat3 lin(xf);
-    const glm::dmat3 normal_matrix = glm::inverseTranspose(lin);
-    const bool flip = glm::determinant(lin) < 0.0;
-    std::vector<glm::vec3> pos(nv);
-    for (std::size_t k = 0; k < nv; ++k) pos[k] = glm::vec3(xf * glm::dvec4(glm::dvec3(src.positions[k]), 1.0));
-    std::vector<glm::uvec3> tris = src.triangles;
-    for (glm::uvec3& t : tris) {
-      if (t.x >= nv || t.y >= nv || t.z >= nv) throw renderer::Error(file.string() + ": mesh " + name + ": a triangle indexes past the vertex count");
-      if (flip) std::swap(t.y, t.z);
-    }
+    renderer::Mesh world = to_world(src, xf, file.string() + ": mesh " + name);
+    if (baker.bakes(world.material)) world = baker.bake(world);
+    const std::size_t nv = world.positions.size();
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.material = src.material < scene.materials.size() ? static_cast<int>(src.material) : -1;
+    prim.material = world.material < scene.materials.size() ? static_cast<int>(world.material) : -1;
     std::vector<float> flat;
     auto push3 = [&](const std::vector<glm::vec3>& v) {
       flat.clear();
       for (const glm::vec3& p : v) flat.insert(flat.end(), {p.x, p.y, p.z});
     };
-    push3(pos);
+    push3(world.positions);
     prim.attributes["POSITION"] = buffers.floats(flat, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-    for (std::size_t k = 0; k < nv; ++k) lo = glm::min(lo, pos[k]), hi = glm::max(hi, pos[k]);
-    if (src.normals.size() == nv) {
-      std::vector<glm::vec3> n(nv);
-      for (std::size_t k = 0; k < nv; ++k) n[k] = glm::vec3(normal_matrix * glm::dvec3(src.normals[k]));
-      push3(clean_normals(n, pos, tris));
+    for (const glm::vec3& p : world.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    if (world.normals.size() == nv) {
+      push3(clean_normals(world.normals, world.positions, world.triangles));
       prim.attributes["NORMAL"] = buffers.floats(flat, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
-      if (src.tangents.size() == nv) {
+      if (world.tangents.size() == nv) {
         flat.clear();
-        for (const glm::vec4& t : src.tangents) {
-          glm::dvec3 d = lin * glm::dvec3(t);
-          const double l = glm::length(d);
-          d = l > 0.0 && std::isfinite(l) ? d / l : glm::dvec3(1.0, 0.0, 0.0);
-          const float w = (t.w < 0.0f ? -1.0f : 1.0f) * (flip ? -1.0f : 1.0f);
-          flat.insert(flat.end(), {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z), w});
+        for (const glm::vec4& t : world.tangents) {
+          const float l = glm::length(glm::vec3(t));
+          const glm::vec3 d = l > 0.0f && std::isfinite(l) ? glm::vec3(t) : glm::vec3(1.0f, 0.0f, 0.0f);
+          flat.insert(flat.end(), {d.x, d.y, d.z, t.w});
         }
         prim.attributes["TANGENT"] = buffers.floats(flat, 4, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
       }
     }
     for (int set = 0; set < 2; ++set) {
-      const std::vector<glm::vec2>& uv = set == 0 ? src.uv0 : src.uv1;
+      const std::vector<glm::vec2>& uv = set == 0 ? world.uv0 : world.uv1;
       if (uv.size() != nv) continue;
       flat.clear();
       for (const glm::vec2& p : uv) flat.insert(flat.end(), {p.x, p.y});
       prim.attributes["TEXCOORD_" + std::to_string(set)] = buffers.floats(flat, 2, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER, false);
     }
-    if (src.colors.size() == nv) {
+    if (world.colors.size() == nv) {
       flat.clear();
-      for (const glm::vec4& c : src.colors) flat.insert(flat.end(), {c.r, c.g, c.b, c.a});
+      for (const glm::vec4& c : world.colors) flat.insert(flat.end(), {c.r, c.g, c.b, c.a});
       prim.attributes["COLOR_0"] = buffers.floats(flat, 4, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
     }
     std::vector<std::uint32_t> idx;
-    idx.reserve(tris.size() * 3);
-    for (const glm::uvec3& t : tris) idx.insert(idx.end(), {t.x, t.y, t.z});
+    idx.reserve(world.triangles.size() * 3);
+    for (const glm::uvec3& t : world.triangles) idx.insert(idx.end(), {t.x, t.y, t.z});
     prim.indices = buffers.indices(idx);
     tinygltf::Mesh mesh;
     mesh.name = name;
@@ -359,6 +397,14 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
     if (inst.mesh >= scene.meshes.size()) continue;
     const renderer::Mesh& m = scene.meshes[inst.mesh];
     add_mesh(m, glm::dmat4(inst.transform), (m.name.empty() ? "mesh" + std::to_string(inst.mesh) : m.name) + "#" + std::to_string(i));
+  }
+
+  // Baked patterns: one texture per material, complete now that its meshes are baked.
+  for (std::uint32_t mi = 0; mi < scene.materials.size(); ++mi) {
+    if (!baker.bakes(mi)) continue;
+    tinygltf::TextureInfo& info = model.materials[mi].pbrMetallicRoughness.baseColorTexture;
+    info.index = add_texture(baker.texture(mi), true, "pattern" + std::to_string(mi) + "_srgb");
+    info.texCoord = baker.uv_set(mi);
   }
 
   // Lights.

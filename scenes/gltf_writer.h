@@ -11,8 +11,9 @@
 //   normals by the inverse transpose; tangents by the linear part, handedness and winding
 //   flipped by a mirroring transform). Attributes POSITION (with min / max), NORMAL (when the
 //   mesh has normals; zero or non-finite ones replaced by the area-weighted face normal), TANGENT,
-//   TEXCOORD_0 / TEXCOORD_1 (when present), indices as UNSIGNED_INT; mode TRIANGLES. Meshes
-//   without triangles are skipped. Node names: the mesh name (instances "NAME#k").
+//   TEXCOORD_0 / TEXCOORD_1 (when present, or written by a pattern bake), COLOR_0, indices as
+//   UNSIGNED_INT; mode TRIANGLES. Meshes without triangles are skipped. Node names: the mesh
+//   name (instances "NAME#k").
 // - Materials (all double-sided, as the renderer draws them): base colour factor (with
 //   base_alpha), metallic, roughness, emissive (a radiance above 1 is written as the factor
 //   divided by its largest component with KHR_materials_emissive_strength), alpha mode and
@@ -21,9 +22,19 @@
 //   rotation, scale of the loader's convention; a shear, which glTF cannot express, is dropped).
 //   Textures are embedded as 8-bit PNG of the full-resolution texels (sRGB for base colour and
 //   emissive, linear for the others; RGB when every alpha is 1), with their wrap modes.
-//   Procedural patterns (renderer::Pattern grid / windows) are not expressible: the base colour
-//   alone is written; Material::specular is not written either (glTF's dielectric F0 = 0.04
-//   applies when the file is read back). The sky is not written.
+//   Material::specular is not written (glTF's dielectric F0 = 0.04 applies when the file is
+//   read back). The sky is not written.
+// - Procedural patterns (renderer::Pattern grid / windows), which glTF cannot express, are baked
+//   by scenes::PatternBaker (scenes/pattern_bake.h; the rules are there) on every mesh of the
+//   material once it is in world space (instances included): the material gets base colour
+//   factor (1, 1, 1, base_alpha) and one sRGB PNG base colour texture holding the pattern's
+//   colours (shared by all its meshes), on the uv set its other maps leave free (TEXCOORD_0
+//   unless they read it). kGrid: uv = ((x, z) - offset) / scale, one grid period per tile,
+//   REPEAT; vertices unchanged. kWindows: faces cut at the window cells (more vertices and
+//   triangles: every piece has its own vertices), each cell mapped onto its tile of an atlas of
+//   one window cell per glass brightness (v down the image as y goes up), roofs, floors and the
+//   ground floor onto a base-colour tile, CLAMP. A patterned material that also has a base
+//   colour texture, or whose maps read both uv sets, is written with its base colour alone.
 // - Lights: every renderer::Light as KHR_lights_punctual (colour = intensity / its largest
 //   component, intensity = that component), and the sun, when its irradiance is not zero, as a
 //   directional light named "sun". A light node's -z axis points along the light's direction.
@@ -36,8 +47,9 @@
 //   so that every step takes the short arc).
 // Errors: InputError (file, "", ...) for a file name that is neither .glb nor .gltf;
 // renderer::Error for inconsistent animation samples (different counts, no sample, times not
-// strictly increasing as 32-bit floats, non-finite values), a texture that cannot be encoded,
-// or a failed write (nothing is left under the final name).
+// strictly increasing as 32-bit floats, non-finite values), a texture that cannot be encoded, a
+// window pattern too fine to bake (see pattern_bake.h), or a failed write (nothing is left
+// under the final name).
 #pragma once
 
 #include "renderer/scene_desc.h"

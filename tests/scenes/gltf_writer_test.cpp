@@ -1,6 +1,7 @@
 #include "scenes/gltf_writer.h"
 
 #include "renderer/error.h"
+#include "scenes/builtin_scenes.h"
 #include "scenes/error.h"
 #include "scenes/gltf_loader.h"
 #include "scenes/mesh_builder.h"
@@ -8,6 +9,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include "tests/scenes/pattern_check.h"
 #include "tests/scratch.h"
 
 #include <gtest/gtest.h>
@@ -259,6 +261,69 @@ TEST_F(GltfWriter, SunBecomesADirectionalLightAndOrthographicCamerasKeepTheirHei
   EXPECT_EQ(g.cameras[0].name, "ortho");
   EXPECT_FALSE(g.cameras[0].perspective);
   EXPECT_NEAR(g.cameras[0].ymag, 4.0, 1e-12);  // half the height
+}
+
+TEST_F(GltfWriter, ProceduralMaterialsBecomeOneTextureEachWithWorldSpaceUvs) {
+  const renderer::SceneDesc city = builtin_scene("city");
+  renderer::SceneDesc d;
+  d.materials = {city.materials[0], city.materials[2], city.materials[1]};  // lane lines, windows, plain pavement
+  renderer::Mesh ground, tower, kerb, annex;
+  ground.name = "ground";
+  add_box(ground, {-60, -1, -60}, {60, 0, 60});
+  tower.name = "tower";
+  add_box(tower, {3.3f, 0.18f, -7.9f}, {11.1f, 26.0f, -1.2f});
+  tower.material = 1;
+  add_box(kerb, {-5, 0, -5}, {-3, 0.2f, -3});
+  kerb.material = 2;
+  annex.name = "annex";  // no face on a whole metre, where the glass colour's hash (floor) flickers
+  add_box(annex, {0, 0, 0}, {6, 12, 4});
+  annex.material = 1;
+  annex.prototype = true;
+  d.meshes = {ground, tower, kerb, annex};
+  d.instances.push_back({3, glm::mat4(glm::translate(glm::dmat4(1.0), {-20, 0.18, 10}) * glm::rotate(glm::dmat4(1.0), 0.5, {0, 1, 0}))});
+  d.instances.push_back({3, glm::mat4(glm::translate(glm::dmat4(1.0), {25.3, 0.18, 20.45}) * glm::scale(glm::dmat4(1.0), {-1, 1, 1}))});
+  write_gltf(dir_ / "patterns.glb", d, test_camera(), nullptr);
+
+  // One sRGB PNG per baked material (REPEAT for the grid, CLAMP for the window atlas) on
+  // TEXCOORD_0, with a white base colour factor; the plain material as it was.
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, (dir_ / "patterns.glb").string())) << err;
+  ASSERT_EQ(model.materials.size(), 3u);
+  ASSERT_EQ(model.images.size(), 2u);
+  const int wraps[] = {TINYGLTF_TEXTURE_WRAP_REPEAT, TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE};
+  for (int i = 0; i < 2; ++i) {
+    const tinygltf::PbrMetallicRoughness& pbr = model.materials[static_cast<std::size_t>(i)].pbrMetallicRoughness;
+    EXPECT_EQ(pbr.baseColorFactor, (std::vector<double>{1.0, 1.0, 1.0, 1.0}));
+    ASSERT_EQ(pbr.baseColorTexture.index, i);
+    EXPECT_EQ(pbr.baseColorTexture.texCoord, 0);
+    const tinygltf::Sampler& smp = model.samplers[static_cast<std::size_t>(model.textures[static_cast<std::size_t>(i)].sampler)];
+    EXPECT_EQ(smp.wrapS, wraps[i]);
+    EXPECT_EQ(smp.wrapT, wraps[i]);
+  }
+  EXPECT_EQ(model.materials[2].pbrMetallicRoughness.baseColorTexture.index, -1);
+  EXPECT_NEAR(model.materials[2].pbrMetallicRoughness.baseColorFactor[0], city.materials[1].base_color.r, 1e-7);
+
+  // Read back, every baked mesh (instances in world space, one mirrored) shows the procedural
+  // colours up to 8-bit sRGB steps.
+  const GltfScene g = load_gltf(dir_ / "patterns.glb");
+  ASSERT_EQ(g.desc.meshes.size(), 5u);  // ground, tower, kerb, annex#0, annex#1
+  EXPECT_GT(g.desc.triangle_count(), d.triangle_count() + 12);  // window facades cut at their cells
+  for (const renderer::Mesh& m : g.desc.meshes) {
+    SCOPED_TRACE(m.name);
+    if (m.material == 2) {
+      EXPECT_TRUE(m.uv0.empty());
+      continue;
+    }
+    const renderer::TextureRef& ref = g.desc.materials[m.material].base_color_map;
+    ASSERT_GE(ref.texture, 0);
+    ASSERT_EQ(m.uv0.size(), m.positions.size());
+    const pattern_check::Agreement r =
+        pattern_check::compare(d.materials[m.material], m, g.desc.textures[static_cast<std::size_t>(ref.texture)], 0, 0.3f, 0.01f);
+    EXPECT_EQ(r.mismatches, 0) << r.first_mismatch;
+    EXPECT_GT(r.compared, r.samples / 2);
+  }
 }
 
 TEST_F(GltfWriter, CameraAnimationHasOneLinearKeyPerSample) {
