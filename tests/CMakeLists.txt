@@ -28,11 +28,12 @@ flythrough_test(scenes_tests
           scenes/framing_variant_test.cpp scenes/gltf_animation_test.cpp scenes/deform_parse_test.cpp
           scenes/gltf_writer_test.cpp scenes/morph_lattice_test.cpp scenes/scene_deform_test.cpp scenes/gltf_primitives_test.cpp
           scenes/gltf_hostile_test.cpp scenes/gltf_skin_test.cpp scenes/gltf_coverage_test.cpp scenes/gltf_compression_test.cpp
+          scenes/pattern_bake_test.cpp
   LIBS flythrough::scenes flythrough::renderer TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_tests
-  SOURCES app/cli_test.cpp app/sequence_cli_test.cpp app/compare_test.cpp app/morph_test.cpp
+  SOURCES app/cli_test.cpp app/sequence_cli_test.cpp app/compare_test.cpp app/morph_test.cpp app/export_look_test.cpp
   LIBS flythrough::renderer flythrough::scenes OpenImageIO::OpenImageIO)
 add_dependencies(app_tests flythrough)
 target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flythrough>"
