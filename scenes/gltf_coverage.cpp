@@ -19,9 +19,6 @@ const std::map<std::string, std::string> kApproximated = {
      "rendered by the path integrator (thin-walled surfaces pass light straight through, unblurred by roughness; "
      "volumes refract; caustics are not sampled); direct and preview show what lies behind without refraction or reflections"},
     {"KHR_materials_volume", "absorption follows the path inside one volume at a time (nested volumes are not tracked)"},
-    {"KHR_materials_clearcoat", "the coat is rendered by the path integrator only (direct and preview shade the base)"},
-    {"KHR_materials_sheen", "the sheen is rendered by the path integrator only (direct and preview shade the base)"},
-    {"KHR_materials_specular", "the specular strength and colour are rendered by the path integrator only (not on transmissive parts)"},
 };
 
 // What leaving out a known extension does to the picture.

@@ -19,10 +19,62 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace scenes {
 namespace {
+
+// glTF's PBR extensions for a material's layers (only those that differ from the defaults).
+// tex(ref, srgb) returns a textureInfo object, or nothing when the reference has no texture.
+template <typename Tex, typename Use>
+void write_layers(const renderer::Material& src, tinygltf::Material& m, Tex&& tex, Use&& use) {
+  auto number = [](double v) { return tinygltf::Value(v); };
+  auto colour = [](const glm::vec3& c) {
+    return tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(static_cast<double>(c.r)), tinygltf::Value(static_cast<double>(c.g)),
+                                                  tinygltf::Value(static_cast<double>(c.b))});
+  };
+  auto add = [&](const char* name, tinygltf::Value::Object o) {
+    m.extensions[name] = tinygltf::Value(std::move(o));
+    use(name);
+  };
+  auto map = [&](tinygltf::Value::Object& o, const char* key, const renderer::TextureRef& ref, bool srgb) {
+    if (auto v = tex(ref, srgb)) o[key] = *v;
+  };
+  if (src.ior != 1.5f) add("KHR_materials_ior", {{"ior", number(src.ior > 1e5f ? 0.0 : src.ior)}});
+  if (src.transmission > 0.0f) {
+    tinygltf::Value::Object o{{"transmissionFactor", number(src.transmission)}};
+    map(o, "transmissionTexture", src.transmission_map, false);
+    add("KHR_materials_transmission", o);
+  }
+  if (src.thickness > 0.0f || src.attenuation_distance > 0.0f) {
+    tinygltf::Value::Object o{{"thicknessFactor", number(src.thickness)}, {"attenuationColor", colour(src.attenuation_color)}};
+    if (src.attenuation_distance > 0.0f) o["attenuationDistance"] = number(src.attenuation_distance);
+    map(o, "thicknessTexture", src.thickness_map, false);
+    add("KHR_materials_volume", o);
+  }
+  if (src.clearcoat > 0.0f) {
+    tinygltf::Value::Object o{{"clearcoatFactor", number(src.clearcoat)}, {"clearcoatRoughnessFactor", number(src.clearcoat_roughness)}};
+    map(o, "clearcoatTexture", src.clearcoat_map, false);
+    map(o, "clearcoatRoughnessTexture", src.clearcoat_roughness_map, false);
+    map(o, "clearcoatNormalTexture", src.clearcoat_normal_map, false);
+    add("KHR_materials_clearcoat", o);
+  }
+  if (src.sheen_color != glm::vec3(0.0f)) {
+    tinygltf::Value::Object o{{"sheenColorFactor", colour(src.sheen_color)}, {"sheenRoughnessFactor", number(src.sheen_roughness)}};
+    map(o, "sheenColorTexture", src.sheen_color_map, true);
+    map(o, "sheenRoughnessTexture", src.sheen_roughness_map, false);
+    add("KHR_materials_sheen", o);
+  }
+  // glTF materials have specular 1 unless KHR_materials_specular says otherwise; the built-in
+  // scenes' Lambert surfaces (specular 0) say so too.
+  if (src.specular != 1.0f || src.specular_color != glm::vec3(1.0f) || src.specular_map.texture >= 0 || src.specular_color_map.texture >= 0) {
+    tinygltf::Value::Object o{{"specularFactor", number(src.specular)}, {"specularColorFactor", colour(src.specular_color)}};
+    map(o, "specularTexture", src.specular_map, false);
+    map(o, "specularColorTexture", src.specular_color_map, true);
+    add("KHR_materials_specular", o);
+  }
+}
 
 // Appends raw bytes to the one buffer as a 4-byte aligned buffer view; returns its index.
 class BufferBuilder {
@@ -325,6 +377,19 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
     if (fill_info(m.normalTexture, src.normal_map, false)) m.normalTexture.scale = src.normal_scale;
     if (fill_info(m.occlusionTexture, src.occlusion_map, false)) m.occlusionTexture.strength = src.occlusion_strength;
     if (fill_info(m.emissiveTexture, src.emissive_map, true) && m.emissiveFactor.empty()) m.emissiveFactor = {1.0, 1.0, 1.0};
+    write_layers(src, m, [&](const renderer::TextureRef& ref, bool srgb) -> std::optional<tinygltf::Value> {
+      tinygltf::TextureInfo info;
+      if (!fill_info(info, ref, srgb)) return std::nullopt;
+      tinygltf::Value::Object o;
+      o["index"] = tinygltf::Value(info.index);
+      if (info.texCoord != 0) o["texCoord"] = tinygltf::Value(info.texCoord);
+      if (!info.extensions.empty()) {
+        tinygltf::Value::Object e;
+        for (const auto& [k, v] : info.extensions) e[k] = v;
+        o["extensions"] = tinygltf::Value(e);
+      }
+      return tinygltf::Value(o);
+    }, use);
     model.materials.push_back(m);
   }
 
@@ -333,7 +398,42 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
   glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
   // One mesh in world space: positions and attributes through `xf` (identity for meshes
   // already there), then a procedural material baked to uvs.
+  auto add_node = [&](tinygltf::Primitive prim, const std::string& name) {
+    tinygltf::Mesh mesh;
+    mesh.name = name;
+    mesh.primitives.push_back(std::move(prim));
+    model.meshes.push_back(mesh);
+    tinygltf::Node node;
+    node.name = name;
+    node.mesh = static_cast<int>(model.meshes.size()) - 1;
+    model.nodes.push_back(node);
+    gscene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+  };
+  // Points and lines (already in world space): POINTS, or LINES over their segments.
+  auto add_strands = [&](const renderer::Mesh& src, const std::string& name) {
+    if (src.positions.empty()) return;
+    tinygltf::Primitive prim;
+    prim.mode = src.kind == renderer::Mesh::Kind::kPoints ? TINYGLTF_MODE_POINTS : TINYGLTF_MODE_LINE;
+    prim.material = src.material < scene.materials.size() ? static_cast<int>(src.material) : -1;
+    std::vector<float> flat;
+    for (const glm::vec3& p : src.positions) flat.insert(flat.end(), {p.x, p.y, p.z});
+    prim.attributes["POSITION"] = buffers.floats(flat, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+    for (const glm::vec3& p : src.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    if (src.colors.size() == src.positions.size()) {
+      flat.clear();
+      for (const glm::vec4& c : src.colors) flat.insert(flat.end(), {c.r, c.g, c.b, c.a});
+      prim.attributes["COLOR_0"] = buffers.floats(flat, 4, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    }
+    if (prim.mode == TINYGLTF_MODE_LINE) {
+      std::vector<std::uint32_t> idx;
+      for (const glm::uvec2& sg : src.segments) idx.insert(idx.end(), {sg.x, sg.y});
+      if (idx.empty()) return;
+      prim.indices = buffers.indices(idx);
+    }
+    add_node(std::move(prim), name);
+  };
   auto add_mesh = [&](const renderer::Mesh& src, const glm::dmat4& xf, const std::string& name) {
+    if (src.kind != renderer::Mesh::Kind::kTriangles) return add_strands(src, name);
     if (src.triangles.empty() || src.positions.empty()) return;
     renderer::Mesh world = to_world(src, xf, file.string() + ": mesh " + name);
     if (baker.bakes(world.material)) world = baker.bake(world);
@@ -378,15 +478,7 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
     idx.reserve(world.triangles.size() * 3);
     for (const glm::uvec3& t : world.triangles) idx.insert(idx.end(), {t.x, t.y, t.z});
     prim.indices = buffers.indices(idx);
-    tinygltf::Mesh mesh;
-    mesh.name = name;
-    mesh.primitives.push_back(prim);
-    model.meshes.push_back(mesh);
-    tinygltf::Node node;
-    node.name = name;
-    node.mesh = static_cast<int>(model.meshes.size()) - 1;
-    model.nodes.push_back(node);
-    gscene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+    add_node(std::move(prim), name);
   };
   for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
     const renderer::Mesh& m = scene.meshes[i];

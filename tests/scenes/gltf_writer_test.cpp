@@ -326,6 +326,63 @@ TEST_F(GltfWriter, ProceduralMaterialsBecomeOneTextureEachWithWorldSpaceUvs) {
   }
 }
 
+TEST_F(GltfWriter, MaterialLayersPointsAndLinesRoundTrip) {
+  renderer::SceneDesc d = small_scene();
+  renderer::Material glass;
+  glass.base_color = glm::vec3(0.9f, 0.95f, 1.0f);
+  glass.roughness = 0.1f;
+  glass.specular = 0.8f;
+  glass.specular_color = glm::vec3(1.0f, 0.9f, 0.8f);
+  glass.ior = 1.33f;
+  glass.transmission = 0.9f;
+  glass.thickness = 0.25f;
+  glass.attenuation_color = glm::vec3(0.5f, 0.7f, 0.9f);
+  glass.attenuation_distance = 3.0f;
+  glass.clearcoat = 0.6f;
+  glass.clearcoat_roughness = 0.2f;
+  glass.sheen_color = glm::vec3(0.2f, 0.1f, 0.05f);
+  glass.sheen_roughness = 0.7f;
+  d.materials.push_back(glass);
+  const auto glass_index = static_cast<std::uint32_t>(d.materials.size() - 1);
+  d.meshes[0].material = glass_index;
+  renderer::Mesh pts, lines;
+  pts.kind = renderer::Mesh::Kind::kPoints;
+  pts.name = "pts";
+  pts.positions = {{0, 5, 0}, {1, 5, 0}};
+  pts.colors = {{1, 0, 0, 1}, {0, 1, 0, 1}};
+  lines.kind = renderer::Mesh::Kind::kLines;
+  lines.name = "lines";
+  lines.positions = {{0, 6, 0}, {1, 6, 0}, {1, 7, 0}};
+  lines.segments = {{0, 1}, {1, 2}};
+  d.meshes.push_back(pts);
+  d.meshes.push_back(lines);
+  write_gltf(dir_ / "layers.glb", d, test_camera(), nullptr);
+  const GltfScene back = load_gltf(dir_ / "layers.glb");
+  const auto m = std::find_if(back.desc.materials.begin(), back.desc.materials.end(), [](const renderer::Material& x) { return x.transmission > 0.0f; });
+  ASSERT_NE(m, back.desc.materials.end());
+  EXPECT_FLOAT_EQ(m->ior, 1.33f);
+  EXPECT_FLOAT_EQ(m->transmission, 0.9f);
+  EXPECT_FLOAT_EQ(m->thickness, 0.25f);
+  EXPECT_EQ(m->attenuation_color, glass.attenuation_color);
+  EXPECT_FLOAT_EQ(m->attenuation_distance, 3.0f);
+  EXPECT_FLOAT_EQ(m->clearcoat, 0.6f);
+  EXPECT_FLOAT_EQ(m->clearcoat_roughness, 0.2f);
+  EXPECT_EQ(m->sheen_color, glass.sheen_color);
+  EXPECT_FLOAT_EQ(m->sheen_roughness, 0.7f);
+  EXPECT_FLOAT_EQ(m->specular, 0.8f);
+  EXPECT_EQ(m->specular_color, glass.specular_color);
+  std::size_t points = 0, segments = 0;
+  for (const renderer::Mesh& x : back.desc.meshes) {
+    if (x.kind == renderer::Mesh::Kind::kPoints) {
+      points += x.positions.size();
+      EXPECT_EQ(x.colors, pts.colors);
+    }
+    if (x.kind == renderer::Mesh::Kind::kLines) segments += x.segments.size();
+  }
+  EXPECT_EQ(points, 2u);
+  EXPECT_EQ(segments, 2u);
+}
+
 TEST_F(GltfWriter, CameraAnimationHasOneLinearKeyPerSample) {
   const renderer::SceneDesc d = small_scene();
   CameraSamples s;
