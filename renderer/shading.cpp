@@ -164,6 +164,24 @@ FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera) {
 
 namespace {
 
+// The base colour of a procedural pattern filtered over the pixel's footprint on the surface
+// (minor axis `width` metres, major axis the vector `major`; zero: a `width` square): the mean
+// of 3 x 3 evaluations spread over it, so patterns are antialiased like MIP-mapped textures.
+glm::vec3 pattern_albedo(const Material& m, const SurfacePoint& sp, float width, const glm::vec3& major) {
+  if (m.pattern == Pattern::kSolid) return m.base_color;
+  glm::vec3 t, b;
+  basis(sp.ng, t, b);
+  glm::vec3 u = t * width, v = b * width;
+  if (major != glm::vec3(0.0f)) {
+    v = major;
+    u = glm::normalize(glm::cross(sp.ng, major)) * width;
+  }
+  glm::vec3 sum(0.0f);
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j) sum += surface_albedo(m, sp.p + (static_cast<float>(i) / 3.0f) * u + (static_cast<float>(j) / 3.0f) * v, sp.ns);
+  return sum / 9.0f;
+}
+
 // A hit on points or lines: a ray-facing disc or ribbon, shaded by base colour x COLOR_0
 // (interpolated along a segment) and emission; no textures, no layers.
 SurfacePoint strand_at(const SceneDesc& desc, const Mesh& mesh, const RayHit& r, SurfacePoint sp) {
@@ -236,15 +254,32 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
   sp.origin = sp.p + sp.ng * (2e-5f * scale);
   sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
-  sp.albedo = surface_albedo(mat, sp.p, sp.ns);
   sp.metallic = mat.metallic;
   sp.roughness = mat.roughness;
   sp.emission = mat.emissive;
-  // Texture lookups share one footprint: the pixel's footprint on the surface against the
-  // triangle's texel density (texels per metre) gives the MIP level.
+  // Texture lookups share one footprint, the pixel's on the surface: an ellipse `width` metres
+  // across and width / cos(view) along the view direction projected onto the surface. The
+  // minor axis against the triangle's texel density (texels per metre) gives the MIP level;
+  // up to kMaxTaps trilinear taps spread along the major axis filter the rest (anisotropic
+  // filtering, as GPUs do), so lines seen at grazing angles stay sharp across.
+  constexpr int kMaxTaps = 8;
   const float world_area = glm::length(glm::cross(e1, e2));
   const float cos_view = std::max(std::abs(glm::dot(sp.ng, dir)), 0.05f);
-  const float footprint = (pixel_size + (distance_before + r.ray.tfar) * pixel_angle) / std::sqrt(cos_view);
+  const float width = pixel_size + (distance_before + r.ray.tfar) * pixel_angle;
+  const float ratio = 1.0f / cos_view;
+  const glm::vec3 along = dir - sp.ng * glm::dot(dir, sp.ng);  // the major axis, in the surface plane
+  // World vector w in the triangle's plane -> barycentric-edge weights (s, t): w = s e1 + t e2.
+  const float g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2), gdet = g11 * g22 - g12 * g12;
+  const bool anisotropic = ratio > 1.5f && gdet > 0.0f && glm::dot(along, along) > 0.0f;
+  glm::vec2 major_st(0.0f);
+  if (anisotropic) {
+    const glm::vec3 a = glm::normalize(along) * (width * ratio);
+    const float ae1 = glm::dot(a, e1), ae2 = glm::dot(a, e2);
+    major_st = glm::vec2(g22 * ae1 - g12 * ae2, g11 * ae2 - g12 * ae1) / gdet;
+  }
+  const int taps = anisotropic ? std::min(static_cast<int>(std::ceil(ratio)), kMaxTaps) : 1;
+  sp.albedo = pattern_albedo(mat, sp, width, anisotropic ? glm::normalize(along) * (width * ratio) : glm::vec3(0.0f));
+  const float tap_widen = anisotropic ? ratio / static_cast<float>(taps) : 1.0f;  // taps further apart than the minor width
   auto lookup = [&](const TextureRef& ref, glm::vec2* duv1 = nullptr, glm::vec2* duv2 = nullptr) -> std::optional<glm::vec4> {
     if (ref.texture < 0 || static_cast<std::size_t>(ref.texture) >= desc.textures.size()) return std::nullopt;
     const std::vector<glm::vec2>& uvs = ref.uv == 1 ? mesh.uv1 : mesh.uv0;
@@ -257,7 +292,12 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
     if (duv2) *duv2 = d2;
     const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x) * size.x * size.y;
     const float density = world_area > 0.0f ? std::sqrt(texel_area / world_area) : 0.0f;
-    return tex.sample(uv, std::log2(std::max(footprint * density, 1e-8f)));
+    const float level = std::log2(std::max(width * std::max(tap_widen, 1.0f) * density, 1e-8f));
+    if (taps == 1) return tex.sample(uv, level);
+    const glm::vec2 major = major_st.x * d1 + major_st.y * d2;  // the major axis in uv
+    glm::vec4 sum(0.0f);
+    for (int k = 0; k < taps; ++k) sum += tex.sample(uv + major * ((static_cast<float>(k) + 0.5f) / static_cast<float>(taps) - 0.5f), level);
+    return sum / static_cast<float>(taps);
   };
   if (auto c = lookup(mat.base_color_map)) sp.albedo *= glm::vec3(*c);
   if (mesh.colors.size() == mesh.positions.size()) sp.albedo *= glm::vec3(b0 * mesh.colors[tri.x] + b1 * mesh.colors[tri.y] + b2 * mesh.colors[tri.z]);

@@ -78,8 +78,7 @@ double psnr(const Rgb& a, const Rgb& b) {
 // Frame 48 of the default shot (t = 2 s at its 24 fps): a facade close by, lane lines, the
 // plaza. Rendered from the exported file at the same frame number, so that both renders jitter
 // their camera samples alike. The sky is not exported: the shot gives the city's. Measured:
-// 26.6 dB per pixel and 36.7 dB over 4 x 4 blocks; without the bake (base colours only) 17.0
-// and 18.6 dB.
+// 32.1 dB per pixel (39.9 dB over 4 x 4 blocks); without the bake (base colours only) 17.4 dB.
 TEST_F(ExportLook, TheExportedCityRendersLikeTheBuiltInOne) {
   const std::string settings = " --frames 48 --resolution 320x180 --spp 1 --integrator preview -q --no-contact-sheet";
   Result r = run("render --out builtin" + settings);
@@ -100,14 +99,12 @@ TEST_F(ExportLook, TheExportedCityRendersLikeTheBuiltInOne) {
   ASSERT_EQ(a.height, 180);
   ASSERT_EQ(b.width, a.width);
   ASSERT_EQ(b.height, a.height);
-  // At 1 sample per pixel the procedural materials are point-sampled (aliased) while the
-  // textures are MIP-filtered to the pixel footprint, so window edges and lane lines differ
-  // pixel by pixel however exact the bake: the look is compared over 4 x 4 pixel blocks (about a
-  // window here); the per-pixel figure guards the rest.
+  // Procedural patterns are filtered over the pixel's footprint as the baked textures are
+  // MIP-filtered (shading.cpp), so the two agree pixel by pixel up to the filters' shapes.
   const double per_pixel = psnr(a, b), blocks = psnr(block_means(a, 4), block_means(b, 4));
   std::printf("PSNR of the exported city: %.2f dB per pixel, %.2f dB over 4 x 4 blocks\n", per_pixel, blocks);
-  EXPECT_GE(blocks, 30.0);
-  EXPECT_GE(per_pixel, 24.0);
+  EXPECT_GE(per_pixel, 30.0);
+  EXPECT_GE(blocks, 35.0);
 }
 
 }  // namespace
