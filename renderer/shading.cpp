@@ -162,6 +162,22 @@ FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera) {
   return c;
 }
 
+void take_factors(SurfacePoint& sp, const Material& m) {
+  sp.material = &m;
+  sp.albedo = m.base_color;
+  sp.metallic = m.metallic;
+  sp.roughness = m.roughness;
+  sp.emission = m.emissive;
+  sp.specular = m.specular;
+  sp.specular_color = m.specular_color;
+  sp.transmission = m.transmission;
+  sp.thickness = m.thickness;
+  sp.clearcoat = m.clearcoat;
+  sp.clearcoat_roughness = m.clearcoat_roughness;
+  sp.sheen_color = m.sheen_color;
+  sp.sheen_roughness = m.sheen_roughness;
+}
+
 namespace {
 
 // The base colour of a procedural pattern filtered over the pixel's footprint on the surface
@@ -190,11 +206,10 @@ SurfacePoint strand_at(const SceneDesc& desc, const Mesh& mesh, const RayHit& r,
   const glm::vec3 dir = r.ray.direction;
   sp.p = r.ray.origin + r.ray.tfar * dir;
   sp.ng = sp.ns = sp.nc = -glm::normalize(dir);
-  sp.material = &mat;
+  take_factors(sp, mat);
   const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
   sp.origin = sp.p + sp.ng * (2e-5f * scale);
   sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
-  sp.albedo = mat.base_color;
   if (mesh.colors.size() == mesh.positions.size()) {
     glm::vec4 c = mesh.colors[std::min<std::size_t>(r.hit.prim_id, mesh.colors.size() - 1)];
     if (mesh.kind == Mesh::Kind::kLines && r.hit.prim_id < mesh.segments.size()) {
@@ -203,11 +218,6 @@ SurfacePoint strand_at(const SceneDesc& desc, const Mesh& mesh, const RayHit& r,
     }
     sp.albedo *= glm::vec3(c);
   }
-  sp.metallic = mat.metallic;
-  sp.roughness = mat.roughness;
-  sp.specular = mat.specular;
-  sp.specular_color = mat.specular_color;
-  sp.emission = mat.emissive;
   return sp;
 }
 
@@ -250,13 +260,10 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
     }
   }
   const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
-  sp.material = &mat;
+  take_factors(sp, mat);  // then textures multiply them
   const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
   sp.origin = sp.p + sp.ng * (2e-5f * scale);
   sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
-  sp.metallic = mat.metallic;
-  sp.roughness = mat.roughness;
-  sp.emission = mat.emissive;
   // Texture lookups share one footprint, the pixel's on the surface: an ellipse `width` metres
   // across and width / cos(view) along the view direction projected onto the surface. The
   // minor axis against the triangle's texel density (texels per metre) gives the MIP level;
@@ -350,22 +357,14 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   };
   sp.ns = perturb(mat.normal_map, mat.normal_scale, sp.ns);
   // The PBR extensions (factors x textures).
-  sp.specular = mat.specular;
-  sp.specular_color = mat.specular_color;
   if (auto t = lookup(mat.specular_map)) sp.specular *= t->a;
   if (auto t = lookup(mat.specular_color_map)) sp.specular_color *= glm::vec3(*t);
-  sp.transmission = mat.transmission;
   if (auto t = lookup(mat.transmission_map)) sp.transmission *= t->r;
-  sp.thickness = mat.thickness;
   if (auto t = lookup(mat.thickness_map)) sp.thickness *= t->g;
-  sp.clearcoat = mat.clearcoat;
   if (auto t = lookup(mat.clearcoat_map)) sp.clearcoat *= t->r;
-  sp.clearcoat_roughness = mat.clearcoat_roughness;
   if (auto t = lookup(mat.clearcoat_roughness_map)) sp.clearcoat_roughness *= t->g;
   if (sp.clearcoat > 0.0f) sp.nc = perturb(mat.clearcoat_normal_map, 1.0f, sp.nc);
-  sp.sheen_color = mat.sheen_color;
   if (auto t = lookup(mat.sheen_color_map)) sp.sheen_color *= glm::vec3(*t);
-  sp.sheen_roughness = mat.sheen_roughness;
   if (auto t = lookup(mat.sheen_roughness_map)) sp.sheen_roughness *= t->a;
   return sp;
 }

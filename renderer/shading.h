@@ -66,6 +66,10 @@ struct SurfacePoint {
   float sheen_roughness = 0.0f;
 };
 
+// Sets sp's material and its factors (base colour, metallic, roughness, emission, layers) as
+// the material gives them, before textures multiply them.
+void take_factors(SurfacePoint& sp, const Material& m);
+
 // The glass part a_g of a hit's BSDF (0: opaque), and whether it is thin-walled.
 inline float glass_weight(const SurfacePoint& sp) { return (1.0f - sp.metallic) * sp.transmission; }
 inline bool thin_walled(const SurfacePoint& sp) { return !(sp.thickness > 0.0f) || sp.material->ior == 1.0f; }

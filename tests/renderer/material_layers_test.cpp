@@ -19,20 +19,9 @@ constexpr float kPi = std::numbers::pi_v<float>;
 
 SurfacePoint point_of(const Material& m, bool front = true) {
   SurfacePoint sp;
+  take_factors(sp, m);
   sp.ng = sp.ns = sp.nc = glm::vec3(0, 1, 0);
-  sp.albedo = m.base_color;
-  sp.metallic = m.metallic;
-  sp.roughness = m.roughness;
-  sp.material = &m;
   sp.front = front;
-  sp.specular = m.specular;
-  sp.specular_color = m.specular_color;
-  sp.transmission = m.transmission;
-  sp.thickness = m.thickness;
-  sp.clearcoat = m.clearcoat;
-  sp.clearcoat_roughness = m.clearcoat_roughness;
-  sp.sheen_color = m.sheen_color;
-  sp.sheen_roughness = m.sheen_roughness;
   return sp;
 }
 

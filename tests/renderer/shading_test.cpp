@@ -13,20 +13,9 @@ namespace {
 
 SurfacePoint flat_point(const Material& m) {
   SurfacePoint sp;
+  take_factors(sp, m);
   sp.ng = sp.ns = glm::vec3(0, 1, 0);
-  sp.albedo = m.base_color;
-  sp.metallic = m.metallic;
-  sp.roughness = m.roughness;
-  sp.material = &m;
   sp.nc = sp.ns;
-  sp.specular = m.specular;
-  sp.specular_color = m.specular_color;
-  sp.transmission = m.transmission;
-  sp.thickness = m.thickness;
-  sp.clearcoat = m.clearcoat;
-  sp.clearcoat_roughness = m.clearcoat_roughness;
-  sp.sheen_color = m.sheen_color;
-  sp.sheen_roughness = m.sheen_roughness;
   return sp;
 }
 
