@@ -95,18 +95,23 @@ TEST(MaterialLayers, ThinGlassPassesStraightThroughWhatItDoesNotReflect) {
   EXPECT_EQ(pass_through_weight(point_of(glass(0.2f, 1.0f)), -wo), glm::vec3(0.0f));  // volumetric: refracts instead
 }
 
-TEST(MaterialLayers, ClearcoatAndSheenNeverAddEnergyAndZeroLayersAreTheBase) {
+TEST(MaterialLayers, ClearcoatSheenAndSpecularNeverAddEnergyAndZeroLayersAreTheBase) {
   const glm::vec3 wo = glm::normalize(glm::vec3(0.6f, 0.5f, -0.3f));
   Material base;
   base.base_color = glm::vec3(1.0f);
   base.roughness = 0.6f;
   base.specular = 1.0f;
-  Material coat = base, sheen = base;
+  Material coat = base, sheen = base, spec = base;
+  spec.specular = 0.5f;
+  spec.specular_color = glm::vec3(1.0f, 0.5f, 0.25f);
   coat.clearcoat = 1.0f;
   coat.clearcoat_roughness = 0.1f;
   sheen.sheen_color = glm::vec3(1.0f);
   sheen.sheen_roughness = 0.5f;
   const Albedo b = albedo_of(point_of(base), wo), c = albedo_of(point_of(coat), wo), s = albedo_of(point_of(sheen), wo);
+  const Albedo sp = albedo_of(point_of(spec), wo);
+  EXPECT_LE(sp.importance, 1.01);
+  EXPECT_NEAR(sp.uniform, sp.importance, 0.03 * sp.importance + 0.01);
   for (const Albedo* a : {&c, &s}) {
     EXPECT_LE(a->importance, b.importance + 0.01);  // a layer redistributes, it adds nothing
     EXPECT_GE(a->importance, 0.85 * b.importance);
