@@ -162,6 +162,43 @@ FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera) {
   return c;
 }
 
+glm::vec3 ensure_valid_reflection(const glm::vec3& ng, const glm::vec3& wo, const glm::vec3& n) {
+  // Cycles' ensure_valid_reflection: the mirror direction of wo about n must leave at least
+  // `threshold` above the geometric surface; otherwise n is turned towards ng, in their plane,
+  // just far enough.
+  const glm::vec3 r = 2.0f * glm::dot(n, wo) * n - wo;
+  const float threshold = std::min(0.9f * glm::dot(ng, wo), 0.01f);
+  if (glm::dot(ng, r) >= threshold) return n;
+  const glm::vec3 xv = n - glm::dot(n, ng) * ng;
+  const float xl = glm::length(xv);
+  if (!(xl > 0.0f)) return ng;
+  const glm::vec3 x = xv / xl;
+  const float ix = glm::dot(wo, x), iz = glm::dot(wo, ng);
+  const float ix2 = ix * ix, iz2 = iz * iz, a = ix2 + iz2;
+  if (!(a > 0.0f)) return ng;
+  const float b = std::sqrt(std::max(ix2 * (a - threshold * threshold), 0.0f));
+  const float c = iz * threshold + a;
+  const float fac = 0.5f / a;
+  const float n1z2 = fac * (b + c), n2z2 = fac * (c - b);
+  bool valid1 = n1z2 > 1e-5f && n1z2 <= 1.0f + 1e-5f, valid2 = n2z2 > 1e-5f && n2z2 <= 1.0f + 1e-5f;
+  float nz2 = 0.0f;
+  if (valid1 && valid2) {
+    auto reflect_z = [&](float z2) {
+      const float nx = std::sqrt(std::max(1.0f - z2, 0.0f)), nz = std::sqrt(std::max(z2, 0.0f));
+      return 2.0f * (nx * ix + nz * iz) * nz - iz;
+    };
+    const float r1 = reflect_z(n1z2), r2 = reflect_z(n2z2);
+    valid1 = r1 >= 1e-5f;
+    valid2 = r2 >= 1e-5f;
+    nz2 = valid1 && valid2 ? (r1 < r2 ? n1z2 : n2z2) : (r1 > r2 ? n1z2 : n2z2);
+  } else if (valid1 || valid2) {
+    nz2 = valid1 ? n1z2 : n2z2;
+  } else {
+    return ng;
+  }
+  return glm::normalize(std::sqrt(std::max(1.0f - nz2, 0.0f)) * x + std::sqrt(std::max(nz2, 0.0f)) * ng);
+}
+
 void take_factors(SurfacePoint& sp, const Material& m) {
   sp.material = &m;
   sp.albedo = m.base_color;
@@ -355,7 +392,7 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
     const glm::vec3 out = glm::normalize(tn.x * t + tn.y * bb + tn.z * n);
     return std::isfinite(out.x + out.y + out.z) && glm::dot(out, sp.ng) > 0.0f ? out : n;
   };
-  sp.ns = perturb(mat.normal_map, mat.normal_scale, sp.ns);
+  sp.ns = ensure_valid_reflection(sp.ng, -dir, perturb(mat.normal_map, mat.normal_scale, sp.ns));
   // The PBR extensions (factors x textures).
   if (auto t = lookup(mat.specular_map)) sp.specular *= t->a;
   if (auto t = lookup(mat.specular_color_map)) sp.specular_color *= glm::vec3(*t);
@@ -363,7 +400,7 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   if (auto t = lookup(mat.thickness_map)) sp.thickness *= t->g;
   if (auto t = lookup(mat.clearcoat_map)) sp.clearcoat *= t->r;
   if (auto t = lookup(mat.clearcoat_roughness_map)) sp.clearcoat_roughness *= t->g;
-  if (sp.clearcoat > 0.0f) sp.nc = perturb(mat.clearcoat_normal_map, 1.0f, sp.nc);
+  if (sp.clearcoat > 0.0f) sp.nc = ensure_valid_reflection(sp.ng, -dir, perturb(mat.clearcoat_normal_map, 1.0f, sp.nc));
   if (auto t = lookup(mat.sheen_color_map)) sp.sheen_color *= glm::vec3(*t);
   if (auto t = lookup(mat.sheen_roughness_map)) sp.sheen_roughness *= t->a;
   return sp;

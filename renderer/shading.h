@@ -66,6 +66,13 @@ struct SurfacePoint {
   float sheen_roughness = 0.0f;
 };
 
+// Shading normals (interpolated vertex normals, normal maps) are bent towards the geometric
+// normal, per hit, just enough that the mirror direction of the view stays above the surface
+// (Cycles' ensure_valid_reflection): no black where a tilted normal would reflect into the
+// surface. The bend depends on the view, so the BSDF is not exactly reciprocal there (as in
+// Cycles). `ng` and `n` are unit and on wo's side; wo points away from the surface.
+glm::vec3 ensure_valid_reflection(const glm::vec3& ng, const glm::vec3& wo, const glm::vec3& n);
+
 // Sets sp's material and its factors (base colour, metallic, roughness, emission, layers) as
 // the material gives them, before textures multiply them.
 void take_factors(SurfacePoint& sp, const Material& m);

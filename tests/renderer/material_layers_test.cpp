@@ -272,5 +272,48 @@ TEST(MaterialLayers, ThinGlassLetsShadowRaysThroughTintedAndVolumesAbsorb) {
   EXPECT_NEAR(t.b, 1.0f, 1e-6f);
 }
 
+TEST(ShadingNormals, ReflectionsNeverEndBelowTheGeometricSurface) {
+  const glm::vec3 ng(0, 1, 0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    const glm::vec3 n = glm::normalize(glm::vec3(u(rng), std::abs(u(rng)) + 0.05f, u(rng)));
+    const glm::vec3 wo = glm::normalize(glm::vec3(u(rng), std::abs(u(rng)) + 0.01f, u(rng)));
+    const glm::vec3 m = ensure_valid_reflection(ng, wo, n);
+    ASSERT_NEAR(glm::length(m), 1.0f, 1e-4f);
+    const glm::vec3 r = 2.0f * glm::dot(m, wo) * m - wo;
+    EXPECT_GT(glm::dot(r, ng), -1e-4f) << i;
+    if (glm::dot(2.0f * glm::dot(n, wo) * n - wo, ng) >= std::min(0.9f * wo.y, 0.01f)) {
+      EXPECT_EQ(m, n);  // valid normals are kept
+    }
+  }
+}
+
+TEST(ShadingNormals, TiltedNormalsOnAWhiteMirrorInAFurnaceStayWhite) {
+  // A white metal quad whose vertex normals lean 70 degrees off its geometric normal, seen at
+  // a grazing angle in a furnace of radiance 1. Reflected about the tilted normals, the view
+  // would go into the surface: every pixel black (measured without the bend). Bent, the mirror
+  // direction grazes the surface and the glossy lobe around it keeps part of its energy.
+  SceneDesc d = sky_scene();
+  d.materials.push_back({.base_color = glm::vec3(1.0f), .metallic = 1.0f, .roughness = 0.1f, .specular = 1.0f});
+  Mesh quad;
+  quad.positions = {{-10, 0, -10}, {10, 0, -10}, {10, 0, 10}, {-10, 0, 10}};
+  quad.triangles = {{0, 2, 1}, {0, 3, 2}};
+  const glm::vec3 tilt = glm::normalize(glm::vec3(0.0f, std::cos(1.22f), -std::sin(1.22f)));  // leans towards -z
+  quad.normals.assign(4, tilt);
+  d.meshes.push_back(quad);
+  const RayScene scene(d);
+  const glm::dquat look = glm::angleAxis(-0.25, glm::dvec3(1, 0, 0));  // looking along -z, down at 14 degrees
+  const Image img = render_frame(scene, Camera({0, 1.0, 8}, look, 0.3, 24, 24), {.integrator = Integrator::kPath, .spp = 4, .max_bounces = 4});
+  float darkest = 1.0f;
+  double mean = 0.0;
+  for (const auto& p : img.pixels) {
+    if (p.a > 0.0f) darkest = std::min(darkest, p.g);
+    mean += p.g;
+  }
+  EXPECT_GT(darkest, 0.2f);
+  EXPECT_GT(mean / static_cast<double>(img.pixels.size()), 0.4);
+}
+
 }  // namespace
 }  // namespace renderer
