@@ -164,7 +164,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           continue;
         }
         const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f, pixel_size);
-        const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin;
+        const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin_shadow;
         if (layer == 0) {
           film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, ns, sp.albedo);
         }
@@ -196,7 +196,9 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
                                            sample_value(settings.frame, upx, upy, si, kDimSun + 1));
         sh.sun_cos = sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
-        if (glm::dot(ng, l) <= 0.0f) sh.sun_cos = 0.0f;
+        // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
+        const bool lifted = sp.origin_shadow != sp.origin;
+        if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
         Ray shadow;
         shadow.origin = o;
         shadow.direction = l;
@@ -208,7 +210,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           float tfar;
           if (!light_incidence(light, o, to_light, tfar, e)) continue;
           const float cos_l = glm::dot(ns, to_light);
-          if (!(cos_l > 0.0f) || glm::dot(ng, to_light) <= 0.0f) continue;
+          if (!(cos_l > 0.0f) || (glm::dot(ng, to_light) <= 0.0f && !lifted)) continue;
           Ray ray;
           ray.origin = o;
           ray.direction = to_light;
@@ -225,7 +227,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           sky.direction = cosine_direction(ns, sample_value(settings.frame, upx, upy, index, kDimSky),
                                            sample_value(settings.frame, upx, upy, index, kDimSky + 1));
           // Directions below the geometric surface cannot see the sky.
-          sky.tfar = glm::dot(sky.direction, ng) > 0.0f ? kInf : -kInf;
+          sky.tfar = glm::dot(sky.direction, ng) > 0.0f || lifted ? kInf : -kInf;
           s.sky.push_back(sky);
         }
         s.shade.push_back(sh);

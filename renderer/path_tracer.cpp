@@ -122,9 +122,10 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           }
           const Bsdf bsdf(sp, -dir);
           auto shadow_ray = [&](const glm::vec3& wi, float tfar, const glm::vec3& value) {
-            if (!(value.x + value.y + value.z > 0.0f) || glm::dot(sp.ng, wi) <= 0.0f) return;
+            // Below the facet is traced only from an origin lifted onto the smooth surface (shading.h).
+            if (!(value.x + value.y + value.z > 0.0f) || (glm::dot(sp.ng, wi) <= 0.0f && sp.origin_shadow == sp.origin)) return;
             Ray ray;
-            ray.origin = sp.origin;
+            ray.origin = sp.origin_shadow;
             ray.direction = wi;
             ray.tfar = tfar;
             s.shadow.push_back(ray);
@@ -139,7 +140,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           for (const Light& light : desc.lights) {
             glm::vec3 wi, e;
             float tfar;
-            if (light_incidence(light, sp.origin, wi, tfar, e)) shadow_ray(wi, tfar, p.throughput * bsdf.eval(wi) * e);
+            if (light_incidence(light, sp.origin_shadow, wi, tfar, e)) shadow_ray(wi, tfar, p.throughput * bsdf.eval(wi) * e);
           }
           // Sky, by a cosine sample, MIS-weighted against BSDF sampling.
           {

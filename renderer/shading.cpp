@@ -247,6 +247,7 @@ SurfacePoint strand_at(const SceneDesc& desc, const Mesh& mesh, const RayHit& r,
   const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
   sp.origin = sp.p + sp.ng * (2e-5f * scale);
   sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
+  sp.origin_shadow = sp.origin;
   if (mesh.colors.size() == mesh.positions.size()) {
     glm::vec4 c = mesh.colors[std::min<std::size_t>(r.hit.prim_id, mesh.colors.size() - 1)];
     if (mesh.kind == Mesh::Kind::kLines && r.hit.prim_id < mesh.segments.size()) {
@@ -287,13 +288,15 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   sp.front = (glm::dot(sp.ng, dir) < 0.0f) != mirrored;
   if (glm::dot(sp.ng, dir) > 0.0f) sp.ng = -sp.ng;  // double-sided: face the incoming ray
   sp.ns = sp.ng;
+  float normal_side = 1.0f;  // -1: the vertex normals point away from the side the ray came from
+  const glm::mat3 normal_matrix = instanced ? glm::transpose(glm::inverse(glm::mat3(inst->transform))) : glm::mat3(1.0f);
   if (!mesh.normals.empty()) {
     glm::vec3 interp = b0 * mesh.normals[tri.x] + b1 * mesh.normals[tri.y] + b2 * mesh.normals[tri.z];
-    if (instanced) interp = glm::transpose(glm::inverse(glm::mat3(inst->transform))) * interp;
+    if (instanced) interp = normal_matrix * interp;
     const float len = glm::length(interp);
     if (len > 0.0f) {
       sp.ns = interp / len;
-      if (glm::dot(sp.ns, sp.ng) < 0.0f) sp.ns = -sp.ns;
+      if (glm::dot(sp.ns, sp.ng) < 0.0f) sp.ns = -sp.ns, normal_side = -1.0f;
     }
   }
   const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
@@ -301,6 +304,25 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
   sp.origin = sp.p + sp.ng * (2e-5f * scale);
   sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
+  // Shadow rays start on the smooth surface the vertex normals describe (Hanika 2021, "Hacking
+  // the shadow terminator"): p moves out along each vertex normal by how far it lies below
+  // that vertex's tangent plane, weighted by the barycentrics, so a smooth-shaded low-poly
+  // mesh does not shadow itself facet by facet.
+  sp.origin_shadow = sp.origin;
+  if (mesh.normals.size() == mesh.positions.size()) {
+    const glm::vec3 vs[3] = {v0, v0 + e1, v0 + e2};
+    const std::uint32_t ids[3] = {tri.x, tri.y, tri.z};
+    const float bs[3] = {b0, b1, b2};
+    glm::vec3 lift(0.0f);
+    for (int k = 0; k < 3; ++k) {
+      glm::vec3 n = normal_matrix * mesh.normals[ids[k]];
+      const float nl = glm::length(n);
+      if (!(nl > 0.0f)) continue;
+      n *= normal_side / nl;
+      lift += bs[k] * std::max(0.0f, -glm::dot(sp.p - vs[k], n)) * n;
+    }
+    if (std::isfinite(lift.x + lift.y + lift.z)) sp.origin_shadow = sp.origin + lift;
+  }
   // Texture lookups share one footprint, the pixel's on the surface: an ellipse `width` metres
   // across and width / cos(view) along the view direction projected onto the surface. The
   // minor axis against the triangle's texel density (texels per metre) gives the MIP level;

@@ -56,6 +56,10 @@ struct SurfacePoint {
   std::uint32_t object = 0;  // object id (see SceneDesc::triangle_count's note)
   // The PBR extensions' values at the hit (factors x textures; Material for the rest).
   glm::vec3 origin_back{0.0f};  // p offset against ng: start of rays leaving on the far side
+  // Start of shadow rays: origin lifted onto the smooth surface of the vertex normals (Hanika
+  // 2021); where it differs from origin, directions below the facet (but above the shading
+  // normal's horizon) are traced too, so the terminator follows the smooth shading.
+  glm::vec3 origin_shadow{0.0f};
   glm::vec3 nc{0.0f};           // unit coat normal (vertex normal or the coat's normal map), ng's side
   bool front = true;            // the ray met the front (counter-clockwise) side: it enters a volume
   float specular = 0.0f;        // Material::specular x specular texture alpha

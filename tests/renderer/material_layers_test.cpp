@@ -315,5 +315,37 @@ TEST(ShadingNormals, TiltedNormalsOnAWhiteMirrorInAFurnaceStayWhite) {
   EXPECT_GT(mean / static_cast<double>(img.pixels.size()), 0.4);
 }
 
+TEST(ShadingNormals, SmoothLowPolySpheresHaveNoFacetedShadowTerminator) {
+  // A smooth-shaded icosahedron (20 facets) lit from the side by the sun: every point whose
+  // shading normal faces the sun is lit. Near the terminator such points lie on facets that
+  // face away from the sun: traced from the facet, their shadow rays go into the mesh (the
+  // faceted shadow edge); from the smooth surface above it, they leave.
+  SceneDesc d;
+  d.sky = {.zenith = glm::vec3(0.0f), .horizon = glm::vec3(0.0f), .ground = glm::vec3(0.0f)};
+  d.sun = {.direction = {1, 0, 0}, .irradiance = glm::vec3(1.0f), .angular_radius_rad = 0.001f};
+  d.materials.push_back({.base_color = glm::vec3(1.0f)});
+  Mesh sphere;
+  scenes::add_icosphere(sphere, glm::vec3(0.0f), 1.0f, 0);
+  ASSERT_EQ(sphere.normals.size(), sphere.positions.size());
+  d.meshes.push_back(sphere);
+  const RayScene scene(d);
+  const Image img = render_frame(scene, Camera({0, 0, 4}, glm::dquat(1, 0, 0, 0), 0.6, 64, 64), {.integrator = Integrator::kDirect, .spp = 1});
+  // Expected: Lambert with the interpolated normal, which the camera ray's own hit gives too:
+  // compare each pixel with the unshadowed value, n.l / pi.
+  RenderSettings s{.integrator = Integrator::kDirect, .spp = 1};
+  s.aovs.normal = true;
+  const Image normals = render_frame(scene, Camera({0, 0, 4}, glm::dquat(1, 0, 0, 0), 0.6, 64, 64), s);
+  int checked = 0, shadowed = 0;
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    if (img.pixels[i].a < 1.0f) continue;
+    const float nl = normals.normal[i].x;
+    if (nl < 0.1f) continue;
+    ++checked;
+    shadowed += img.pixels[i].r < 0.5f * nl / kPi;
+  }
+  EXPECT_GT(checked, 200);
+  EXPECT_EQ(shadowed, 0);
+}
+
 }  // namespace
 }  // namespace renderer
