@@ -88,9 +88,10 @@ glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm::vec3&
       const float margin = 0.5f * (1.0f - std::clamp(m.line_width, 0.0f, 1.0f));
       if (cy < 1.0f || fx < margin || fx > 1.0f - margin || fy < 0.3f || fy > 0.85f) return m.base_color;
       // Vary the glass per window so facades are not uniform.
-      const std::uint32_t cell = hash32(static_cast<std::uint32_t>(static_cast<int>(std::floor(cx)) * 73856093) ^
-                                        static_cast<std::uint32_t>(static_cast<int>(std::floor(cy)) * 19349663) ^
-                                        static_cast<std::uint32_t>(static_cast<int>(std::floor(std::abs(n.x) > std::abs(n.z) ? p.x : p.z)) * 83492791));
+      // Cell indices as unsigned before multiplying: wrap-around is defined (the same bits as before).
+      auto cell_index = [](float x) { return static_cast<std::uint32_t>(static_cast<int>(std::floor(x))); };
+      const std::uint32_t cell = hash32(cell_index(cx) * 73856093u ^ cell_index(cy) * 19349663u ^
+                                        cell_index(std::abs(n.x) > std::abs(n.z) ? p.x : p.z) * 83492791u);
       const float k = 0.6f + 0.8f * static_cast<float>(cell & 0xffu) / 255.0f;
       return glm::clamp(m.secondary_color * k, 0.0f, 1.0f);
     }
