@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <cstdio>
 #include <exception>
 
@@ -53,7 +54,12 @@ int main(int argc, char** argv) {
   r->add_option("--log-json", log_json,
                 "Append one JSON line per frame (frame, file, status, time_s, samples, rays, checksum) to FILE; - is stdout");
   r->add_option("--tile-size", render.tile_size, "Renderer tile edge in pixels, a multiple of 4 (default 16); pixels do not depend on it")
-      ->check(CLI::Range(4, 256) & CLI::Validator([](std::string& v) { return std::stoi(v) % 4 == 0 ? "" : "must be a multiple of 4"; }, "MULTIPLE OF 4"));
+      ->check(CLI::Range(4, 256) & CLI::Validator([](std::string& v) {
+               // Both validators run on any text: parse without throwing (std::stoi would, on "abc" or 99999999999).
+               int x = 0;
+               const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+               return ec == std::errc() && end == v.data() + v.size() && x % 4 == 0 ? std::string() : std::string("must be a multiple of 4");
+             }, "MULTIPLE OF 4"));
 
   app::ChecksumOptions checksum;
   CLI::App* c = cli.add_subcommand("checksum", "Print the canonical checksum of EXR frames: one line \"FILE  CHECKSUM\" each.");

@@ -327,7 +327,7 @@ TEST_F(Sequence, VerifyNamesAnAlteredFrameWithItsDifference) {
 
 TEST_F(Sequence, BadSequenceOptionsExitWithCode2) {
   write_shot("s.json", 2, R"({"dir": "o", "resolution": [32, 18], "spp": 1, "integrator": "preview"})");
-  for (const char* bad : {"--shard 3/3", "--shard x/2", "--step 0", "--tile-size 6"}) {
+  for (const char* bad : {"--shard 3/3", "--shard x/2", "--step 0", "--tile-size 6", "--tile-size abc", "--tile-size 99999999999"}) {
     const Result r = sh(std::string("\"$F\" render s.json -q ") + bad);
     EXPECT_EQ(r.code, 2) << bad;
     EXPECT_FALSE(fs::exists(dir_ / "o")) << bad;
