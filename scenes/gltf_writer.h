@@ -12,9 +12,10 @@
 //   flipped by a mirroring transform). Attributes POSITION (with min / max), NORMAL (when the
 //   mesh has normals; zero or non-finite ones replaced by the area-weighted face normal), TANGENT,
 //   TEXCOORD_0 / TEXCOORD_1 (when present, or written by a pattern bake), COLOR_0, indices as
-//   UNSIGNED_INT; mode TRIANGLES. Meshes without triangles are skipped. Node names: the mesh
-//   name (instances "NAME#k").
-// - Materials (all double-sided, as the renderer draws them): base colour factor (with
+//   UNSIGNED_INT; mode TRIANGLES. Points and lines are written as POINTS / LINES (POSITION,
+//   COLOR_0, segment indices). Meshes without triangles, points or segments are skipped. Node
+//   names: the mesh name (instances "NAME#k").
+// - Materials (doubleSided as Material::double_sided): base colour factor (with
 //   base_alpha), metallic, roughness, emissive (a radiance above 1 is written as the factor
 //   divided by its largest component with KHR_materials_emissive_strength), alpha mode and
 //   cutoff, and every texture map (base colour, metallic-roughness, normal with scale,
@@ -22,8 +23,10 @@
 //   rotation, scale of the loader's convention; a shear, which glTF cannot express, is dropped).
 //   Textures are embedded as 8-bit PNG of the full-resolution texels (sRGB for base colour and
 //   emissive, linear for the others; RGB when every alpha is 1), with their wrap modes.
-//   Material::specular is not written (glTF's dielectric F0 = 0.04 applies when the file is
-//   read back). The sky is not written.
+//   The layers of glTF's PBR extensions are written where they differ from the defaults:
+//   KHR_materials_ior, _transmission, _volume, _clearcoat, _sheen and _specular (a specular
+//   weight other than 1, e.g. the built-in scenes' Lambert surfaces, is written so that the
+//   file renders alike). The sky is not written.
 // - Procedural patterns (renderer::Pattern grid / windows), which glTF cannot express, are baked
 //   by scenes::PatternBaker (scenes/pattern_bake.h; the rules are there) on every mesh of the
 //   material once it is in world space (instances included): the material gets base colour
