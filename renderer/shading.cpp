@@ -261,6 +261,186 @@ SurfacePoint strand_at(const SceneDesc& desc, const Mesh& mesh, const RayHit& r,
 
 }  // namespace
 
+namespace {
+
+// A hit on a triangle, in world space, and the steps that shade it (surface_at).
+class TriangleHit {
+ public:
+  TriangleHit(const SceneDesc& desc, const Mesh& mesh, const Instance* inst, const RayHit& r)
+      : desc_(desc), mesh_(mesh), inst_(inst), tri_(mesh.triangles[r.hit.prim_id]), dir_(r.ray.direction) {
+    b1_ = r.hit.uv.x, b2_ = r.hit.uv.y, b0_ = 1.0f - b1_ - b2_;
+    v0_ = world_point(mesh.positions[tri_.x]);
+    e1_ = world_point(mesh.positions[tri_.y]) - v0_, e2_ = world_point(mesh.positions[tri_.z]) - v0_;
+    normal_matrix_ = inst ? glm::transpose(glm::inverse(glm::mat3(inst->transform))) : glm::mat3(1.0f);
+  }
+
+  // Geometric normal (from the world-space triangle, facing the ray), front side, shading normal.
+  void normals(SurfacePoint& sp) {
+    glm::vec3 ng = glm::cross(e1_, e2_);
+    const float ngl = glm::length(ng);
+    sp.ng = ngl > 0.0f ? ng / ngl : -dir_;
+    // The front is the counter-clockwise side in the mesh's own space (a mirroring instance
+    // turns the world-space winding over).
+    const bool mirrored = inst_ && glm::determinant(glm::mat3(inst_->transform)) < 0.0f;
+    sp.front = (glm::dot(sp.ng, dir_) < 0.0f) != mirrored;
+    if (glm::dot(sp.ng, dir_) > 0.0f) sp.ng = -sp.ng;  // double-sided: face the incoming ray
+    sp.ns = sp.ng;
+    if (mesh_.normals.empty()) return;
+    glm::vec3 interp = b0_ * mesh_.normals[tri_.x] + b1_ * mesh_.normals[tri_.y] + b2_ * mesh_.normals[tri_.z];
+    if (inst_) interp = normal_matrix_ * interp;
+    const float len = glm::length(interp);
+    if (len > 0.0f) {
+      sp.ns = interp / len;
+      if (glm::dot(sp.ns, sp.ng) < 0.0f) sp.ns = -sp.ns, normal_side_ = -1.0f;
+    }
+  }
+
+  // Shadow rays start on the smooth surface the vertex normals describe (Hanika 2021, "Hacking
+  // the shadow terminator"): p moves out along each vertex normal by how far it lies below
+  // that vertex's tangent plane, weighted by the barycentrics, so a smooth-shaded low-poly
+  // mesh does not shadow itself facet by facet.
+  void shadow_origin(SurfacePoint& sp) const {
+    sp.origin_shadow = sp.origin;
+    if (mesh_.normals.size() != mesh_.positions.size()) return;
+    const glm::vec3 vs[3] = {v0_, v0_ + e1_, v0_ + e2_};
+    const std::uint32_t ids[3] = {tri_.x, tri_.y, tri_.z};
+    const float bs[3] = {b0_, b1_, b2_};
+    glm::vec3 lift(0.0f);
+    for (int k = 0; k < 3; ++k) {
+      glm::vec3 n = normal_matrix_ * mesh_.normals[ids[k]];
+      const float nl = glm::length(n);
+      if (!(nl > 0.0f)) continue;
+      n *= normal_side_ / nl;
+      lift += bs[k] * std::max(0.0f, -glm::dot(sp.p - vs[k], n)) * n;
+    }
+    if (std::isfinite(lift.x + lift.y + lift.z)) sp.origin_shadow = sp.origin + lift;
+  }
+
+  // Texture lookups share one footprint, the pixel's on the surface: an ellipse `width` metres
+  // across and width / cos(view) along the view direction projected onto the surface. The
+  // minor axis against the triangle's texel density (texels per metre) gives the MIP level;
+  // up to kMaxTaps trilinear taps spread along the major axis filter the rest (anisotropic
+  // filtering, as GPUs do), so lines seen at grazing angles stay sharp across. Returns the
+  // major axis in world space (zero when the footprint is round).
+  glm::vec3 footprint(const SurfacePoint& sp, float width) {
+    constexpr int kMaxTaps = 8;
+    width_ = width;
+    world_area_ = glm::length(glm::cross(e1_, e2_));
+    const float cos_view = std::max(std::abs(glm::dot(sp.ng, dir_)), 0.05f);
+    const float ratio = 1.0f / cos_view;
+    const glm::vec3 along = dir_ - sp.ng * glm::dot(dir_, sp.ng);  // the major axis, in the surface plane
+    // World vector w in the triangle's plane -> barycentric-edge weights (s, t): w = s e1 + t e2.
+    const float g11 = glm::dot(e1_, e1_), g12 = glm::dot(e1_, e2_), g22 = glm::dot(e2_, e2_), gdet = g11 * g22 - g12 * g12;
+    const bool anisotropic = ratio > 1.5f && gdet > 0.0f && glm::dot(along, along) > 0.0f;
+    if (!anisotropic) return glm::vec3(0.0f);
+    const glm::vec3 a = glm::normalize(along) * (width * ratio);
+    const float ae1 = glm::dot(a, e1_), ae2 = glm::dot(a, e2_);
+    major_st_ = glm::vec2(g22 * ae1 - g12 * ae2, g11 * ae2 - g12 * ae1) / gdet;
+    taps_ = std::min(static_cast<int>(std::ceil(ratio)), kMaxTaps);
+    tap_widen_ = ratio / static_cast<float>(taps_);  // taps further apart than the minor width
+    return glm::normalize(along) * (width * ratio);
+  }
+
+  // A texture reference filtered over the footprint; its uv edge vectors in *duv1 / *duv2.
+  std::optional<glm::vec4> lookup(const TextureRef& ref, glm::vec2* duv1 = nullptr, glm::vec2* duv2 = nullptr) const {
+    if (ref.texture < 0 || static_cast<std::size_t>(ref.texture) >= desc_.textures.size()) return std::nullopt;
+    const std::vector<glm::vec2>& uvs = ref.uv == 1 ? mesh_.uv1 : mesh_.uv0;
+    if (uvs.empty()) return std::nullopt;
+    const Texture& tex = desc_.textures[static_cast<std::size_t>(ref.texture)];
+    const glm::vec2 uv = ref.apply(b0_ * uvs[tri_.x] + b1_ * uvs[tri_.y] + b2_ * uvs[tri_.z]);
+    const glm::vec2 size(static_cast<float>(tex.width()), static_cast<float>(tex.height()));
+    const glm::vec2 d1 = ref.apply_delta(uvs[tri_.y] - uvs[tri_.x]), d2 = ref.apply_delta(uvs[tri_.z] - uvs[tri_.x]);
+    if (duv1) *duv1 = d1;
+    if (duv2) *duv2 = d2;
+    const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x) * size.x * size.y;
+    const float density = world_area_ > 0.0f ? std::sqrt(texel_area / world_area_) : 0.0f;
+    const float level = std::log2(std::max(width_ * std::max(tap_widen_, 1.0f) * density, 1e-8f));
+    if (taps_ == 1) return tex.sample(uv, level);
+    const glm::vec2 major = major_st_.x * d1 + major_st_.y * d2;  // the major axis in uv
+    glm::vec4 sum(0.0f);
+    for (int k = 0; k < taps_; ++k) sum += tex.sample(uv + major * ((static_cast<float>(k) + 0.5f) / static_cast<float>(taps_) - 0.5f), level);
+    return sum / static_cast<float>(taps_);
+  }
+
+  // A normal map tilts `n` (unit, ng's side) in the tangent frame: the mesh's per-vertex
+  // tangents (glTF TANGENT, or generated by the loader), else the triangle's frame from its uv
+  // derivatives; orthogonalised against n. Red tilts towards +u, green up the image (towards
+  // -v), as glTF defines. n is kept where the result is not finite or faces away from ng.
+  glm::vec3 perturb(const TextureRef& map, float strength, const glm::vec3& n, const glm::vec3& ng) const {
+    glm::vec2 d1, d2;
+    const std::optional<glm::vec4> nm = lookup(map, &d1, &d2);
+    if (!nm) return n;
+    glm::vec3 t(0.0f);
+    float handedness = 1.0f;
+    if (mesh_.tangents.size() == mesh_.positions.size()) {
+      t = glm::vec3(b0_ * mesh_.tangents[tri_.x] + b1_ * mesh_.tangents[tri_.y] + b2_ * mesh_.tangents[tri_.z]);
+      handedness = mesh_.tangents[tri_.x].w < 0.0f ? -1.0f : 1.0f;
+      if (inst_) {
+        const glm::mat3 m(inst_->transform);
+        t = m * t;
+        if (glm::determinant(m) < 0.0f) handedness = -handedness;
+      }
+    } else {
+      const float det = d1.x * d2.y - d1.y * d2.x;
+      if (!(std::abs(det) > 1e-20f)) return n;
+      t = (e1_ * d2.y - e2_ * d1.y) / det;
+      const glm::vec3 b = (e2_ * d1.x - e1_ * d2.x) / det;
+      handedness = glm::dot(glm::cross(n, t), b) > 0.0f ? -1.0f : 1.0f;  // bitangent along -v
+    }
+    t = t - n * glm::dot(n, t);
+    const float tl = glm::length(t);
+    if (!(tl > 0.0f)) return n;
+    t /= tl;
+    const glm::vec3 bb = handedness * glm::cross(n, t);
+    const glm::vec3 tn(strength * (2.0f * nm->r - 1.0f), strength * (2.0f * nm->g - 1.0f), 2.0f * nm->b - 1.0f);
+    const glm::vec3 out = glm::normalize(tn.x * t + tn.y * bb + tn.z * n);
+    return std::isfinite(out.x + out.y + out.z) && glm::dot(out, ng) > 0.0f ? out : n;
+  }
+
+  // Every map of `mat` on the factors already in sp (base colour, COLOR_0, metallic-roughness,
+  // emission, occlusion, the normal maps, the PBR extensions).
+  void apply_maps(SurfacePoint& sp, const Material& mat) const {
+    if (auto c = lookup(mat.base_color_map)) sp.albedo *= glm::vec3(*c);
+    if (mesh_.colors.size() == mesh_.positions.size()) {
+      sp.albedo *= glm::vec3(b0_ * mesh_.colors[tri_.x] + b1_ * mesh_.colors[tri_.y] + b2_ * mesh_.colors[tri_.z]);
+    }
+    if (auto mr = lookup(mat.metallic_roughness_map)) {
+      sp.roughness *= mr->g;
+      sp.metallic *= mr->b;
+    }
+    if (auto e = lookup(mat.emissive_map)) sp.emission *= glm::vec3(*e);
+    if (auto ao = lookup(mat.occlusion_map)) sp.occlusion = 1.0f + mat.occlusion_strength * (ao->r - 1.0f);
+    sp.nc = sp.ns;  // the coat's normal: the vertex normal unless it has a normal map of its own
+    sp.ns = ensure_valid_reflection(sp.ng, -dir_, perturb(mat.normal_map, mat.normal_scale, sp.ns, sp.ng));
+    if (auto t = lookup(mat.specular_map)) sp.specular *= t->a;
+    if (auto t = lookup(mat.specular_color_map)) sp.specular_color *= glm::vec3(*t);
+    if (auto t = lookup(mat.transmission_map)) sp.transmission *= t->r;
+    if (auto t = lookup(mat.thickness_map)) sp.thickness *= t->g;
+    if (auto t = lookup(mat.clearcoat_map)) sp.clearcoat *= t->r;
+    if (auto t = lookup(mat.clearcoat_roughness_map)) sp.clearcoat_roughness *= t->g;
+    if (sp.clearcoat > 0.0f) sp.nc = ensure_valid_reflection(sp.ng, -dir_, perturb(mat.clearcoat_normal_map, 1.0f, sp.nc, sp.ng));
+    if (auto t = lookup(mat.sheen_color_map)) sp.sheen_color *= glm::vec3(*t);
+    if (auto t = lookup(mat.sheen_roughness_map)) sp.sheen_roughness *= t->a;
+  }
+
+ private:
+  glm::vec3 world_point(const glm::vec3& q) const { return inst_ ? glm::vec3(inst_->transform * glm::vec4(q, 1.0f)) : q; }
+
+  const SceneDesc& desc_;
+  const Mesh& mesh_;
+  const Instance* inst_;
+  glm::uvec3 tri_;
+  glm::vec3 dir_, v0_{0.0f}, e1_{0.0f}, e2_{0.0f};
+  float b0_ = 0.0f, b1_ = 0.0f, b2_ = 0.0f;
+  glm::mat3 normal_matrix_{1.0f};
+  float normal_side_ = 1.0f;  // -1: the vertex normals point away from the side the ray came from
+  float width_ = 0.0f, world_area_ = 0.0f, tap_widen_ = 1.0f;
+  int taps_ = 1;
+  glm::vec2 major_st_{0.0f};
+};
+
+}  // namespace
+
 SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before, float pixel_size) {
   static const Material kFallback;
   SurfacePoint sp;
@@ -270,161 +450,20 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   const Mesh& mesh = instanced ? desc.meshes[inst->mesh] : desc.meshes[r.hit.geom_id];
   sp.mesh = &mesh;
   sp.object = instanced ? r.hit.inst_id : r.hit.geom_id;
-  const glm::vec3 dir = r.ray.direction;
-  sp.p = r.ray.origin + r.ray.tfar * dir;
+  sp.p = r.ray.origin + r.ray.tfar * r.ray.direction;
   if (mesh.kind != Mesh::Kind::kTriangles) return strand_at(desc, mesh, r, sp);
-  const glm::uvec3 tri = mesh.triangles[r.hit.prim_id];
-  const float b1 = r.hit.uv.x, b2 = r.hit.uv.y, b0 = 1.0f - b1 - b2;
-  auto world_point = [&](const glm::vec3& q) { return instanced ? glm::vec3(inst->transform * glm::vec4(q, 1.0f)) : q; };
-  const glm::vec3 v0 = world_point(mesh.positions[tri.x]);
-  const glm::vec3 e1 = world_point(mesh.positions[tri.y]) - v0, e2 = world_point(mesh.positions[tri.z]) - v0;
-  // The geometric normal from the world-space triangle (the same for direct and instance hits).
-  glm::vec3 ng = glm::cross(e1, e2);
-  const float ngl = glm::length(ng);
-  sp.ng = ngl > 0.0f ? ng / ngl : -dir;
-  // The front is the counter-clockwise side in the mesh's own space (a mirroring instance
-  // turns the world-space winding over).
-  const bool mirrored = instanced && glm::determinant(glm::mat3(inst->transform)) < 0.0f;
-  sp.front = (glm::dot(sp.ng, dir) < 0.0f) != mirrored;
-  if (glm::dot(sp.ng, dir) > 0.0f) sp.ng = -sp.ng;  // double-sided: face the incoming ray
-  sp.ns = sp.ng;
-  float normal_side = 1.0f;  // -1: the vertex normals point away from the side the ray came from
-  const glm::mat3 normal_matrix = instanced ? glm::transpose(glm::inverse(glm::mat3(inst->transform))) : glm::mat3(1.0f);
-  if (!mesh.normals.empty()) {
-    glm::vec3 interp = b0 * mesh.normals[tri.x] + b1 * mesh.normals[tri.y] + b2 * mesh.normals[tri.z];
-    if (instanced) interp = normal_matrix * interp;
-    const float len = glm::length(interp);
-    if (len > 0.0f) {
-      sp.ns = interp / len;
-      if (glm::dot(sp.ns, sp.ng) < 0.0f) sp.ns = -sp.ns, normal_side = -1.0f;
-    }
-  }
+  TriangleHit hit(desc, mesh, inst, r);
+  hit.normals(sp);
   const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
   take_factors(sp, mat);  // then textures multiply them
   const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
   sp.origin = sp.p + sp.ng * (2e-5f * scale);
   sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
-  // Shadow rays start on the smooth surface the vertex normals describe (Hanika 2021, "Hacking
-  // the shadow terminator"): p moves out along each vertex normal by how far it lies below
-  // that vertex's tangent plane, weighted by the barycentrics, so a smooth-shaded low-poly
-  // mesh does not shadow itself facet by facet.
-  sp.origin_shadow = sp.origin;
-  if (mesh.normals.size() == mesh.positions.size()) {
-    const glm::vec3 vs[3] = {v0, v0 + e1, v0 + e2};
-    const std::uint32_t ids[3] = {tri.x, tri.y, tri.z};
-    const float bs[3] = {b0, b1, b2};
-    glm::vec3 lift(0.0f);
-    for (int k = 0; k < 3; ++k) {
-      glm::vec3 n = normal_matrix * mesh.normals[ids[k]];
-      const float nl = glm::length(n);
-      if (!(nl > 0.0f)) continue;
-      n *= normal_side / nl;
-      lift += bs[k] * std::max(0.0f, -glm::dot(sp.p - vs[k], n)) * n;
-    }
-    if (std::isfinite(lift.x + lift.y + lift.z)) sp.origin_shadow = sp.origin + lift;
-  }
-  // Texture lookups share one footprint, the pixel's on the surface: an ellipse `width` metres
-  // across and width / cos(view) along the view direction projected onto the surface. The
-  // minor axis against the triangle's texel density (texels per metre) gives the MIP level;
-  // up to kMaxTaps trilinear taps spread along the major axis filter the rest (anisotropic
-  // filtering, as GPUs do), so lines seen at grazing angles stay sharp across.
-  constexpr int kMaxTaps = 8;
-  const float world_area = glm::length(glm::cross(e1, e2));
-  const float cos_view = std::max(std::abs(glm::dot(sp.ng, dir)), 0.05f);
+  hit.shadow_origin(sp);
   const float width = pixel_size + (distance_before + r.ray.tfar) * pixel_angle;
-  const float ratio = 1.0f / cos_view;
-  const glm::vec3 along = dir - sp.ng * glm::dot(dir, sp.ng);  // the major axis, in the surface plane
-  // World vector w in the triangle's plane -> barycentric-edge weights (s, t): w = s e1 + t e2.
-  const float g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2), gdet = g11 * g22 - g12 * g12;
-  const bool anisotropic = ratio > 1.5f && gdet > 0.0f && glm::dot(along, along) > 0.0f;
-  glm::vec2 major_st(0.0f);
-  if (anisotropic) {
-    const glm::vec3 a = glm::normalize(along) * (width * ratio);
-    const float ae1 = glm::dot(a, e1), ae2 = glm::dot(a, e2);
-    major_st = glm::vec2(g22 * ae1 - g12 * ae2, g11 * ae2 - g12 * ae1) / gdet;
-  }
-  const int taps = anisotropic ? std::min(static_cast<int>(std::ceil(ratio)), kMaxTaps) : 1;
-  sp.albedo = pattern_albedo(mat, sp, width, anisotropic ? glm::normalize(along) * (width * ratio) : glm::vec3(0.0f));
-  const float tap_widen = anisotropic ? ratio / static_cast<float>(taps) : 1.0f;  // taps further apart than the minor width
-  auto lookup = [&](const TextureRef& ref, glm::vec2* duv1 = nullptr, glm::vec2* duv2 = nullptr) -> std::optional<glm::vec4> {
-    if (ref.texture < 0 || static_cast<std::size_t>(ref.texture) >= desc.textures.size()) return std::nullopt;
-    const std::vector<glm::vec2>& uvs = ref.uv == 1 ? mesh.uv1 : mesh.uv0;
-    if (uvs.empty()) return std::nullopt;
-    const Texture& tex = desc.textures[static_cast<std::size_t>(ref.texture)];
-    const glm::vec2 uv = ref.apply(b0 * uvs[tri.x] + b1 * uvs[tri.y] + b2 * uvs[tri.z]);
-    const glm::vec2 size(static_cast<float>(tex.width()), static_cast<float>(tex.height()));
-    const glm::vec2 d1 = ref.apply_delta(uvs[tri.y] - uvs[tri.x]), d2 = ref.apply_delta(uvs[tri.z] - uvs[tri.x]);
-    if (duv1) *duv1 = d1;
-    if (duv2) *duv2 = d2;
-    const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x) * size.x * size.y;
-    const float density = world_area > 0.0f ? std::sqrt(texel_area / world_area) : 0.0f;
-    const float level = std::log2(std::max(width * std::max(tap_widen, 1.0f) * density, 1e-8f));
-    if (taps == 1) return tex.sample(uv, level);
-    const glm::vec2 major = major_st.x * d1 + major_st.y * d2;  // the major axis in uv
-    glm::vec4 sum(0.0f);
-    for (int k = 0; k < taps; ++k) sum += tex.sample(uv + major * ((static_cast<float>(k) + 0.5f) / static_cast<float>(taps) - 0.5f), level);
-    return sum / static_cast<float>(taps);
-  };
-  if (auto c = lookup(mat.base_color_map)) sp.albedo *= glm::vec3(*c);
-  if (mesh.colors.size() == mesh.positions.size()) sp.albedo *= glm::vec3(b0 * mesh.colors[tri.x] + b1 * mesh.colors[tri.y] + b2 * mesh.colors[tri.z]);
-  if (auto mr = lookup(mat.metallic_roughness_map)) {
-    sp.roughness *= mr->g;
-    sp.metallic *= mr->b;
-  }
-  if (auto e = lookup(mat.emissive_map)) sp.emission *= glm::vec3(*e);
-  if (auto ao = lookup(mat.occlusion_map)) sp.occlusion = 1.0f + mat.occlusion_strength * (ao->r - 1.0f);
-  sp.nc = sp.ns;  // the coat's normal: the vertex normal unless it has a normal map of its own
-  // A normal map tilts `n` (unit, ng's side) in the tangent frame: the mesh's per-vertex
-  // tangents (glTF TANGENT, or generated by the loader), else the triangle's frame from its uv
-  // derivatives; orthogonalised against n. Red tilts towards +u, green up the image (towards
-  // -v), as glTF defines. n is kept where the result is not finite or faces away from ng.
-  auto perturb = [&](const TextureRef& map, float strength, const glm::vec3& n) {
-    glm::vec2 d1, d2;
-    const std::optional<glm::vec4> nm = lookup(map, &d1, &d2);
-    if (!nm) return n;
-    glm::vec3 t(0.0f);
-    float handedness = 1.0f;
-    bool have_frame = false;
-    if (mesh.tangents.size() == mesh.positions.size()) {
-      const glm::vec4 t4 = b0 * mesh.tangents[tri.x] + b1 * mesh.tangents[tri.y] + b2 * mesh.tangents[tri.z];
-      t = glm::vec3(t4);
-      handedness = mesh.tangents[tri.x].w < 0.0f ? -1.0f : 1.0f;
-      if (instanced) {
-        const glm::mat3 m(inst->transform);
-        t = m * t;
-        if (glm::determinant(m) < 0.0f) handedness = -handedness;
-      }
-      have_frame = true;
-    } else {
-      const float det = d1.x * d2.y - d1.y * d2.x;
-      if (std::abs(det) > 1e-20f) {
-        t = (e1 * d2.y - e2 * d1.y) / det;
-        const glm::vec3 b = (e2 * d1.x - e1 * d2.x) / det;
-        handedness = glm::dot(glm::cross(n, t), b) > 0.0f ? -1.0f : 1.0f;  // bitangent along -v
-        have_frame = true;
-      }
-    }
-    if (!have_frame) return n;
-    t = t - n * glm::dot(n, t);
-    const float tl = glm::length(t);
-    if (!(tl > 0.0f)) return n;
-    t /= tl;
-    const glm::vec3 bb = handedness * glm::cross(n, t);
-    const glm::vec3 tn(strength * (2.0f * nm->r - 1.0f), strength * (2.0f * nm->g - 1.0f), 2.0f * nm->b - 1.0f);
-    const glm::vec3 out = glm::normalize(tn.x * t + tn.y * bb + tn.z * n);
-    return std::isfinite(out.x + out.y + out.z) && glm::dot(out, sp.ng) > 0.0f ? out : n;
-  };
-  sp.ns = ensure_valid_reflection(sp.ng, -dir, perturb(mat.normal_map, mat.normal_scale, sp.ns));
-  // The PBR extensions (factors x textures).
-  if (auto t = lookup(mat.specular_map)) sp.specular *= t->a;
-  if (auto t = lookup(mat.specular_color_map)) sp.specular_color *= glm::vec3(*t);
-  if (auto t = lookup(mat.transmission_map)) sp.transmission *= t->r;
-  if (auto t = lookup(mat.thickness_map)) sp.thickness *= t->g;
-  if (auto t = lookup(mat.clearcoat_map)) sp.clearcoat *= t->r;
-  if (auto t = lookup(mat.clearcoat_roughness_map)) sp.clearcoat_roughness *= t->g;
-  if (sp.clearcoat > 0.0f) sp.nc = ensure_valid_reflection(sp.ng, -dir, perturb(mat.clearcoat_normal_map, 1.0f, sp.nc));
-  if (auto t = lookup(mat.sheen_color_map)) sp.sheen_color *= glm::vec3(*t);
-  if (auto t = lookup(mat.sheen_roughness_map)) sp.sheen_roughness *= t->a;
+  const glm::vec3 major = hit.footprint(sp, width);
+  sp.albedo = pattern_albedo(mat, sp, width, major);
+  hit.apply_maps(sp, mat);
   return sp;
 }
 

@@ -21,15 +21,9 @@ const std::map<std::string, std::string> kApproximated = {
     {"KHR_materials_volume", "absorption follows the path inside one volume at a time (nested volumes are not tracked)"},
 };
 
-// What leaving out a known extension does to the picture.
+// What leaving out a known, unimplemented extension does to the picture.
 std::string consequence(const std::string& ext) {
   static const std::map<std::string, std::string> kKnown = {
-      {"KHR_materials_transmission", "transmissive surfaces (glass) render opaque"},
-      {"KHR_materials_volume", "volume attenuation is left out"},
-      {"KHR_materials_ior", "the index of refraction stays 1.5"},
-      {"KHR_materials_clearcoat", "the clear coat layer is left out"},
-      {"KHR_materials_sheen", "the sheen layer is left out"},
-      {"KHR_materials_specular", "the specular strength and colour stay glTF's defaults"},
       {"KHR_materials_iridescence", "iridescence is left out"},
       {"KHR_materials_anisotropy", "anisotropy is left out (isotropic GGX)"},
       {"KHR_materials_dispersion", "dispersion is left out"},
@@ -38,9 +32,6 @@ std::string consequence(const std::string& ext) {
       {"KHR_texture_basisu", "KTX2 textures are not decoded (the fallback image or factor is used)"},
       {"EXT_texture_webp", "WebP textures are not decoded (the fallback image or factor is used)"},
       {"EXT_mesh_gpu_instancing", "the per-instance transforms are left out (one copy is drawn)"},
-      {"KHR_draco_mesh_compression", "compressed primitives are not decoded"},
-      {"EXT_meshopt_compression", "compressed buffer views are not decoded"},
-      {"KHR_mesh_quantization", "quantised attributes are read as stored"},
       {"KHR_animation_pointer", "animated material and light properties stay at rest"},
   };
   const auto it = kKnown.find(ext);
