@@ -99,6 +99,104 @@ glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm::vec3&
   return m.base_color;
 }
 
+namespace {
+
+// What the direct integrator's steps share for one frame.
+struct DirectFrame {
+  const SceneDesc& desc;
+  const RenderSettings& settings;
+  const FrameConstants& c;
+  int sky_n;
+};
+
+// The sun, punctual-light and sky rays of one shaded hit (its Shade counts them).
+void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, std::uint32_t upx, std::uint32_t upy, std::uint32_t si, Scratch& s,
+                      Shade& sh) {
+  const SceneDesc& desc = ctx.desc;
+  const RenderSettings& settings = ctx.settings;
+  const int sky_n = ctx.sky_n;
+  const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin_shadow;
+  const glm::vec3 sun_dir = ctx.c.sun_dir;
+  const float sun_cos_max = ctx.c.sun_cos_max;
+  const bool sun_on = ctx.c.sun_on;
+      const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
+                                         sample_value(settings.frame, upx, upy, si, kDimSun + 1));
+      sh.sun_cos = sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
+      // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
+      const bool lifted = sp.origin_shadow != sp.origin;
+      if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
+      Ray shadow;
+      shadow.origin = o;
+      shadow.direction = l;
+      shadow.tnear = 0.0f;
+      shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
+      if (sh.sun_cos > 0.0f) s.shadow.push_back(shadow);
+      for (const Light& light : desc.lights) {
+        glm::vec3 to_light, e;
+        float tfar;
+        if (!light_incidence(light, o, to_light, tfar, e)) continue;
+        const float cos_l = glm::dot(ns, to_light);
+        if (!(cos_l > 0.0f) || (glm::dot(ng, to_light) <= 0.0f && !lifted)) continue;
+        Ray ray;
+        ray.origin = o;
+        ray.direction = to_light;
+        ray.tfar = tfar;
+        s.light.push_back(ray);
+        s.light_value.push_back(e * (cos_l / kPi));
+        ++sh.lights;
+      }
+      for (int j = 0; j < sky_n; ++j) {
+        // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
+        const auto index = si * static_cast<std::uint32_t>(sky_n) + static_cast<std::uint32_t>(j);
+        Ray sky;
+        sky.origin = o;
+        sky.direction = cosine_direction(ns, sample_value(settings.frame, upx, upy, index, kDimSky),
+                                         sample_value(settings.frame, upx, upy, index, kDimSky + 1));
+        // Directions below the geometric surface cannot see the sky.
+        sky.tfar = glm::dot(sky.direction, ng) > 0.0f || lifted ? kInf : -kInf;
+        s.sky.push_back(sky);
+      }
+}
+
+// Shadow rays (coherent: all towards the sun), sky rays (incoherent) and light rays; thin glass
+// lets them through, attenuated (shadow_transmittance).
+void trace_light_rays(const RayScene& scene, Scratch& s, FrameStats& count) {
+  s.shadow_value.assign(s.shadow.size(), glm::vec3(1.0f));
+  s.sky_value.assign(s.sky.size(), glm::vec3(1.0f));
+  s.light_transmit.assign(s.light.size(), glm::vec3(1.0f));
+  FrameStats sky_count;
+  shadow_transmittance(scene, s.shadow, s.shadow_value, /*coherent=*/true, count);
+  shadow_transmittance(scene, s.sky, s.sky_value, /*coherent=*/false, sky_count);
+  shadow_transmittance(scene, s.light, s.light_transmit, /*coherent=*/true, count);
+  count.sky_rays += sky_count.shadow_rays;
+}
+
+// Each shaded hit's light into its pixel, in a fixed order.
+void accumulate(const DirectFrame& ctx, const Scratch& s, TileFilm& film) {
+  const SceneDesc& desc = ctx.desc;
+  std::size_t shadow_i = 0, sky_i = 0, light_i = 0;
+  for (const Shade& sh : s.shade) {
+    glm::vec3 l(0.0f);
+    if (sh.sun_cos > 0.0f) {
+      const Ray& r = s.shadow[shadow_i];
+      if (r.tfar >= 0.0f) l += s.shadow_value[shadow_i] * (desc.sun.irradiance * (sh.sun_cos / kPi));
+      ++shadow_i;
+    }
+    glm::vec3 sky_sum(0.0f);
+    for (int j = 0; j < ctx.sky_n; ++j, ++sky_i) {
+      const Ray& r = s.sky[sky_i];
+      if (r.tfar >= 0.0f) sky_sum += s.sky_value[sky_i] * sky_radiance(desc.sky, desc.sun, r.direction);
+    }
+    if (ctx.sky_n > 0) l += sh.occlusion * sky_sum / static_cast<float>(ctx.sky_n);
+    for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
+      if (s.light[light_i].tfar >= 0.0f) l += s.light_transmit[light_i] * s.light_value[light_i];
+    }
+    film.sum[static_cast<std::size_t>(sh.pixel)] += sh.weight * (sh.albedo * l);
+  }
+}
+
+}  // namespace
+
 Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
   check_tile_size(settings.tile_size);
   scene.face(camera);  // points and lines sized for this camera
@@ -107,7 +205,9 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const int width = camera.width(), height = camera.height();
   const int spp = std::max(settings.spp, 1);
   const int sky_n = std::max(settings.sky_samples, 0);
-  const auto [sun_dir, sun_cos_max, sun_on, forward, pixel_angle, pixel_size] = frame_constants(desc, camera);
+  const FrameConstants fc = frame_constants(desc, camera);
+  const auto& [sun_dir, sun_cos_max, sun_on, forward, pixel_angle, pixel_size] = fc;
+  const DirectFrame ctx{desc, settings, fc, sky_n};
   const AovSet& aovs = settings.aovs;
   Image image = make_image(width, height, aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;
@@ -165,7 +265,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           continue;
         }
         const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f, pixel_size);
-        const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin_shadow;
+        const glm::vec3 ns = sp.ns;
         if (layer == 0) {
           film.primary_hit(static_cast<std::size_t>(k), r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, ns, sp.albedo);
         }
@@ -194,43 +294,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           film.sum[static_cast<std::size_t>(k)] += sh.weight * (sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir))));
           continue;
         }
-        const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
-                                           sample_value(settings.frame, upx, upy, si, kDimSun + 1));
-        sh.sun_cos = sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
-        // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
-        const bool lifted = sp.origin_shadow != sp.origin;
-        if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
-        Ray shadow;
-        shadow.origin = o;
-        shadow.direction = l;
-        shadow.tnear = 0.0f;
-        shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
-        if (sh.sun_cos > 0.0f) s.shadow.push_back(shadow);
-        for (const Light& light : desc.lights) {
-          glm::vec3 to_light, e;
-          float tfar;
-          if (!light_incidence(light, o, to_light, tfar, e)) continue;
-          const float cos_l = glm::dot(ns, to_light);
-          if (!(cos_l > 0.0f) || (glm::dot(ng, to_light) <= 0.0f && !lifted)) continue;
-          Ray ray;
-          ray.origin = o;
-          ray.direction = to_light;
-          ray.tfar = tfar;
-          s.light.push_back(ray);
-          s.light_value.push_back(e * (cos_l / kPi));
-          ++sh.lights;
-        }
-        for (int j = 0; j < sky_n; ++j) {
-          // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
-          const auto index = si * static_cast<std::uint32_t>(sky_n) + static_cast<std::uint32_t>(j);
-          Ray sky;
-          sky.origin = o;
-          sky.direction = cosine_direction(ns, sample_value(settings.frame, upx, upy, index, kDimSky),
-                                           sample_value(settings.frame, upx, upy, index, kDimSky + 1));
-          // Directions below the geometric surface cannot see the sky.
-          sky.tfar = glm::dot(sky.direction, ng) > 0.0f || lifted ? kInf : -kInf;
-          s.sky.push_back(sky);
-        }
+        queue_light_rays(ctx, sp, upx, upy, si, s, sh);
         s.shade.push_back(sh);
       }
       s.camera.swap(s.behind);
@@ -238,37 +302,8 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
       s.camera_weight.swap(s.behind_weight);
       }
 
-      // 3. Shadow rays (coherent: all towards the sun) and sky rays (incoherent); thin glass
-      // lets them through, attenuated (shadow_transmittance).
-      s.shadow_value.assign(s.shadow.size(), glm::vec3(1.0f));
-      s.sky_value.assign(s.sky.size(), glm::vec3(1.0f));
-      s.light_transmit.assign(s.light.size(), glm::vec3(1.0f));
-      FrameStats sky_count;
-      shadow_transmittance(scene, s.shadow, s.shadow_value, /*coherent=*/true, count);
-      shadow_transmittance(scene, s.sky, s.sky_value, /*coherent=*/false, sky_count);
-      shadow_transmittance(scene, s.light, s.light_transmit, /*coherent=*/true, count);
-      count.sky_rays += sky_count.shadow_rays;
-
-      // 4. Accumulate in a fixed order.
-      std::size_t shadow_i = 0, sky_i = 0, light_i = 0;
-      for (const Shade& sh : s.shade) {
-        glm::vec3 l(0.0f);
-        if (sh.sun_cos > 0.0f) {
-          const Ray& r = s.shadow[shadow_i];
-          if (r.tfar >= 0.0f) l += s.shadow_value[shadow_i] * (desc.sun.irradiance * (sh.sun_cos / kPi));
-          ++shadow_i;
-        }
-        glm::vec3 sky_sum(0.0f);
-        for (int j = 0; j < sky_n; ++j, ++sky_i) {
-          const Ray& r = s.sky[sky_i];
-          if (r.tfar >= 0.0f) sky_sum += s.sky_value[sky_i] * sky_radiance(desc.sky, desc.sun, r.direction);
-        }
-        if (sky_n > 0) l += sh.occlusion * sky_sum / static_cast<float>(sky_n);
-        for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
-          if (s.light[light_i].tfar >= 0.0f) l += s.light_transmit[light_i] * s.light_value[light_i];
-        }
-        film.sum[static_cast<std::size_t>(sh.pixel)] += sh.weight * (sh.albedo * l);
-      }
+      trace_light_rays(scene, s, count);
+      accumulate(ctx, s, film);
     }
 
     film.write(image, spp, aovs);
