@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -52,6 +53,39 @@ struct Scratch {
   std::vector<glm::vec3> values;  // pending values times their shadow rays' transmittance
 };
 
+// Next-event estimation at a hit: shadow rays towards the sun (a sample of its disc, u[0..1]),
+// each punctual light and a cosine sample of the sky (u[2..3]) MIS-weighted against BSDF
+// sampling, queued in s with what each brings path `path` if unoccluded.
+void next_event(const SceneDesc& desc, const FrameConstants& fc, const SurfacePoint& sp, const Bsdf& bsdf, const glm::vec3& throughput,
+                const std::array<float, 4>& u, int path, Scratch& s) {
+  auto shadow_ray = [&](const glm::vec3& wi, float tfar, const glm::vec3& value) {
+    // Below the facet is traced only from an origin lifted onto the smooth surface (shading.h).
+    if (!(value.x + value.y + value.z > 0.0f) || (glm::dot(sp.ng, wi) <= 0.0f && sp.origin_shadow == sp.origin)) return;
+    Ray ray;
+    ray.origin = sp.origin_shadow;
+    ray.direction = wi;
+    ray.tfar = tfar;
+    s.shadow.push_back(ray);
+    s.pending.push_back({path, value});
+  };
+  if (fc.sun_on) {
+    const glm::vec3 wi = cone_direction(fc.sun_dir, fc.sun_cos_max, u[0], u[1]);
+    shadow_ray(wi, kInf, throughput * bsdf.eval(wi) * desc.sun.irradiance);
+  }
+  for (const Light& light : desc.lights) {
+    glm::vec3 wi, e;
+    float tfar;
+    if (light_incidence(light, sp.origin_shadow, wi, tfar, e)) shadow_ray(wi, tfar, throughput * bsdf.eval(wi) * e);
+  }
+  const glm::vec3 wi = cosine_direction(sp.ns, u[2], u[3]);
+  const float pdf_light = std::max(glm::dot(sp.ns, wi), 0.0f) / kPi;
+  if (pdf_light > 0.0f) {
+    const float pdf_bsdf = bsdf.pdf(wi);
+    const float w = pdf_light * pdf_light / (pdf_light * pdf_light + pdf_bsdf * pdf_bsdf);
+    shadow_ray(wi, kInf, throughput * bsdf.eval(wi) * sky_radiance(desc.sky, desc.sun, wi) * (w / pdf_light));
+  }
+}
+
 }  // namespace
 
 Image render_path(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
@@ -59,7 +93,9 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   const int width = camera.width(), height = camera.height();
   const int spp = std::max(settings.spp, 1);
   const int max_bounces = std::clamp(settings.max_bounces, 0, 1024);
-  const auto [sun_dir, sun_cos_max, sun_on, forward, pixel_angle, pixel_size] = frame_constants(desc, camera);
+  const FrameConstants fc = frame_constants(desc, camera);
+  const float pixel_angle = fc.pixel_angle, pixel_size = fc.pixel_size;
+  const glm::vec3 forward = fc.forward;
   const AovSet& aovs = settings.aovs;
 
   Image image = make_image(width, height, aovs);
@@ -121,37 +157,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
           }
           const Bsdf bsdf(sp, -dir);
-          auto shadow_ray = [&](const glm::vec3& wi, float tfar, const glm::vec3& value) {
-            // Below the facet is traced only from an origin lifted onto the smooth surface (shading.h).
-            if (!(value.x + value.y + value.z > 0.0f) || (glm::dot(sp.ng, wi) <= 0.0f && sp.origin_shadow == sp.origin)) return;
-            Ray ray;
-            ray.origin = sp.origin_shadow;
-            ray.direction = wi;
-            ray.tfar = tfar;
-            s.shadow.push_back(ray);
-            s.pending.push_back({static_cast<int>(i), value});
-          };
-          // Sun.
-          if (sun_on) {
-            const glm::vec3 wi = cone_direction(sun_dir, sun_cos_max, u(p, dim), u(p, dim + 1));
-            shadow_ray(wi, kInf, p.throughput * bsdf.eval(wi) * desc.sun.irradiance);
-          }
-          // Punctual lights.
-          for (const Light& light : desc.lights) {
-            glm::vec3 wi, e;
-            float tfar;
-            if (light_incidence(light, sp.origin_shadow, wi, tfar, e)) shadow_ray(wi, tfar, p.throughput * bsdf.eval(wi) * e);
-          }
-          // Sky, by a cosine sample, MIS-weighted against BSDF sampling.
-          {
-            const glm::vec3 wi = cosine_direction(sp.ns, u(p, dim + 2), u(p, dim + 3));
-            const float pdf_light = std::max(glm::dot(sp.ns, wi), 0.0f) / kPi;
-            if (pdf_light > 0.0f) {
-              const float pdf_bsdf = bsdf.pdf(wi);
-              const float w = pdf_light * pdf_light / (pdf_light * pdf_light + pdf_bsdf * pdf_bsdf);
-              shadow_ray(wi, kInf, p.throughput * bsdf.eval(wi) * sky_radiance(desc.sky, desc.sun, wi) * (w / pdf_light));
-            }
-          }
+          next_event(desc, fc, sp, bsdf, p.throughput, {u(p, dim), u(p, dim + 1), u(p, dim + 2), u(p, dim + 3)}, static_cast<int>(i), s);
           // Continue the path: a scattering event, or a straight pass through thin glass (which
           // keeps the MIS state of the last scattering vertex: it is no event).
           const bool glass = glass_weight(sp) > 0.0f;
