@@ -86,6 +86,36 @@ void next_event(const SceneDesc& desc, const FrameConstants& fc, const SurfacePo
   }
 }
 
+// Traces this bounce's shadow rays, adds what reaches each path (in a fixed order), sends
+// finished paths to their pixels and keeps the living ones with their next rays.
+void settle(const RayScene& scene, Scratch& s, const std::vector<RayHit>& next_rays, TileFilm& film, FrameStats& count) {
+  s.values.resize(s.pending.size());
+  for (std::size_t j = 0; j < s.pending.size(); ++j) s.values[j] = s.pending[j].value;
+  shadow_transmittance(scene, s.shadow, s.values, /*coherent=*/false, count);
+  std::vector<glm::vec3> add(s.paths.size(), glm::vec3(0.0f));
+  for (std::size_t j = 0; j < s.pending.size(); ++j) {
+    if (s.shadow[j].tfar >= 0.0f) add[static_cast<std::size_t>(s.pending[j].path)] += s.values[j];
+  }
+  // Map: path i of this bounce -> its continuation (if it hit something) in s.next.
+  std::vector<Path> alive_paths;
+  std::vector<RayHit> alive_rays;
+  std::size_t ni = 0;
+  for (std::size_t i = 0; i < s.paths.size(); ++i) {
+    if (s.rays[i].hit.geom_id == kNoHit) continue;  // already added to the pixel
+    Path& q = s.next[ni];
+    q.radiance += add[i];
+    if (q.pixel < 0) {
+      film.sum[static_cast<std::size_t>(-1 - q.pixel)] += q.radiance;
+    } else {
+      alive_paths.push_back(q);
+      alive_rays.push_back(next_rays[ni]);
+    }
+    ++ni;
+  }
+  s.paths.swap(alive_paths);
+  s.rays.swap(alive_rays);
+}
+
 }  // namespace
 
 Image render_path(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
@@ -199,32 +229,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             next_rays.push_back(RayHit{});
           }
         }
-        s.values.resize(s.pending.size());
-        for (std::size_t j = 0; j < s.pending.size(); ++j) s.values[j] = s.pending[j].value;
-        shadow_transmittance(scene, s.shadow, s.values, /*coherent=*/false, count);
-        // Settle NEE contributions onto this bounce's paths, in a fixed order.
-        std::vector<glm::vec3> add(s.paths.size(), glm::vec3(0.0f));
-        for (std::size_t j = 0; j < s.pending.size(); ++j) {
-          if (s.shadow[j].tfar >= 0.0f) add[static_cast<std::size_t>(s.pending[j].path)] += s.values[j];
-        }
-        // Map: path i of this bounce -> its continuation (if it hit something) in s.next.
-        std::vector<Path> alive_paths;
-        std::vector<RayHit> alive_rays;
-        std::size_t ni = 0;
-        for (std::size_t i = 0; i < s.paths.size(); ++i) {
-          if (s.rays[i].hit.geom_id == kNoHit) continue;  // already added to the pixel
-          Path& q = s.next[ni];
-          q.radiance += add[i];
-          if (q.pixel < 0) {
-            film.sum[static_cast<std::size_t>(-1 - q.pixel)] += q.radiance;
-          } else {
-            alive_paths.push_back(q);
-            alive_rays.push_back(next_rays[ni]);
-          }
-          ++ni;
-        }
-        s.paths.swap(alive_paths);
-        s.rays.swap(alive_rays);
+        settle(scene, s, next_rays, film, count);
       }
     }
 
