@@ -22,7 +22,29 @@ constexpr float kPi = std::numbers::pi_v<float>;
 
 float luminance(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
 
+// pbrt's gamma(n) = n eps / (1 - n eps): the relative error bound of n rounded operations.
+constexpr float gamma_bound(int n) {
+  constexpr float eps = std::numeric_limits<float>::epsilon() * 0.5f;
+  return static_cast<float>(n) * eps / (1.0f - static_cast<float>(n) * eps);
+}
+
 }  // namespace
+
+glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& n, const glm::vec3& error) {
+  const float d = kOriginSafety * glm::dot(glm::abs(n), error);
+  glm::vec3 o = p + d * n;
+  for (int k = 0; k < 3; ++k) {
+    if (n[k] > 0.0f) o[k] = std::nextafter(o[k], std::numeric_limits<float>::infinity());
+    else if (n[k] < 0.0f) o[k] = std::nextafter(o[k], -std::numeric_limits<float>::infinity());
+  }
+  return o;
+}
+
+void set_origins(SurfacePoint& sp, const glm::vec3& error) {
+  sp.origin = offset_origin(sp.p, sp.ng, error);
+  sp.origin_back = offset_origin(sp.p, -sp.ng, error);
+  sp.origin_shadow = sp.origin;
+}
 
 void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
   // Duff et al. 2017.
@@ -244,10 +266,8 @@ SurfacePoint strand_at(const SceneDesc& desc, const Mesh& mesh, const RayHit& r,
   sp.p = r.ray.origin + r.ray.tfar * dir;
   sp.ng = sp.ns = sp.nc = -glm::normalize(dir);
   take_factors(sp, mat);
-  const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
-  sp.origin = sp.p + sp.ng * (2e-5f * scale);
-  sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
-  sp.origin_shadow = sp.origin;
+  // o + t d rounds in a few operations; Embree's disc and curve distances carry more.
+  set_origins(sp, gamma_bound(16) * (glm::abs(r.ray.origin) + glm::abs(r.ray.tfar * dir)));
   if (mesh.colors.size() == mesh.positions.size()) {
     glm::vec4 c = mesh.colors[std::min<std::size_t>(r.hit.prim_id, mesh.colors.size() - 1)];
     if (mesh.kind == Mesh::Kind::kLines && r.hit.prim_id < mesh.segments.size()) {
@@ -313,7 +333,23 @@ class TriangleHit {
       n *= normal_side_ / nl;
       lift += bs[k] * std::max(0.0f, -glm::dot(sp.p - vs[k], n)) * n;
     }
-    if (std::isfinite(lift.x + lift.y + lift.z)) sp.origin_shadow = sp.origin + lift;
+    if (std::isfinite(lift.x + lift.y + lift.z)) sp.origin_shadow = offset_origin(sp.p + lift, sp.ng, point_error() + gamma_bound(8) * glm::abs(lift));
+  }
+
+  // The hit point from the barycentrics of the world-space vertices (more exact than
+  // origin + t dir, whose error grows with t), and a bound on its rounding error per axis
+  // (pbrt-v4: gamma(7) sum |b_i v_i|, plus the instance transform's gamma(3) (|M| |v| + |t|)).
+  glm::vec3 point() const { return b0_ * v0_ + b1_ * (v0_ + e1_) + b2_ * (v0_ + e2_); }
+  glm::vec3 point_error() const {
+    glm::vec3 err = gamma_bound(7) * (glm::abs(b0_ * v0_) + glm::abs(b1_ * (v0_ + e1_)) + glm::abs(b2_ * (v0_ + e2_)));
+    if (inst_) {
+      const glm::vec3 local = std::abs(b0_) * glm::abs(mesh_.positions[tri_.x]) + std::abs(b1_) * glm::abs(mesh_.positions[tri_.y]) +
+                              std::abs(b2_) * glm::abs(mesh_.positions[tri_.z]);
+      const glm::mat4& m = inst_->transform;
+      const glm::mat3 am(glm::abs(m[0]), glm::abs(m[1]), glm::abs(m[2]));
+      err += gamma_bound(3) * (am * local + glm::abs(glm::vec3(m[3])));
+    }
+    return err;
   }
 
   // Texture lookups share one footprint, the pixel's on the surface: an ellipse `width` metres
@@ -456,9 +492,8 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   hit.normals(sp);
   const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
   take_factors(sp, mat);  // then textures multiply them
-  const float scale = 1.0f + std::max({std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)});
-  sp.origin = sp.p + sp.ng * (2e-5f * scale);
-  sp.origin_back = sp.p - sp.ng * (2e-5f * scale);
+  sp.p = hit.point();
+  set_origins(sp, hit.point_error());
   hit.shadow_origin(sp);
   const float width = pixel_size + (distance_before + r.ray.tfar) * pixel_angle;
   const glm::vec3 major = hit.footprint(sp, width);

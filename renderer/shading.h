@@ -70,6 +70,18 @@ struct SurfacePoint {
   float sheen_roughness = 0.0f;
 };
 
+// Ray origins: a hit point is offset along ng by the bound on its own rounding error (pbrt-v4's
+// error analysis, scaled by kOriginSafety for Embree's intersection arithmetic), then rounded
+// one ulp further away, as Waechter and Binder (Ray Tracing Gems, ch. 6) do. The offset scales
+// with the magnitude of the hit's coordinates (and the triangle's vertices and instance
+// transform), so a 0.35 mm sphere at the origin and a 50 m model 10 km away are both free of
+// self-intersection without a fixed epsilon that would leak through thin walls.
+inline constexpr float kOriginSafety = 4.0f;
+// p + d n rounded away from p, with d = kOriginSafety |n| . error (error: per-axis bound, >= 0).
+glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& n, const glm::vec3& error);
+// Sets sp.origin, origin_back (and origin_shadow = origin) from sp.p, sp.ng and p's error bound.
+void set_origins(SurfacePoint& sp, const glm::vec3& error);
+
 // Shading normals (interpolated vertex normals, normal maps) are bent towards the geometric
 // normal, per hit, just enough that the mirror direction of the view stays above the surface
 // (Cycles' ensure_valid_reflection): no black where a tilted normal would reflect into the
