@@ -12,6 +12,7 @@ add_library(flythrough_renderer
   mesh_ops.cpp
   shading.cpp
   path_tracer.cpp
+  emitters.cpp
   atomic_file.cpp
   sha256.cpp
   frame_checksum.cpp)

@@ -1,5 +1,6 @@
 #include "renderer/integrator.h"
 
+#include "renderer/emitters.h"
 #include "renderer/path_tracer.h"
 #include "renderer/sampler.h"
 #include "renderer/shading.h"
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 namespace renderer {
@@ -29,6 +31,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr std::uint32_t kDimPixel = 0;  // 0, 1
 constexpr std::uint32_t kDimSun = 2;    // 2, 3
 constexpr std::uint32_t kDimSky = 4;    // 4, 5 (sample index: camera sample * sky_samples + j)
+constexpr std::uint32_t kDimEmitter = 6;  // 6, 7: a point on the chosen emissive triangle; 8: the choice
 
 float fract(float x) { return x - std::floor(x); }
 
@@ -107,6 +110,7 @@ struct DirectFrame {
   const RenderSettings& settings;
   const FrameConstants& c;
   int sky_n;
+  const Emitters* emitters;  // null: no emissive triangles to sample
 };
 
 // The sun, punctual-light and sky rays of one shaded hit (its Shade counts them).
@@ -144,6 +148,20 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, std::uint3
         s.light.push_back(ray);
         s.light_value.push_back(e * (cos_l / kPi));
         ++sh.lights;
+      }
+      if (ctx.emitters) {
+        auto u = [&](std::uint32_t dim) { return sample_value(settings.frame, upx, upy, si, dim); };
+        const EmitterSample e = ctx.emitters->sample(o, u(kDimEmitter + 2), u(kDimEmitter), u(kDimEmitter + 1));
+        const float cos_l = glm::dot(ns, e.wi);
+        if (e.pdf > 0.0f && cos_l > 0.0f && (glm::dot(ng, e.wi) > 0.0f || lifted) && e.radiance != glm::vec3(0.0f)) {
+          Ray ray;
+          ray.origin = o;
+          ray.direction = e.wi;
+          ray.tfar = e.tfar;
+          s.light.push_back(ray);
+          s.light_value.push_back(e.radiance * (cos_l / (kPi * e.pdf)));
+          ++sh.lights;
+        }
       }
       for (int j = 0; j < sky_n; ++j) {
         // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
@@ -207,7 +225,9 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const int sky_n = std::max(settings.sky_samples, 0);
   const FrameConstants fc = frame_constants(desc, camera);
   const auto& [sun_dir, sun_cos_max, sun_on, forward, pixel_angle, pixel_size] = fc;
-  const DirectFrame ctx{desc, settings, fc, sky_n};
+  std::optional<Emitters> emitters;
+  if (settings.sample_emitters && settings.integrator == Integrator::kDirect) emitters.emplace(desc);
+  const DirectFrame ctx{desc, settings, fc, sky_n, emitters && !emitters->empty() ? &*emitters : nullptr};
   const AovSet& aovs = settings.aovs;
   Image image = make_image(width, height, aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;

@@ -5,8 +5,9 @@
 //   renderer::Image img = renderer::render_frame(scene, camera, s, &stats);
 //
 // Integrator `preview`: base colour x (0.15 + 0.85 |n . view|), a headlight, no secondary rays.
-// Integrator `direct`: base colour lit by the punctual lights (one shadow ray each per sample)
-// and by the sun (one shadow
+// Integrator `direct`: base colour lit by the punctual lights (one shadow ray each per sample),
+// by emissive triangles (one shadow ray per sample towards a point chosen by power,
+// emitters.h) and by the sun (one shadow
 // ray per sample towards a point on the sun's disc) plus sky light (sky_samples cosine-weighted
 // occlusion rays per sample that take the sky's radiance where they escape). Escaping camera
 // rays see the sky and sun; alpha is the fraction of a pixel's samples that hit geometry.
@@ -52,6 +53,10 @@ struct RenderSettings {
   std::uint32_t frame = 0;    // frame number: seeds the sampler
   int max_bounces = 8;        // kPath: bounces after the camera ray, >= 0
   AovSet aovs{};
+  // Next-event estimation of emissive triangles (emitters.h) in `direct` and `path`. false
+  // leaves `path` to find them by BSDF sampling alone and `direct` unlit by them: for tests
+  // and comparisons of the two estimators, not a quality setting.
+  bool sample_emitters = true;
   // Tile edge in pixels: a multiple of 4 in [4, 256] (render_frame throws renderer::Error
   // otherwise). Pixels do not depend on it: a work-splitting knob, tested bit-identical.
   int tile_size = kTileSize;

@@ -1,5 +1,7 @@
 #include "renderer/path_tracer.h"
 
+#include "renderer/emitters.h"
+
 #include "renderer/sampler.h"
 #include "renderer/shading.h"
 #include "renderer/sky.h"
@@ -18,6 +20,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 namespace renderer {
@@ -25,7 +28,8 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr std::uint32_t kDimsPerBounce = 8;  // sun 2, sky 2, lobe 1, direction 2, roulette 1
+// Per bounce: sun 0-1, sky 2-3, lobe 4, direction 5-6, roulette 7, emitter point 8-9, emitter choice 10.
+constexpr std::uint32_t kDimsPerBounce = 12;
 
 constexpr int kMaxPasses = 32;  // straight pass-throughs (thin glass) a path may make besides its bounces
 
@@ -34,6 +38,7 @@ struct Path {
   glm::vec3 prev_normal{0.0f};
   float prev_pdf = 0.0f;  // solid-angle pdf of the BSDF sample that made the current ray
   float travelled = 0.0f;
+  float from_vertex = 0.0f;  // distance from the last scattering vertex to the current ray's origin
   int pixel = 0;
   int depth = 0;           // scattering events so far (pass-throughs do not count)
   glm::vec3 sigma{0.0f};   // absorption (1/m) of the volume the ray travels in (0: none)
@@ -53,36 +58,65 @@ struct Scratch {
   std::vector<glm::vec3> values;  // pending values times their shadow rays' transmittance
 };
 
-// Next-event estimation at a hit: shadow rays towards the sun (a sample of its disc, u[0..1]),
-// each punctual light and a cosine sample of the sky (u[2..3]) MIS-weighted against BSDF
-// sampling, queued in s with what each brings path `path` if unoccluded.
-void next_event(const SceneDesc& desc, const FrameConstants& fc, const SurfacePoint& sp, const Bsdf& bsdf, const glm::vec3& throughput,
-                const std::array<float, 4>& u, int path, Scratch& s) {
-  auto shadow_ray = [&](const glm::vec3& wi, float tfar, const glm::vec3& value) {
-    // Below the facet is traced only from an origin lifted onto the smooth surface (shading.h).
-    if (!(value.x + value.y + value.z > 0.0f) || (glm::dot(sp.ng, wi) <= 0.0f && sp.origin_shadow == sp.origin)) return;
+// What next_event needs besides the hit: the frame's lights and this bounce's sample values
+// (sun 0-1, sky 2-3, emitter point 4-5, emitter choice 6).
+struct NextEventInputs {
+  const SceneDesc& desc;
+  const FrameConstants& fc;
+  const Emitters* emitters;  // null: emissive meshes light only through BSDF sampling
+  std::array<float, 7> u;
+};
+
+float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
+
+// Next-event estimation at a hit: shadow rays towards the sun (a sample of its disc), each
+// punctual light, a point on an emissive triangle and a cosine sample of the sky, the last two
+// MIS-weighted against BSDF sampling; queued in s with what each brings path `path` if
+// unoccluded. Directions below the facet leave from the far side through refracting glass
+// (absorbed by the volume they enter), else only from an origin lifted onto the smooth
+// surface (shading.h).
+void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& bsdf, const glm::vec3& throughput, int path, Scratch& s) {
+  const bool refracts = glass_weight(sp) > 0.0f && !thin_walled(sp);
+  const glm::vec3 sigma = refracts && sp.front ? absorption(*sp.material) : glm::vec3(0.0f);
+  auto shadow_ray = [&](const glm::vec3& wi, float tfar, glm::vec3 value) {
+    if (!(value.x + value.y + value.z > 0.0f)) return;
     Ray ray;
     ray.origin = sp.origin_shadow;
+    if (glm::dot(sp.ng, wi) <= 0.0f) {
+      if (refracts) {
+        ray.origin = sp.origin_back;
+        if (sigma != glm::vec3(0.0f)) value *= glm::exp(-sigma * tfar);
+      } else if (sp.origin_shadow == sp.origin) {
+        return;
+      }
+    }
     ray.direction = wi;
     ray.tfar = tfar;
     s.shadow.push_back(ray);
     s.pending.push_back({path, value});
   };
-  if (fc.sun_on) {
-    const glm::vec3 wi = cone_direction(fc.sun_dir, fc.sun_cos_max, u[0], u[1]);
-    shadow_ray(wi, kInf, throughput * bsdf.eval(wi) * desc.sun.irradiance);
+  const auto& u = in.u;
+  if (in.fc.sun_on) {
+    const glm::vec3 wi = cone_direction(in.fc.sun_dir, in.fc.sun_cos_max, u[0], u[1]);
+    shadow_ray(wi, kInf, throughput * bsdf.eval(wi) * in.desc.sun.irradiance);
   }
-  for (const Light& light : desc.lights) {
+  for (const Light& light : in.desc.lights) {
     glm::vec3 wi, e;
     float tfar;
     if (light_incidence(light, sp.origin_shadow, wi, tfar, e)) shadow_ray(wi, tfar, throughput * bsdf.eval(wi) * e);
   }
+  if (in.emitters && !in.emitters->empty()) {
+    const EmitterSample e = in.emitters->sample(sp.origin_shadow, u[6], u[4], u[5]);
+    if (e.pdf > 0.0f) {
+      const float w = power_heuristic(e.pdf, bsdf.pdf(e.wi));
+      shadow_ray(e.wi, e.tfar, throughput * bsdf.eval(e.wi) * e.radiance * (w / e.pdf));
+    }
+  }
   const glm::vec3 wi = cosine_direction(sp.ns, u[2], u[3]);
   const float pdf_light = std::max(glm::dot(sp.ns, wi), 0.0f) / kPi;
   if (pdf_light > 0.0f) {
-    const float pdf_bsdf = bsdf.pdf(wi);
-    const float w = pdf_light * pdf_light / (pdf_light * pdf_light + pdf_bsdf * pdf_bsdf);
-    shadow_ray(wi, kInf, throughput * bsdf.eval(wi) * sky_radiance(desc.sky, desc.sun, wi) * (w / pdf_light));
+    const float w = power_heuristic(pdf_light, bsdf.pdf(wi));
+    shadow_ray(wi, kInf, throughput * bsdf.eval(wi) * sky_radiance(in.desc.sky, in.desc.sun, wi) * (w / pdf_light));
   }
 }
 
@@ -127,6 +161,9 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   const float pixel_angle = fc.pixel_angle, pixel_size = fc.pixel_size;
   const glm::vec3 forward = fc.forward;
   const AovSet& aovs = settings.aovs;
+  std::optional<Emitters> emitters;
+  if (settings.sample_emitters) emitters.emplace(desc);
+  const Emitters* nee_emitters = emitters && !emitters->empty() ? &*emitters : nullptr;
 
   Image image = make_image(width, height, aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;
@@ -175,19 +212,24 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             } else {
               // The sky was also sampled by next-event estimation: MIS weight of the BSDF sample.
               const float pdf_light = std::max(glm::dot(p.prev_normal, dir), 0.0f) / kPi;
-              const float w = p.prev_pdf * p.prev_pdf / (p.prev_pdf * p.prev_pdf + pdf_light * pdf_light);
+              const float w = power_heuristic(p.prev_pdf, pdf_light);
               p.radiance += p.throughput * sky_radiance(desc.sky, desc.sun, dir) * w;
             }
             film.sum[pk] += p.radiance;
             continue;
           }
           const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled, pixel_size);
-          p.radiance += p.throughput * sp.emission;
+          if (sp.emission != glm::vec3(0.0f)) {
+            // Emissive triangles were also sampled by next-event estimation from the last vertex.
+            const float pdf_light = p.depth > 0 && nee_emitters ? nee_emitters->pdf(sp, dir, p.from_vertex + r.ray.tfar) : 0.0f;
+            p.radiance += p.throughput * sp.emission * (pdf_light > 0.0f ? power_heuristic(p.prev_pdf, pdf_light) : 1.0f);
+          }
           if (bounce == 0) {
             film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
           }
           const Bsdf bsdf(sp, -dir);
-          next_event(desc, fc, sp, bsdf, p.throughput, {u(p, dim), u(p, dim + 1), u(p, dim + 2), u(p, dim + 3)}, static_cast<int>(i), s);
+          const NextEventInputs in{desc, fc, nee_emitters, {u(p, dim), u(p, dim + 1), u(p, dim + 2), u(p, dim + 3), u(p, dim + 8), u(p, dim + 9), u(p, dim + 10)}};
+          next_event(in, sp, bsdf, p.throughput, static_cast<int>(i), s);
           // Continue the path: a scattering event, or a straight pass through thin glass (which
           // keeps the MIS state of the last scattering vertex: it is no event).
           const bool glass = glass_weight(sp) > 0.0f;
@@ -216,6 +258,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
               ++q.depth;
               if (bs.transmitted) q.sigma = sp.front ? absorption(*sp.material) : glm::vec3(0.0f);  // entering or leaving a volume
             }
+            q.from_vertex = bs.pass ? p.from_vertex + r.ray.tfar : 0.0f;
             q.travelled = p.travelled + r.ray.tfar;
             RayHit nr{};
             nr.ray.origin = bs.transmitted ? sp.origin_back : sp.origin;

@@ -4,8 +4,12 @@
 // bounce by bounce in one batch (camera rays coherent, later bounces incoherent), so the
 // result does not depend on threads or tile order. At every hit: next-event estimation of the
 // sun (a sample on its disc) and of each punctual light (shadow rays), and of the sky by a
-// cosine-distributed sample combined with BSDF sampling by the power heuristic (MIS); the path
-// continues by sampling the BSDF (shading.h). Escaping camera rays see the sky and the sun's
+// cosine-distributed sample, and of emissive triangles by a point chosen by power
+// (emitters.h), both combined with BSDF sampling by the power heuristic (MIS): a BSDF-sampled
+// ray that hits an emitter or escapes to the sky takes its MIS weight (the density the light
+// sampler would have had, measured from the last scattering vertex across thin-glass
+// pass-throughs); camera rays take emission and sky in full. The path continues by sampling
+// the BSDF (shading.h). Directions into refracting glass are sampled from its far side. Escaping camera rays see the sky and the sun's
 // disc; escaping bounce rays see the sky only (the sun is counted by next-event estimation)
 // with their MIS weight. Russian roulette from the fourth bounce (survival = max throughput,
 // at most 0.95); at most `max_bounces` bounces.

@@ -40,6 +40,10 @@ glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& n, const glm::vec3&
   return o;
 }
 
+glm::vec3 barycentric_error(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2, float b0, float b1, float b2) {
+  return gamma_bound(7) * (glm::abs(b0 * v0) + glm::abs(b1 * v1) + glm::abs(b2 * v2));
+}
+
 void set_origins(SurfacePoint& sp, const glm::vec3& error) {
   sp.origin = offset_origin(sp.p, sp.ng, error);
   sp.origin_back = offset_origin(sp.p, -sp.ng, error);
@@ -341,7 +345,7 @@ class TriangleHit {
   // (pbrt-v4: gamma(7) sum |b_i v_i|, plus the instance transform's gamma(3) (|M| |v| + |t|)).
   glm::vec3 point() const { return b0_ * v0_ + b1_ * (v0_ + e1_) + b2_ * (v0_ + e2_); }
   glm::vec3 point_error() const {
-    glm::vec3 err = gamma_bound(7) * (glm::abs(b0_ * v0_) + glm::abs(b1_ * (v0_ + e1_)) + glm::abs(b2_ * (v0_ + e2_)));
+    glm::vec3 err = barycentric_error(v0_, v0_ + e1_, v0_ + e2_, b0_, b1_, b2_);
     if (inst_) {
       const glm::vec3 local = std::abs(b0_) * glm::abs(mesh_.positions[tri_.x]) + std::abs(b1_) * glm::abs(mesh_.positions[tri_.y]) +
                               std::abs(b2_) * glm::abs(mesh_.positions[tri_.z]);
@@ -433,6 +437,19 @@ class TriangleHit {
     return std::isfinite(out.x + out.y + out.z) && glm::dot(out, ng) > 0.0f ? out : n;
   }
 
+  // The emissive texture at the hit times the coverage of glTF's alpha modes (0 or 1 for MASK,
+  // alpha for BLEND, as the hit filters see it).
+  glm::vec3 emission_and_coverage(const Material& mat) const {
+    glm::vec3 e(1.0f);
+    if (auto t = lookup(mat.emissive_map)) e = glm::vec3(*t);
+    if (mat.alpha_mode == Material::Alpha::kOpaque) return e;
+    float alpha = mat.base_alpha;
+    if (auto c = lookup(mat.base_color_map)) alpha *= c->a;
+    if (mesh_.colors.size() == mesh_.positions.size()) alpha *= b0_ * mesh_.colors[tri_.x].a + b1_ * mesh_.colors[tri_.y].a + b2_ * mesh_.colors[tri_.z].a;
+    if (mat.alpha_mode == Material::Alpha::kMask) return alpha < mat.alpha_cutoff ? glm::vec3(0.0f) : e;
+    return e * std::clamp(alpha, 0.0f, 1.0f);
+  }
+
   // Every map of `mat` on the factors already in sp (base colour, COLOR_0, metallic-roughness,
   // emission, occlusion, the normal maps, the PBR extensions).
   void apply_maps(SurfacePoint& sp, const Material& mat) const {
@@ -500,6 +517,21 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   sp.albedo = pattern_albedo(mat, sp, width, major);
   hit.apply_maps(sp, mat);
   return sp;
+}
+
+glm::vec3 emitted_radiance(const SceneDesc& desc, const RayHit& r) {
+  const bool instanced = r.hit.inst_id != kNoHit && r.hit.inst_id >= desc.meshes.size();
+  const Instance* inst = instanced ? &desc.instances[r.hit.inst_id - desc.meshes.size()] : nullptr;
+  const Mesh& mesh = instanced ? desc.meshes[inst->mesh] : desc.meshes[r.hit.geom_id];
+  if (mesh.kind != Mesh::Kind::kTriangles || mesh.material >= desc.materials.size()) return glm::vec3(0.0f);
+  const Material& mat = desc.materials[mesh.material];
+  SurfacePoint sp;
+  TriangleHit hit(desc, mesh, inst, r);
+  hit.normals(sp);
+  if (!mat.double_sided && !sp.front) return glm::vec3(0.0f);
+  take_factors(sp, mat);
+  hit.footprint(sp, 0.0f);  // the finest level: the radiance at the point
+  return sp.emission * hit.emission_and_coverage(mat);
 }
 
 namespace {

@@ -79,6 +79,8 @@ struct SurfacePoint {
 inline constexpr float kOriginSafety = 4.0f;
 // p + d n rounded away from p, with d = kOriginSafety |n| . error (error: per-axis bound, >= 0).
 glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& n, const glm::vec3& error);
+// Error bound per axis of b0 v0 + b1 v1 + b2 v2 computed in float (pbrt-v4's gamma(7) sum).
+glm::vec3 barycentric_error(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2, float b0, float b1, float b2);
 // Sets sp.origin, origin_back (and origin_shadow = origin) from sp.p, sp.ng and p's error bound.
 void set_origins(SurfacePoint& sp, const glm::vec3& error);
 
@@ -117,6 +119,11 @@ bool has_thin_glass(const SceneDesc& desc);
 // radians per pixel (Camera::pixel_angle), pixel_size the orthographic pixel width
 // (Camera::pixel_size, 0 for pinhole), distance_before what the path travelled before `r`.
 SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before, float pixel_size = 0.0f);
+
+// The radiance a triangle hit emits back along r (emission factor x emissive texture at the
+// finest level x alpha coverage; 0 from the back of a single-sided material or for points and
+// lines). r needs only its direction and hit (geometry, instance, primitive, barycentrics).
+glm::vec3 emitted_radiance(const SceneDesc& desc, const RayHit& r);
 
 // What both integrators derive once per frame from the scene and the camera.
 struct FrameConstants {
