@@ -76,6 +76,8 @@ CameraRig::CameraRig(const RigSpec& spec) : spec_(spec), motion_(spec.path, spec
   }
   roll_ = ScalarTrack(spec_.roll_keys);
   fov_ = spec_.fov_keys.empty() ? ScalarTrack(spec_.fov_y_rad) : ScalarTrack(spec_.fov_keys);
+  aperture_ = ScalarTrack(spec_.lens.aperture_keys);
+  focus_ = ScalarTrack(spec_.lens.focus_keys);
   if (spec_.samples) {
     const RigSpec::Samples& m = *spec_.samples;
     sample_distance_.assign(m.positions.size(), 0.0);
@@ -225,6 +227,7 @@ Pose CameraRig::pose(double t) const {
     p.orientation = safe_normalize(glm::slerp(m.orientations[k], b, w));
     p.fov_y_rad = std::clamp(fov_.value(t), 1e-6, 3.14159);
     p.ortho_height = spec_.ortho_height;
+    lens(p);
     return p;
   }
   p.distance = motion_.distance(t);
@@ -239,7 +242,29 @@ Pose CameraRig::pose(double t) const {
     q = safe_normalize(quat_from_axis_angle(q * glm::dvec3(0.0, 0.0, -1.0), roll) * q);
   }
   p.orientation = safe_normalize(q);
+  lens(p);
   return p;
+}
+
+void CameraRig::lens(Pose& p) const {
+  const LensSpec& l = spec_.lens;
+  if (l.aperture == LensSpec::Aperture::kNone || aperture_.empty() || p.ortho_height > 0.0) return;
+  const double a = aperture_.value(p.time);
+  if (l.aperture == LensSpec::Aperture::kRadius) {
+    p.aperture_radius = std::max(a, 0.0);
+  } else {
+    const double focal = l.sensor_height_m / (2.0 * std::tan(0.5 * p.fov_y_rad));
+    p.aperture_radius = a > 0.0 ? focal / (2.0 * a) : 0.0;
+  }
+  double focus = 0.0;
+  if (l.focus_on_target) {
+    const glm::dvec3 f = target_ ? target_->position(p.time) : spec_.look.target;
+    focus = glm::dot(f - p.position, p.forward());
+    if (!(focus > 0.0)) focus = glm::distance(f, p.position);  // behind the camera (a variant looking elsewhere)
+  } else if (!focus_.empty()) {
+    focus = focus_.value(p.time);
+  }
+  p.focus_distance = std::max(focus, 1e-6);
 }
 
 }  // namespace animation

@@ -83,6 +83,20 @@ struct UpSpec {
   std::optional<PathSpec> path;      // kCurve
 };
 
+// A thin lens (depth of field). The aperture is a radius in metres or an f-number N (radius =
+// focal length / (2 N), the focal length f = sensor_height / (2 tan(fov_y / 2)) at each
+// instant, so zooming at a fixed f-number changes the aperture as a real lens does). The focus
+// distance (metres along the view axis) is a value, or the distance to the focus point of
+// LookSpec::Mode::kFocus ("target": autofocus). Values and keys (t, value) as ScalarTrack
+// interpolates them; evaluated radii are clamped to >= 0, focus distances to >= 1e-6 m.
+struct LensSpec {
+  enum class Aperture { kNone, kRadius, kFStop } aperture = Aperture::kNone;
+  std::vector<glm::dvec2> aperture_keys;  // (t, metres or f-number); one key: a constant
+  bool focus_on_target = false;
+  std::vector<glm::dvec2> focus_keys;     // (t, metres); unused with focus_on_target
+  double sensor_height_m = 0.024;         // for f-numbers (and focal lengths, in scenes/)
+};
+
 struct RigSpec {
   PathSpec path;
   TimingSpec timing;
@@ -104,6 +118,7 @@ struct RigSpec {
     std::vector<glm::dquat> orientations;
   };
   std::optional<Samples> samples;
+  LensSpec lens;
 };
 
 // Camera state at one instant. orientation is camera-to-world; the camera looks down its -z.
@@ -114,6 +129,8 @@ struct Pose {
   glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
   double fov_y_rad = 0.872664625997164788;
   double ortho_height = 0.0;  // RigSpec::ortho_height (> 0: orthographic, metres)
+  double aperture_radius = 0.0;  // metres; 0: a pinhole (LensSpec)
+  double focus_distance = 0.0;   // metres along the view axis (when aperture_radius > 0)
 
   glm::dvec3 forward() const { return orientation * glm::dvec3(0.0, 0.0, -1.0); }
   glm::dvec3 up() const { return orientation * glm::dvec3(0.0, 1.0, 0.0); }
@@ -168,7 +185,8 @@ class CameraRig {
   std::optional<FrenetFrames> frenet_;
   std::optional<RotationMinimizingFrames> rmf_;
   OrientationTrack keys_;
-  ScalarTrack roll_, fov_;
+  void lens(Pose& p) const;  // aperture and focus at p.time (p's other fields set)
+  ScalarTrack roll_, fov_, aperture_, focus_;
   std::vector<Cone> cones_;
   std::vector<double> sample_distance_;  // polyline distance at each of spec_.samples
 };

@@ -4,8 +4,9 @@
 //   std::fputs(app::kPoseCsvHeader, file);
 //   app::write_pose_csv_row(file, frame, rig.pose(t));
 //
-// Columns frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y; numbers with 17
-// significant digits; fov_y in degrees.
+// Columns frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y,aperture_radius,
+// focus_distance; numbers with 17 significant digits; fov_y in degrees; the lens (camera.lens)
+// in metres, 0 and 0 for a pinhole.
 #pragma once
 
 #include "animation/camera_rig.h"
@@ -14,7 +15,7 @@
 
 namespace app {
 
-inline constexpr const char* kPoseCsvHeader = "frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y\n";
+inline constexpr const char* kPoseCsvHeader = "frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y,aperture_radius,focus_distance\n";
 
 // One CSV row (with the newline) for frame `frame` at pose `p`.
 void write_pose_csv_row(std::FILE* out, int frame, const animation::Pose& p);

@@ -22,6 +22,36 @@ Camera::Camera(const glm::dvec3& position, const glm::dquat& orientation, double
   dv_ = glm::vec3(-up * (2.0 * ty / height_));
   d0_ = glm::vec3(forward - right * tx + up * ty);
   forward_ = glm::vec3(forward);
+  right_ = glm::vec3(right);
+  up_ = glm::vec3(up);
+}
+
+void Camera::set_lens(double aperture_radius, double focus_distance) {
+  const bool ok = std::isfinite(aperture_radius) && aperture_radius > 0.0 && std::isfinite(focus_distance) && focus_distance > 0.0;
+  lens_radius_ = ok ? aperture_radius : 0.0;
+  focus_distance_ = ok ? focus_distance : 0.0;
+}
+
+void Camera::ray(float x, float y, float u1, float u2, glm::vec3& o, glm::vec3& d) const {
+  if (ortho_ || lens_radius_ == 0.0) {
+    o = origin(x, y);
+    d = direction(x, y);
+    return;
+  }
+  // Concentric map of [0, 1)^2 onto the unit disc (Shirley and Chiu 1997).
+  const float a = 2.0f * u1 - 1.0f, b = 2.0f * u2 - 1.0f;
+  float r = 0.0f, phi = 0.0f;
+  if (a != 0.0f || b != 0.0f) {
+    constexpr float kQuarterPi = 0.785398163f;
+    if (std::abs(a) > std::abs(b)) r = a, phi = kQuarterPi * (b / a);
+    else r = b, phi = 2.0f * kQuarterPi - kQuarterPi * (a / b);
+  }
+  const glm::vec3 lens = static_cast<float>(lens_radius_) * r * (std::cos(phi) * right_ + std::sin(phi) * up_);
+  // The pinhole direction has a forward component of exactly 1: it reaches the plane of focus
+  // after focus_distance.
+  const glm::vec3 focus = static_cast<float>(focus_distance_) * (x * du_ + y * dv_ + d0_);
+  o = glm::vec3(position_) + lens;
+  d = glm::normalize(focus - lens);
 }
 
 Camera Camera::orthographic(const glm::dvec3& position, const glm::dquat& orientation, double height_m, int width, int height) {

@@ -45,9 +45,25 @@ class Camera {
   // Unit view direction (the camera's -z axis in world space).
   glm::vec3 forward() const { return glm::vec3(orientation_ * glm::dvec3(0.0, 0.0, -1.0)); }
 
-  // The camera ray through image point (x, y) in pixels: its origin and unit direction.
+  // The camera ray through image point (x, y) in pixels: its origin and unit direction
+  // (of the pinhole: the lens centre when a lens is set).
   glm::vec3 origin(float x, float y) const;
   glm::vec3 direction(float x, float y) const;
+
+  // A thin lens (depth of field) for pinhole cameras: aperture radius in metres (0, the
+  // default: a pinhole) and focus distance in metres along the view axis (> 0). The field of
+  // view stays that of the pinhole (no focus breathing); the points in focus are those on the
+  // plane at focus_distance, and a point at depth z (along the view axis) spreads into a disc
+  // of diameter 2 r |1/S - 1/z| x (height / 2) / tan(fov_y / 2) pixels: the thin-lens circle
+  // of confusion up to the factor S / (S - f), f the focal length (f << S for camera lenses).
+  // Ignored by orthographic cameras. Non-finite or negative values are taken as 0 (no lens).
+  void set_lens(double aperture_radius, double focus_distance);
+  double aperture_radius() const { return lens_radius_; }
+  double focus_distance() const { return focus_distance_; }
+  // The camera ray through image point (x, y) from the lens point of (u1, u2) in [0, 1)^2
+  // (Shirley-Chiu concentric map onto the aperture disc); without a lens origin() and
+  // direction(), whatever u1, u2.
+  void ray(float x, float y, float u1, float u2, glm::vec3& origin, glm::vec3& direction) const;
 
   // Image point of a world point, or nullopt when it is not in front of the camera (camera-space
   // z >= 0 for pinhole; z > 0 for orthographic). The result may lie outside the image.
@@ -71,6 +87,8 @@ class Camera {
   // pinhole: direction(x, y) = normalize(x * du_ + y * dv_ + d0_);
   // orthographic: origin(x, y) = x * du_ + y * dv_ + d0_, direction = forward.
   glm::vec3 du_{0.0f}, dv_{0.0f}, d0_{0.0f}, forward_{0.0f, 0.0f, -1.0f};
+  glm::vec3 right_{1.0f, 0.0f, 0.0f}, up_{0.0f, 1.0f, 0.0f};
+  double lens_radius_ = 0.0, focus_distance_ = 0.0;
 };
 
 }  // namespace renderer

@@ -60,17 +60,23 @@ Emitters::Emitters(const SceneDesc& desc) : desc_(desc), density_(desc.materials
   for (std::size_t i = 0; i < weight.size(); ++i) density_[i] = static_cast<float>(weight[i] / total);
 }
 
-EmitterSample Emitters::sample(const glm::vec3& from, float u_select, float u1, float u2) const {
+EmitterSample Emitters::sample(const glm::vec3& from, float time, float u_select, float u1, float u2) const {
   EmitterSample out;
   if (tris_.empty()) return out;
   const double target = static_cast<double>(u_select) * cdf_.back();
   const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), target);
-  const Tri& t = tris_[std::min<std::size_t>(static_cast<std::size_t>(it - cdf_.begin()), tris_.size() - 1)];
+  const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(it - cdf_.begin()), tris_.size() - 1);
+  const Tri& t = tris_[i];
   const Mesh& m = desc_.meshes[t.mesh];
   const glm::uvec3 tri = m.triangles[t.prim];
-  glm::vec3 v[3] = {m.positions[tri.x], m.positions[tri.y], m.positions[tri.z]};
-  const glm::mat4* to_world = t.instance == kNoHit ? nullptr : &desc_.instances[t.instance].transform;
-  if (to_world) for (glm::vec3& p : v) p = glm::vec3(*to_world * glm::vec4(p, 1.0f));
+  // The triangle at the ray's time (motion blur); its probability is that of the frame time.
+  glm::vec3 v[3] = {mesh_position(m, tri.x, time), mesh_position(m, tri.y, time), mesh_position(m, tri.z, time)};
+  const bool instanced = t.instance != kNoHit;
+  if (instanced) {
+    const glm::mat4 to_world = instance_transform(desc_.instances[t.instance], time);
+    for (glm::vec3& p : v) p = glm::vec3(to_world * glm::vec4(p, 1.0f));
+  }
+  const double pmf = (cdf_[i] - (i > 0 ? cdf_[i - 1] : 0.0)) / cdf_.back();
   const float su = std::sqrt(u1), b1 = 1.0f - su, b2 = u2 * su, b0 = 1.0f - b1 - b2;
   const glm::vec3 q = b0 * v[0] + b1 * v[1] + b2 * v[2];
   const glm::vec3 cross = glm::cross(v[1] - v[0], v[2] - v[0]);
@@ -85,7 +91,7 @@ EmitterSample Emitters::sample(const glm::vec3& from, float u_select, float u1, 
   // The shadow ray ends at q lifted towards `from` by q's own error bound (shading.h).
   const glm::vec3 side = glm::dot(n, wi) < 0.0f ? n : -n;
   glm::vec3 err = barycentric_error(v[0], v[1], v[2], b0, b1, b2);
-  if (to_world) err *= 2.0f;  // the instance transform's rounding, as much again
+  if (instanced) err *= 2.0f;  // the instance transform's rounding, as much again
   const glm::vec3 end = offset_origin(q, side, err);
   out.wi = wi;
   out.tfar = std::max(glm::dot(end - from, wi), 0.0f);
@@ -93,12 +99,13 @@ EmitterSample Emitters::sample(const glm::vec3& from, float u_select, float u1, 
   r.ray.origin = from;
   r.ray.direction = wi;
   r.ray.tfar = dist;
+  r.ray.time = time;
   r.hit.prim_id = t.prim;
   r.hit.uv = glm::vec2(b1, b2);
   r.hit.geom_id = t.instance == kNoHit ? t.mesh : 0;
   r.hit.inst_id = t.instance == kNoHit ? kNoHit : static_cast<std::uint32_t>(desc_.meshes.size() + t.instance);
   out.radiance = emitted_radiance(desc_, r);
-  out.pdf = density_[m.material] * dist2 / cos_l;
+  out.pdf = static_cast<float>(pmf / static_cast<double>(area)) * dist2 / cos_l;
   return out;
 }
 

@@ -40,9 +40,10 @@ class Emitters {
   bool empty() const { return tris_.empty(); }
   std::size_t size() const { return tris_.size(); }
 
-  // A point on an emitter seen from `from` (a ray origin), by u_select, u1, u2 in [0, 1).
-  // pdf is 0 (nothing to trace) for a degenerate or edge-on sample.
-  EmitterSample sample(const glm::vec3& from, float u_select, float u1, float u2) const;
+  // A point on an emitter seen from `from` (a ray origin) at ray time `time` (motion blur:
+  // the emitter where it is then), by u_select, u1, u2 in [0, 1). pdf is 0 (nothing to trace)
+  // for a degenerate or edge-on sample.
+  EmitterSample sample(const glm::vec3& from, float time, float u_select, float u1, float u2) const;
   // The solid-angle density with which sample() would have chosen the point `hit` (a surface
   // hit along unit `dir` at `distance` from the ray's last scattering vertex); 0 for
   // surfaces that are not in the set.

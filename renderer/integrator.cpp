@@ -114,8 +114,8 @@ struct DirectFrame {
 };
 
 // The sun, punctual-light and sky rays of one shaded hit (its Shade counts them).
-void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, std::uint32_t upx, std::uint32_t upy, std::uint32_t si, Scratch& s,
-                      Shade& sh) {
+void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, std::uint32_t upx, std::uint32_t upy, std::uint32_t si,
+                      Scratch& s, Shade& sh) {
   const SceneDesc& desc = ctx.desc;
   const RenderSettings& settings = ctx.settings;
   const int sky_n = ctx.sky_n;
@@ -131,6 +131,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, std::uint3
       if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
       Ray shadow;
       shadow.origin = o;
+      shadow.time = time;
       shadow.direction = l;
       shadow.tnear = 0.0f;
       shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
@@ -143,6 +144,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, std::uint3
         if (!(cos_l > 0.0f) || (glm::dot(ng, to_light) <= 0.0f && !lifted)) continue;
         Ray ray;
         ray.origin = o;
+        ray.time = time;
         ray.direction = to_light;
         ray.tfar = tfar;
         s.light.push_back(ray);
@@ -151,11 +153,12 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, std::uint3
       }
       if (ctx.emitters) {
         auto u = [&](std::uint32_t dim) { return sample_value(settings.frame, upx, upy, si, dim); };
-        const EmitterSample e = ctx.emitters->sample(o, u(kDimEmitter + 2), u(kDimEmitter), u(kDimEmitter + 1));
+        const EmitterSample e = ctx.emitters->sample(o, time, u(kDimEmitter + 2), u(kDimEmitter), u(kDimEmitter + 1));
         const float cos_l = glm::dot(ns, e.wi);
         if (e.pdf > 0.0f && cos_l > 0.0f && (glm::dot(ng, e.wi) > 0.0f || lifted) && e.radiance != glm::vec3(0.0f)) {
           Ray ray;
           ray.origin = o;
+          ray.time = time;
           ray.direction = e.wi;
           ray.tfar = e.tfar;
           s.light.push_back(ray);
@@ -168,6 +171,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, std::uint3
         const auto index = si * static_cast<std::uint32_t>(sky_n) + static_cast<std::uint32_t>(j);
         Ray sky;
         sky.origin = o;
+        sky.time = time;
         sky.direction = cosine_direction(ns, sample_value(settings.frame, upx, upy, index, kDimSky),
                                          sample_value(settings.frame, upx, upy, index, kDimSky + 1));
         // Directions below the geometric surface cannot see the sky.
@@ -249,10 +253,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         const float jy = sample_value(settings.frame, upx, upy, si, kDimPixel + 1);
         RayHit& r = s.camera[static_cast<std::size_t>(k)];
         r = RayHit{};
-        r.ray.origin = camera.origin(static_cast<float>(px) + jx, static_cast<float>(py) + jy);
-        r.ray.direction = camera.direction(static_cast<float>(px) + jx, static_cast<float>(py) + jy);
-        r.ray.tnear = 0.0f;
-        r.ray.tfar = kInf;
+        r.ray = camera_ray(camera, settings, upx, upy, si, static_cast<float>(px) + jx, static_cast<float>(py) + jy);
       }
       scene.intersect(s.camera, /*coherent=*/true);
       count.camera_rays += static_cast<std::uint64_t>(n);
@@ -294,6 +295,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
         if (through != glm::vec3(0.0f) && layer + 1 < kSeeThroughLayers) {
           RayHit next{};
           next.ray.origin = sp.origin_back;
+          next.ray.time = r.ray.time;
           next.ray.direction = dir;
           next.ray.tfar = kInf;
           s.behind.push_back(next);
@@ -314,7 +316,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
           film.sum[static_cast<std::size_t>(k)] += sh.weight * (sh.albedo * (0.15f + 0.85f * std::abs(glm::dot(ns, dir))));
           continue;
         }
-        queue_light_rays(ctx, sp, upx, upy, si, s, sh);
+        queue_light_rays(ctx, sp, r.ray.time, upx, upy, si, s, sh);
         s.shade.push_back(sh);
       }
       s.camera.swap(s.behind);

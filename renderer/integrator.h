@@ -23,6 +23,7 @@
 #include "renderer/ray_scene.h"
 
 #include <cstdint>
+#include <functional>
 
 namespace renderer {
 
@@ -57,6 +58,15 @@ struct RenderSettings {
   // leaves `path` to find them by BSDF sampling alone and `direct` unlit by them: for tests
   // and comparisons of the two estimators, not a quality setting.
   bool sample_emitters = true;
+  // Motion blur: the camera at shutter fraction s in [0, 1] (0: the shutter opens, 1: it
+  // closes), e.g. the rig's pose at that exact time. When set, each camera sample takes its
+  // own s from the sampler (dimension kDimTime: a pure function of frame, pixel and sample),
+  // its ray comes from camera_at(s), and it and every ray of its path carry ray time s, so
+  // geometry with time steps (SceneDesc::motion_steps) is where it is at that instant. Called
+  // from many threads at once: it must be thread-safe. Empty (the default): no motion blur,
+  // every ray at time 0. The `camera` given to render_frame still sizes points and lines, the
+  // texture footprint and the depth AOV's axis (it should be the frame-time camera).
+  std::function<Camera(float)> camera_at{};
   // Tile edge in pixels: a multiple of 4 in [4, 256] (render_frame throws renderer::Error
   // otherwise). Pixels do not depend on it: a work-splitting knob, tested bit-identical.
   int tile_size = kTileSize;

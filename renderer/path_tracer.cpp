@@ -64,6 +64,7 @@ struct NextEventInputs {
   const SceneDesc& desc;
   const FrameConstants& fc;
   const Emitters* emitters;  // null: emissive meshes light only through BSDF sampling
+  float time;                // the path's ray time (motion blur)
   std::array<float, 7> u;
 };
 
@@ -82,6 +83,7 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
     if (!(value.x + value.y + value.z > 0.0f)) return;
     Ray ray;
     ray.origin = sp.origin_shadow;
+    ray.time = in.time;
     if (glm::dot(sp.ng, wi) <= 0.0f) {
       if (refracts) {
         ray.origin = sp.origin_back;
@@ -106,7 +108,7 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
     if (light_incidence(light, sp.origin_shadow, wi, tfar, e)) shadow_ray(wi, tfar, throughput * bsdf.eval(wi) * e);
   }
   if (in.emitters && !in.emitters->empty()) {
-    const EmitterSample e = in.emitters->sample(sp.origin_shadow, u[6], u[4], u[5]);
+    const EmitterSample e = in.emitters->sample(sp.origin_shadow, in.time, u[6], u[4], u[5]);
     if (e.pdf > 0.0f) {
       const float w = power_heuristic(e.pdf, bsdf.pdf(e.wi));
       shadow_ray(e.wi, e.tfar, throughput * bsdf.eval(e.wi) * e.radiance * (w / e.pdf));
@@ -187,9 +189,8 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
         RayHit& r = s.rays[k];
         r = RayHit{};
         const float cx = static_cast<float>(film.pixels[k].x) + u(p, 0), cy = static_cast<float>(film.pixels[k].y) + u(p, 1);
-        r.ray.origin = camera.origin(cx, cy);
-        r.ray.direction = camera.direction(cx, cy);
-        r.ray.tfar = kInf;
+        const glm::ivec2 px = film.pixels[k];
+        r.ray = camera_ray(camera, settings, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, cx, cy);
       }
       for (int bounce = 0; !s.paths.empty(); ++bounce) {
         scene.intersect(s.rays, /*coherent=*/bounce == 0);
@@ -228,7 +229,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
           }
           const Bsdf bsdf(sp, -dir);
-          const NextEventInputs in{desc, fc, nee_emitters, {u(p, dim), u(p, dim + 1), u(p, dim + 2), u(p, dim + 3), u(p, dim + 8), u(p, dim + 9), u(p, dim + 10)}};
+          const NextEventInputs in{desc, fc, nee_emitters, r.ray.time, {u(p, dim), u(p, dim + 1), u(p, dim + 2), u(p, dim + 3), u(p, dim + 8), u(p, dim + 9), u(p, dim + 10)}};
           next_event(in, sp, bsdf, p.throughput, static_cast<int>(i), s);
           // Continue the path: a scattering event, or a straight pass through thin glass (which
           // keeps the MIS state of the last scattering vertex: it is no event).
@@ -262,6 +263,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             q.travelled = p.travelled + r.ray.tfar;
             RayHit nr{};
             nr.ray.origin = bs.transmitted ? sp.origin_back : sp.origin;
+            nr.ray.time = r.ray.time;
             nr.ray.direction = bs.wi;
             nr.ray.tfar = kInf;
             next_rays.push_back(nr);

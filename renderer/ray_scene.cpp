@@ -120,6 +120,10 @@ struct RayScene::Impl {
   std::vector<std::vector<glm::vec3>> reference;
   std::vector<float> reference_diagonal;
   std::vector<std::size_t> pending_meshes, pending_instances;
+  // Motion blur: per dynamic mesh, its vertex buffer of each time step (empty: no motion);
+  // meshes whose step positions changed.
+  std::vector<std::vector<float*>> step_buffers;
+  std::vector<std::size_t> pending_motion;
   bool pending_lights = false;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
@@ -177,6 +181,10 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
   impl_->vertex_buffers.assign(desc_.meshes.size(), nullptr);
   impl_->reference.resize(desc_.meshes.size());
   impl_->reference_diagonal.assign(desc_.meshes.size(), 0.0f);
+  impl_->step_buffers.resize(desc_.meshes.size());
+  if (desc_.motion_steps < 1 || desc_.motion_steps > 129) {
+    throw Error("motion_steps " + std::to_string(desc_.motion_steps) + ": expected 1 to 129 time steps");
+  }
 
   impl_->alpha.reserve(desc_.meshes.size());
   for (std::size_t i = 0; i < desc_.meshes.size(); ++i) {
@@ -187,15 +195,18 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
     }
     if (m.positions.empty() || m.triangles.empty()) continue;
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    const bool moving = m.dynamic && desc_.motion_steps > 1;
+    if (moving) add_time_steps(i, g);
     // rtcSetNewGeometryBuffer pads the allocation so 16-byte loads past the end are safe.
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          3 * sizeof(float), m.positions.size()));
+    auto* v = moving ? impl_->step_buffers[i][0]
+                     : static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                   3 * sizeof(float), m.positions.size()));
     auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                              3 * sizeof(unsigned), m.triangles.size()));
     impl_->check("rtcSetNewGeometryBuffer");
     std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(glm::vec3));
     std::memcpy(t, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
-    rtcSetGeometryBuildQuality(g, m.dynamic ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_HIGH);
+    rtcSetGeometryBuildQuality(g, moving ? RTC_BUILD_QUALITY_LOW : m.dynamic ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_HIGH);
     if (m.dynamic) {
       rtcRetainGeometry(g);
       impl_->geometries[i] = g;
@@ -237,7 +248,15 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
     }
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(g, impl_->prototypes[inst.mesh]);
-    rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
+    if (inst.dynamic && desc_.motion_steps > 1) {
+      rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(desc_.motion_steps));
+      desc_.instances[k].step_transforms.assign(static_cast<std::size_t>(desc_.motion_steps), inst.transform);
+      for (int step = 0; step < desc_.motion_steps; ++step) {
+        rtcSetGeometryTransform(g, static_cast<unsigned>(step), RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
+      }
+    } else {
+      rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
+    }
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(desc_.meshes.size() + k));
     rtcReleaseGeometry(g);
@@ -245,6 +264,22 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
   }
   rtcCommitScene(impl_->scene);
   impl_->check("rtcCommitScene");
+}
+
+// Motion blur: desc_.motion_steps vertex buffers for dynamic mesh i, each with its positions.
+void RayScene::add_time_steps(std::size_t i, RTCGeometry g) {
+  Mesh& m = desc_.meshes[i];
+  const auto n = static_cast<std::size_t>(desc_.motion_steps);
+  rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(n));
+  for (std::size_t step = 0; step < n; ++step) {
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(step), RTC_FORMAT_FLOAT3,
+                                                          3 * sizeof(float), m.positions.size()));
+    if (v) std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(glm::vec3));
+    impl_->step_buffers[i].push_back(v);
+  }
+  impl_->check("motion-blur vertex buffers");
+  m.step_positions.assign(n, m.positions);
+  m.step_normals.assign(n, m.normals);
 }
 
 void RayScene::add_strand(std::size_t i) {
@@ -337,6 +372,37 @@ void RayScene::set_mesh_vertices(std::size_t mesh, std::span<const glm::vec3> po
   impl_->pending_meshes.push_back(mesh);
 }
 
+void RayScene::set_instance_motion(std::size_t instance, std::span<const glm::mat4> steps) {
+  if (instance >= desc_.instances.size() || desc_.instances[instance].step_transforms.empty()) {
+    throw Error("set_instance_motion: instance " + std::to_string(instance) + " is not a dynamic instance of a motion-blurred scene");
+  }
+  Instance& inst = desc_.instances[instance];
+  if (steps.size() != inst.step_transforms.size()) {
+    throw Error("set_instance_motion: " + std::to_string(steps.size()) + " transforms for " + std::to_string(inst.step_transforms.size()) + " time steps");
+  }
+  std::copy(steps.begin(), steps.end(), inst.step_transforms.begin());
+  impl_->pending_instances.push_back(instance);
+}
+
+void RayScene::set_mesh_motion(std::size_t mesh, std::span<const std::vector<glm::vec3>> positions,
+                               std::span<const std::vector<glm::vec3>> normals) {
+  if (mesh >= desc_.meshes.size() || impl_->step_buffers[mesh].empty()) {
+    throw Error("set_mesh_motion: mesh " + std::to_string(mesh) + " is not a dynamic mesh of a motion-blurred scene");
+  }
+  Mesh& m = desc_.meshes[mesh];
+  const std::size_t n = m.step_positions.size();
+  bool ok = positions.size() == n && (normals.empty() || normals.size() == n);
+  for (std::size_t k = 0; ok && k < n; ++k) {
+    ok = positions[k].size() == m.positions.size() && (normals.empty() || normals[k].size() == m.positions.size());
+  }
+  if (!ok) throw Error("set_mesh_motion: mesh '" + m.name + "': expected " + std::to_string(n) + " steps of " + std::to_string(m.positions.size()) + " vertices");
+  for (std::size_t k = 0; k < n; ++k) {
+    m.step_positions[k] = positions[k];
+    if (!normals.empty()) m.step_normals[k] = normals[k];
+  }
+  impl_->pending_motion.push_back(mesh);
+}
+
 void RayScene::set_lights(const std::vector<Light>& lights) {
   desc_.lights = lights;
   impl_->pending_lights = true;
@@ -349,6 +415,7 @@ UpdateStats RayScene::commit() {
   impl_->pending_meshes.erase(std::unique(impl_->pending_meshes.begin(), impl_->pending_meshes.end()), impl_->pending_meshes.end());
   for (std::size_t i : impl_->pending_meshes) {
     const Mesh& m = desc_.meshes[i];
+    if (!impl_->step_buffers[i].empty()) continue;  // motion blur: the time steps are what Embree sees
     RTCGeometry g = impl_->geometries[i];
     std::memcpy(impl_->vertex_buffers[i], m.positions.data(), m.positions.size() * sizeof(glm::vec3));
     rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
@@ -380,24 +447,53 @@ UpdateStats RayScene::commit() {
     if (m.prototype && i < impl_->prototypes.size() && impl_->prototypes[i]) rtcCommitScene(impl_->prototypes[i]);
     impl_->check(("update of mesh '" + m.name + "'").c_str());
   }
+  commit_motion(stats);
   std::sort(impl_->pending_instances.begin(), impl_->pending_instances.end());
   impl_->pending_instances.erase(std::unique(impl_->pending_instances.begin(), impl_->pending_instances.end()), impl_->pending_instances.end());
   for (std::size_t k : impl_->pending_instances) {
     RTCGeometry g = rtcGetGeometry(impl_->scene, static_cast<unsigned>(desc_.meshes.size() + k));
-    rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &desc_.instances[k].transform[0][0]);
+    const Instance& inst = desc_.instances[k];
+    if (inst.step_transforms.empty()) {
+      rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
+    } else {
+      for (std::size_t step = 0; step < inst.step_transforms.size(); ++step) {
+        rtcSetGeometryTransform(g, static_cast<unsigned>(step), RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.step_transforms[step][0][0]);
+      }
+    }
     rtcCommitGeometry(g);
   }
   stats.instances = impl_->pending_instances.size();
   stats.lights = impl_->pending_lights;
-  if (!impl_->pending_meshes.empty() || !impl_->pending_instances.empty()) {
+  if (!impl_->pending_meshes.empty() || !impl_->pending_instances.empty() || !impl_->pending_motion.empty()) {
     rtcCommitScene(impl_->scene);
     impl_->check("rtcCommitScene (update)");
   }
+  impl_->pending_motion.clear();
   impl_->pending_meshes.clear();
   impl_->pending_instances.clear();
   impl_->pending_lights = false;
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return stats;
+}
+
+// Uploads the time steps of motion-blurred meshes; each is rebuilt (Embree's refit does not
+// cover multi-segment motion).
+void RayScene::commit_motion(UpdateStats& stats) {
+  std::sort(impl_->pending_motion.begin(), impl_->pending_motion.end());
+  impl_->pending_motion.erase(std::unique(impl_->pending_motion.begin(), impl_->pending_motion.end()), impl_->pending_motion.end());
+  for (std::size_t i : impl_->pending_motion) {
+    const Mesh& m = desc_.meshes[i];
+    RTCGeometry g = impl_->geometries[i];
+    for (std::size_t step = 0; step < m.step_positions.size(); ++step) {
+      std::memcpy(impl_->step_buffers[i][step], m.step_positions[step].data(), m.positions.size() * sizeof(glm::vec3));
+      rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, static_cast<unsigned>(step));
+      stats.vertices += m.positions.size();
+    }
+    rtcCommitGeometry(g);
+    ++stats.rebuilt;
+    if (m.prototype && i < impl_->prototypes.size() && impl_->prototypes[i]) rtcCommitScene(impl_->prototypes[i]);
+    impl_->check(("motion update of mesh '" + m.name + "'").c_str());
+  }
 }
 
 void RayScene::intersect(std::span<RayHit> rays, bool coherent) const {

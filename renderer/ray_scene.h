@@ -31,6 +31,8 @@
 #include <span>
 #include <string>
 
+struct RTCGeometryTy;  // Embree's geometry handle (RTCGeometry), for a private helper
+
 namespace renderer {
 
 class Camera;
@@ -106,6 +108,15 @@ class RayScene {
   // New positions (and normals / tangents when not empty) for a dynamic mesh, same counts.
   void set_mesh_vertices(std::size_t mesh, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals = {},
                          std::span<const glm::vec4> tangents = {});
+  // Motion blur (SceneDesc::motion_steps > 1): the transform of a dynamic instance, and the
+  // positions (and normals, when not empty) of a dynamic triangle mesh, at each of the
+  // motion_steps time steps across the shutter (step k at ray time k / (motion_steps - 1)).
+  // The set_instance_transform / set_mesh_vertices state stays the frame-time one (for
+  // shading outside the shutter, export and the refit rule); Embree traces the steps, and a
+  // moving mesh is rebuilt at every commit. Throw renderer::Error for a mesh or instance
+  // without time steps or counts that differ.
+  void set_instance_motion(std::size_t instance, std::span<const glm::mat4> steps);
+  void set_mesh_motion(std::size_t mesh, std::span<const std::vector<glm::vec3>> positions, std::span<const std::vector<glm::vec3>> normals = {});
   void set_lights(const std::vector<Light>& lights);
   UpdateStats commit();
 
@@ -122,6 +133,8 @@ class RayScene {
 
  private:
   void add_strand(std::size_t mesh);
+  void add_time_steps(std::size_t mesh, ::RTCGeometryTy* geometry);
+  void commit_motion(UpdateStats& stats);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   SceneDesc desc_;

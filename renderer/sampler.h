@@ -65,6 +65,11 @@ constexpr std::uint32_t sobol1(std::uint32_t i) {
   return kSobol1.t[0][i & 0xffu] ^ kSobol1.t[1][(i >> 8) & 0xffu] ^ kSobol1.t[2][(i >> 16) & 0xffu] ^ kSobol1.t[3][i >> 24];
 }
 
+// Dimensions every integrator reserves for the camera, above any an integrator uses per bounce:
+// the lens point (a pair) and the shutter time.
+inline constexpr std::uint32_t kDimLens = 0xffffff00u;  // and kDimLens + 1
+inline constexpr std::uint32_t kDimTime = 0xffffff02u;
+
 // A value in [0, 1). Integer maths only: identical on every platform.
 inline float sample_value(std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t sample,
                           std::uint32_t dim) {

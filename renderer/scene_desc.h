@@ -142,6 +142,11 @@ struct Mesh {
   // Its vertices change between frames (morphs, deformers): built for refitting (see
   // RayScene::commit). Static meshes are never touched after the first build.
   bool dynamic = false;
+  // Motion blur (SceneDesc::motion_steps > 1, dynamic triangle meshes only): the positions and
+  // normals at each time step across the shutter (RayScene::set_mesh_motion; empty until set).
+  // Between steps they are interpolated linearly, as Embree does; `positions` stays the state
+  // at the frame's own time (refit rule, export).
+  std::vector<std::vector<glm::vec3>> step_positions{}, step_normals{};
 };
 
 // One placement of a prototype mesh: world = transform x object (affine, column vectors).
@@ -149,6 +154,10 @@ struct Instance {
   std::uint32_t mesh = 0;  // index of a prototype in SceneDesc::meshes
   glm::mat4 transform{1.0f};
   bool dynamic = false;    // its transform changes between frames
+  // Motion blur (SceneDesc::motion_steps > 1, dynamic instances only): the transform at each
+  // time step across the shutter, interpolated linearly element by element between steps (as
+  // Embree does: fast rotations need more steps). Empty until RayScene::set_instance_motion.
+  std::vector<glm::mat4> step_transforms{};
 };
 
 // A distant sun: `direction` points from the scene towards the sun (need not be unit length);
@@ -196,6 +205,10 @@ struct SceneDesc {
   std::vector<Texture> textures;
   Sun sun;
   Sky sky;
+  // Embree time steps of dynamic meshes and instances across the camera shutter, in [1, 129]:
+  // step k at shutter fraction k / (motion_steps - 1), ray time s in [0, 1] between them. 1: no
+  // geometry motion blur (static geometry never moves within a frame).
+  int motion_steps = 1;
 
   // Triangles drawn: meshes that are not prototypes, plus each instance's prototype.
   std::size_t triangle_count() const {

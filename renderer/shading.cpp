@@ -2,6 +2,7 @@
 
 #include "renderer/error.h"
 #include "renderer/integrator.h"
+#include "renderer/sampler.h"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -38,6 +39,31 @@ glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& n, const glm::vec3&
     else if (n[k] < 0.0f) o[k] = std::nextafter(o[k], -std::numeric_limits<float>::infinity());
   }
   return o;
+}
+
+StepLerp step_lerp(std::size_t steps, float time) {
+  if (steps < 2) return {};
+  const float f = std::clamp(time, 0.0f, 1.0f) * static_cast<float>(steps - 1);
+  const std::size_t k = std::min(static_cast<std::size_t>(f), steps - 2);
+  return {k, f - static_cast<float>(k)};
+}
+
+glm::mat4 instance_transform(const Instance& inst, float time) {
+  if (inst.step_transforms.size() < 2) return inst.transform;
+  const StepLerp l = step_lerp(inst.step_transforms.size(), time);
+  return (1.0f - l.w) * inst.step_transforms[l.k] + l.w * inst.step_transforms[l.k + 1];
+}
+
+glm::vec3 mesh_position(const Mesh& m, std::uint32_t index, float time) {
+  if (m.step_positions.size() < 2) return m.positions[index];
+  const StepLerp l = step_lerp(m.step_positions.size(), time);
+  return (1.0f - l.w) * m.step_positions[l.k][index] + l.w * m.step_positions[l.k + 1][index];
+}
+
+glm::vec3 mesh_normal(const Mesh& m, std::uint32_t index, float time) {
+  if (m.step_normals.size() < 2 || m.step_normals[0].size() != m.positions.size()) return m.normals[index];
+  const StepLerp l = step_lerp(m.step_normals.size(), time);
+  return (1.0f - l.w) * m.step_normals[l.k][index] + l.w * m.step_normals[l.k + 1][index];
 }
 
 glm::vec3 barycentric_error(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2, float b0, float b1, float b2) {
@@ -291,11 +317,12 @@ namespace {
 class TriangleHit {
  public:
   TriangleHit(const SceneDesc& desc, const Mesh& mesh, const Instance* inst, const RayHit& r)
-      : desc_(desc), mesh_(mesh), inst_(inst), tri_(mesh.triangles[r.hit.prim_id]), dir_(r.ray.direction) {
+      : desc_(desc), mesh_(mesh), inst_(inst), tri_(mesh.triangles[r.hit.prim_id]), dir_(r.ray.direction), time_(r.ray.time) {
     b1_ = r.hit.uv.x, b2_ = r.hit.uv.y, b0_ = 1.0f - b1_ - b2_;
-    v0_ = world_point(mesh.positions[tri_.x]);
-    e1_ = world_point(mesh.positions[tri_.y]) - v0_, e2_ = world_point(mesh.positions[tri_.z]) - v0_;
-    normal_matrix_ = inst ? glm::transpose(glm::inverse(glm::mat3(inst->transform))) : glm::mat3(1.0f);
+    if (inst) xform_ = instance_transform(*inst, time_);
+    v0_ = world_point(local(tri_.x));
+    e1_ = world_point(local(tri_.y)) - v0_, e2_ = world_point(local(tri_.z)) - v0_;
+    normal_matrix_ = inst ? glm::transpose(glm::inverse(glm::mat3(xform_))) : glm::mat3(1.0f);
   }
 
   // Geometric normal (from the world-space triangle, facing the ray), front side, shading normal.
@@ -305,12 +332,12 @@ class TriangleHit {
     sp.ng = ngl > 0.0f ? ng / ngl : -dir_;
     // The front is the counter-clockwise side in the mesh's own space (a mirroring instance
     // turns the world-space winding over).
-    const bool mirrored = inst_ && glm::determinant(glm::mat3(inst_->transform)) < 0.0f;
+    const bool mirrored = inst_ && glm::determinant(glm::mat3(xform_)) < 0.0f;
     sp.front = (glm::dot(sp.ng, dir_) < 0.0f) != mirrored;
     if (glm::dot(sp.ng, dir_) > 0.0f) sp.ng = -sp.ng;  // double-sided: face the incoming ray
     sp.ns = sp.ng;
     if (mesh_.normals.empty()) return;
-    glm::vec3 interp = b0_ * mesh_.normals[tri_.x] + b1_ * mesh_.normals[tri_.y] + b2_ * mesh_.normals[tri_.z];
+    glm::vec3 interp = b0_ * normal(tri_.x) + b1_ * normal(tri_.y) + b2_ * normal(tri_.z);
     if (inst_) interp = normal_matrix_ * interp;
     const float len = glm::length(interp);
     if (len > 0.0f) {
@@ -331,7 +358,7 @@ class TriangleHit {
     const float bs[3] = {b0_, b1_, b2_};
     glm::vec3 lift(0.0f);
     for (int k = 0; k < 3; ++k) {
-      glm::vec3 n = normal_matrix_ * mesh_.normals[ids[k]];
+      glm::vec3 n = normal_matrix_ * normal(ids[k]);
       const float nl = glm::length(n);
       if (!(nl > 0.0f)) continue;
       n *= normal_side_ / nl;
@@ -347,11 +374,10 @@ class TriangleHit {
   glm::vec3 point_error() const {
     glm::vec3 err = barycentric_error(v0_, v0_ + e1_, v0_ + e2_, b0_, b1_, b2_);
     if (inst_) {
-      const glm::vec3 local = std::abs(b0_) * glm::abs(mesh_.positions[tri_.x]) + std::abs(b1_) * glm::abs(mesh_.positions[tri_.y]) +
-                              std::abs(b2_) * glm::abs(mesh_.positions[tri_.z]);
-      const glm::mat4& m = inst_->transform;
+      const glm::vec3 at = std::abs(b0_) * glm::abs(local(tri_.x)) + std::abs(b1_) * glm::abs(local(tri_.y)) + std::abs(b2_) * glm::abs(local(tri_.z));
+      const glm::mat4& m = xform_;
       const glm::mat3 am(glm::abs(m[0]), glm::abs(m[1]), glm::abs(m[2]));
-      err += gamma_bound(3) * (am * local + glm::abs(glm::vec3(m[3])));
+      err += gamma_bound(3) * (am * at + glm::abs(glm::vec3(m[3])));
     }
     return err;
   }
@@ -416,7 +442,7 @@ class TriangleHit {
       t = glm::vec3(b0_ * mesh_.tangents[tri_.x] + b1_ * mesh_.tangents[tri_.y] + b2_ * mesh_.tangents[tri_.z]);
       handedness = mesh_.tangents[tri_.x].w < 0.0f ? -1.0f : 1.0f;
       if (inst_) {
-        const glm::mat3 m(inst_->transform);
+        const glm::mat3 m(xform_);
         t = m * t;
         if (glm::determinant(m) < 0.0f) handedness = -handedness;
       }
@@ -477,13 +503,18 @@ class TriangleHit {
   }
 
  private:
-  glm::vec3 world_point(const glm::vec3& q) const { return inst_ ? glm::vec3(inst_->transform * glm::vec4(q, 1.0f)) : q; }
+  glm::vec3 world_point(const glm::vec3& q) const { return inst_ ? glm::vec3(xform_ * glm::vec4(q, 1.0f)) : q; }
+  // A vertex's object-space position and normal at the ray's time (motion blur steps).
+  glm::vec3 local(std::uint32_t i) const { return mesh_position(mesh_, i, time_); }
+  glm::vec3 normal(std::uint32_t i) const { return mesh_normal(mesh_, i, time_); }
 
   const SceneDesc& desc_;
   const Mesh& mesh_;
   const Instance* inst_;
   glm::uvec3 tri_;
   glm::vec3 dir_, v0_{0.0f}, e1_{0.0f}, e2_{0.0f};
+  float time_ = 0.0f;          // the ray's time in [0, 1] across the shutter
+  glm::mat4 xform_{1.0f};      // the instance's transform at that time
   float b0_ = 0.0f, b1_ = 0.0f, b2_ = 0.0f;
   glm::mat3 normal_matrix_{1.0f};
   float normal_side_ = 1.0f;  // -1: the vertex normals point away from the side the ray came from
@@ -517,6 +548,30 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   sp.albedo = pattern_albedo(mat, sp, width, major);
   hit.apply_maps(sp, mat);
   return sp;
+}
+
+namespace {
+
+Ray lens_ray(const Camera& camera, std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t si, float x, float y) {
+  Ray r;
+  if (camera.aperture_radius() > 0.0) {
+    camera.ray(x, y, sample_value(frame, px, py, si, kDimLens), sample_value(frame, px, py, si, kDimLens + 1), r.origin, r.direction);
+  } else {
+    r.origin = camera.origin(x, y);
+    r.direction = camera.direction(x, y);
+  }
+  r.tfar = std::numeric_limits<float>::infinity();
+  return r;
+}
+
+}  // namespace
+
+Ray camera_ray(const Camera& camera, const RenderSettings& settings, std::uint32_t px, std::uint32_t py, std::uint32_t si, float x, float y) {
+  if (!settings.camera_at) return lens_ray(camera, settings.frame, px, py, si, x, y);
+  const float time = sample_value(settings.frame, px, py, si, kDimTime);
+  Ray r = lens_ray(settings.camera_at(time), settings.frame, px, py, si, x, y);
+  r.time = time;
+  return r;
 }
 
 glm::vec3 emitted_radiance(const SceneDesc& desc, const RayHit& r) {

@@ -79,6 +79,19 @@ struct SurfacePoint {
 inline constexpr float kOriginSafety = 4.0f;
 // p + d n rounded away from p, with d = kOriginSafety |n| . error (error: per-axis bound, >= 0).
 glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& n, const glm::vec3& error);
+// Motion blur (SceneDesc::motion_steps): the step interval k and weight w of ray time `time`
+// in [0, 1] among `steps` time steps; the state is (1 - w) step[k] + w step[k + 1], as Embree
+// interpolates. The instance transform, a mesh vertex's position and normal at that time
+// (the frame-time values where there are no steps).
+struct StepLerp {
+  std::size_t k = 0;
+  float w = 0.0f;
+};
+StepLerp step_lerp(std::size_t steps, float time);
+glm::mat4 instance_transform(const Instance& inst, float time);
+glm::vec3 mesh_position(const Mesh& m, std::uint32_t index, float time);
+glm::vec3 mesh_normal(const Mesh& m, std::uint32_t index, float time);
+
 // Error bound per axis of b0 v0 + b1 v1 + b2 v2 computed in float (pbrt-v4's gamma(7) sum).
 glm::vec3 barycentric_error(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2, float b0, float b1, float b2);
 // Sets sp.origin, origin_back (and origin_shadow = origin) from sp.p, sp.ng and p's error bound.
@@ -124,6 +137,12 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
 // finest level x alpha coverage; 0 from the back of a single-sided material or for points and
 // lines). r needs only its direction and hit (geometry, instance, primitive, barycentrics).
 glm::vec3 emitted_radiance(const SceneDesc& desc, const RayHit& r);
+
+// The camera ray of sample `si` of pixel (px, py) through image point (x, y): with
+// settings.camera_at, from the camera at the sample's shutter time (kDimTime), which becomes
+// the ray's time; from the lens point of the sampler's kDimLens pair when the camera has a
+// lens (camera.h). tfar infinite.
+Ray camera_ray(const Camera& camera, const RenderSettings& settings, std::uint32_t px, std::uint32_t py, std::uint32_t si, float x, float y);
 
 // What both integrators derive once per frame from the scene and the camera.
 struct FrameConstants {

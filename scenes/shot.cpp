@@ -376,6 +376,58 @@ animation::UpSpec parse_up(const JsonObject& o, const animation::TimingSpec& tim
   return u;
 }
 
+// A number or [[t, value], ...] keys, each passing `check`: keys (one key for a number).
+std::vector<glm::dvec2> value_or_keys(const JsonObject& o, const std::string& key, const std::string& unit,
+                                      const std::function<std::string(double)>& check) {
+  if (o.raw(key).is_array()) return parse_time_keys(o, key, unit, check);
+  const double v = o.number(key);
+  if (const std::string why = check(v); !why.empty()) o.fail(key, why + ", or [[t, " + unit + "], ...] keys");
+  return {{0.0, v}};
+}
+
+// camera.lens: aperture (radius or f-number), focus distance (metres, keys or "target"),
+// sensor height and focal length (the latter sets the rig's fov, so fov_y must be absent).
+void parse_lens(const JsonObject& o, animation::RigSpec& r, bool has_fov) {
+  animation::LensSpec& l = r.lens;
+  auto positive = [](const char* what) {
+    return [what](double v) { return v > 0.0 ? std::string() : std::string("expected ") + what + " > 0"; };
+  };
+  l.sensor_height_m = o.number("sensor_height_mm", 24.0) * 1e-3;
+  if (!(l.sensor_height_m > 0.0)) o.fail("sensor_height_mm", "expected the sensor height in millimetres, > 0");
+  if (o.has("focal_length_mm")) {
+    if (has_fov) o.fail("focal_length_mm", "give 'camera.fov_y' or 'camera.lens.focal_length_mm', not both");
+    std::vector<glm::dvec2> keys = value_or_keys(o, "focal_length_mm", "millimetres", positive("a focal length in millimetres"));
+    for (glm::dvec2& k : keys) k.y = 2.0 * std::atan(0.5 * l.sensor_height_m / (k.y * 1e-3));
+    if (keys.size() == 1) r.fov_y_rad = keys[0].y;
+    else r.fov_keys = keys;
+  }
+  if (o.has("aperture_radius") && o.has("aperture_f_stop")) o.fail("aperture_f_stop", "give 'aperture_radius' or 'aperture_f_stop', not both");
+  if (o.has("aperture_radius")) {
+    l.aperture = animation::LensSpec::Aperture::kRadius;
+    l.aperture_keys = value_or_keys(o, "aperture_radius", "metres", [](double v) {
+      return v >= 0.0 ? std::string() : std::string("expected an aperture radius in metres >= 0");
+    });
+  } else if (o.has("aperture_f_stop")) {
+    l.aperture = animation::LensSpec::Aperture::kFStop;
+    l.aperture_keys = value_or_keys(o, "aperture_f_stop", "f-number", positive("an f-number"));
+  }
+  const bool focus_mode = r.look.mode == animation::LookSpec::Mode::kFocus;
+  if (o.has("focus_distance") && o.raw("focus_distance").is_string()) {
+    if (o.string("focus_distance") != "target") o.fail("focus_distance", "expected metres, [[t, metres], ...] keys or \"target\"");
+    if (!focus_mode) o.fail("focus_distance", "\"target\" focuses on camera.look.target: it needs \"look\": {\"mode\": \"focus\"}");
+    l.focus_on_target = true;
+  } else if (o.has("focus_distance")) {
+    l.focus_keys = value_or_keys(o, "focus_distance", "metres", positive("a focus distance in metres"));
+  } else if (l.aperture != animation::LensSpec::Aperture::kNone) {
+    if (!focus_mode) o.fail("focus_distance", "an aperture needs a focus distance: metres, [[t, metres], ...] keys, or \"target\" with look mode focus");
+    l.focus_on_target = true;  // default with a focus target: autofocus on it
+  }
+  if (r.ortho_height > 0.0 && l.aperture != animation::LensSpec::Aperture::kNone) {
+    o.fail(o.has("aperture_radius") ? "aperture_radius" : "aperture_f_stop", "depth of field needs \"projection\": \"perspective\"");
+  }
+  o.finish();
+}
+
 animation::RigSpec parse_camera(const JsonObject& o) {
   animation::RigSpec r;
   r.path = parse_path(o.object("path"));
@@ -397,6 +449,7 @@ animation::RigSpec parse_camera(const JsonObject& o) {
   } else if (o.has("ortho_height")) {
     o.fail("ortho_height", "only used with \"projection\": \"orthographic\"");
   }
+  if (auto lens = o.optional_object("lens")) parse_lens(*lens, r, o.has("fov_y"));
   o.finish();
   return r;
 }
@@ -638,6 +691,9 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras, const 
     r.path = animation::PathSpec{};
     r.path.type = animation::PathType::kLinear;
     r.path.points = {c.position};
+    if (r.lens.focus_on_target) {
+      throw InputError(shot.source, "/camera/lens/focus_distance", "\"target\" follows the shot's focus target, which scene.use_camera replaces; give the focus distance in metres");
+    }
     r.look = animation::LookSpec{};
     r.look.mode = animation::LookSpec::Mode::kKeys;
     r.look.key_times = {0.0};
@@ -665,7 +721,9 @@ void use_scene_camera(Shot& shot, const std::vector<GltfCamera>& cameras, const 
 
 renderer::Camera pose_camera(const animation::Pose& pose, int width, int height) {
   if (pose.ortho_height > 0.0) return renderer::Camera::orthographic(pose.position, pose.orientation, pose.ortho_height, width, height);
-  return renderer::Camera(pose.position, pose.orientation, pose.fov_y_rad, width, height);
+  renderer::Camera c(pose.position, pose.orientation, pose.fov_y_rad, width, height);
+  c.set_lens(pose.aperture_radius, pose.focus_distance);
+  return c;
 }
 
 renderer::Camera shot_camera(const Shot& shot, const animation::Pose& pose) {

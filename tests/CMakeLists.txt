@@ -21,7 +21,7 @@ flythrough_test(renderer_tests
           renderer/exr_writer_test.cpp renderer/contact_sheet_test.cpp renderer/texture_test.cpp renderer/shading_test.cpp renderer/sky_test.cpp
           renderer/mesh_ops_test.cpp renderer/plot_test.cpp renderer/frame_checksum_test.cpp renderer/ray_scene_update_test.cpp
           renderer/surface_features_test.cpp renderer/material_layers_test.cpp renderer/ray_origin_test.cpp renderer/emitters_test.cpp
-          renderer/normal_map_sphere_test.cpp
+          renderer/normal_map_sphere_test.cpp renderer/lens_test.cpp renderer/motion_blur_test.cpp
   LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO OpenEXR::OpenEXR TBB::tbb)
 target_compile_definitions(renderer_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -123,7 +123,7 @@ TEST(Emitters, SelectionFollowsPowerAndPdfMatchesSampling) {
   const int n = 4000;
   for (int i = 0; i < n; ++i) {
     const float u = (static_cast<float>(i) + 0.5f) / static_cast<float>(n);
-    const EmitterSample s = e.sample(from, u, 0.3f, 0.6f);
+    const EmitterSample s = e.sample(from, 0.0f, u, 0.3f, 0.6f);
     ASSERT_GT(s.pdf, 0.0f);
     bright += s.radiance.x > 2.0f;
     if (i % 97 != 0) continue;

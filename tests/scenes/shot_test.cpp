@@ -387,3 +387,54 @@ TEST(Shot, ShippedExamplesParse) {
 
 }  // namespace
 }  // namespace scenes
+
+namespace scenes {
+namespace {
+
+std::string with_lens(const std::string& lens, const std::string& fov = "\"fov_y\":  50") { return with(fov, fov + ", \"lens\": " + lens); }
+
+TEST(Shot, LensBlockGivesApertureAndFocusAtEveryTime) {
+  // f/2 on a 50 mm lens (24 mm sensor): radius 12.5 mm; focus keyed from 5 m to 20 m.
+  const Shot s = parse_shot(with(R"("fov_y":  50)", R"("lens": {"focal_length_mm": 50, "aperture_f_stop": 2, "focus_distance": [[0, 5], [6, 20]]})"),
+                            "shot.json", "/");
+  const animation::CameraRig rig(s.camera);
+  const animation::Pose p0 = rig.pose(0.0), p6 = rig.pose(6.0);
+  EXPECT_NEAR(p0.fov_y_rad, 2.0 * std::atan(12.0 / 50.0), 1e-12);
+  EXPECT_NEAR(p0.aperture_radius, 0.0125, 1e-12);
+  EXPECT_NEAR(p0.focus_distance, 5.0, 1e-12);
+  EXPECT_NEAR(p6.focus_distance, 20.0, 1e-12);
+  EXPECT_EQ(shot_camera(s, p0).aperture_radius(), 0.0125);
+  // "target": the distance to the focus point along the view axis, every frame.
+  const Shot t = parse_shot(with_lens(R"({"aperture_radius": 0.02, "focus_distance": "target"})"), "shot.json", "/");
+  const animation::CameraRig trig(t.camera);
+  for (double time : {0.0, 2.5, 6.0}) {
+    const animation::Pose p = trig.pose(time);
+    EXPECT_NEAR(p.focus_distance, glm::distance(p.position, glm::dvec3(0, 1, 0)), 1e-9) << time;
+    EXPECT_EQ(p.aperture_radius, 0.02);
+  }
+  // Without a lens block: a pinhole.
+  EXPECT_EQ(animation::CameraRig(parse_shot(kValid, "shot.json", "/").camera).pose(1.0).aperture_radius, 0.0);
+}
+
+TEST(Shot, LensRulesNameTheOffendingKey) {
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_radius": -1, "focus_distance": 3})")).where(), "/camera/lens/aperture_radius");
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_f_stop": 0, "focus_distance": 3})")).where(), "/camera/lens/aperture_f_stop");
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_f_stop": 2, "aperture_radius": 0.1})")).where(), "/camera/lens/aperture_f_stop");
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_radius": 0.1, "focus_distance": 0})")).where(), "/camera/lens/focus_distance");
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_radius": 0.1, "focus_distance": "near"})")).where(), "/camera/lens/focus_distance");
+  EXPECT_EQ(error_of(with_lens(R"({"focal_length_mm": 35})")).where(), "/camera/lens/focal_length_mm");  // and fov_y
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_radius": 0.1, "focus": 3})")).where(), "/camera/lens/focus");
+  const std::string tangent = with(R"({ "mode": "focus", "target": [0, 1, 0] })", R"({ "mode": "tangent" })");
+  auto in_tangent = [&](const std::string& lens) {
+    std::string s = tangent;
+    return s.replace(s.find("\"fov_y\":  50"), 12, "\"fov_y\": 50, \"lens\": " + lens);
+  };
+  EXPECT_EQ(error_of(in_tangent(R"({"aperture_radius": 0.1, "focus_distance": "target"})")).where(), "/camera/lens/focus_distance");
+  EXPECT_EQ(error_of(in_tangent(R"({"aperture_radius": 0.1})")).where(), "/camera/lens/focus_distance");
+  EXPECT_NO_THROW(parse_shot(in_tangent(R"({"aperture_radius": 0.1, "focus_distance": 8})"), "shot.json", "/"));
+  const std::string ortho = with(R"("fov_y":  50)", R"("fov_y":  50, "projection": "orthographic", "lens": {"aperture_radius": 0.1})");
+  EXPECT_EQ(error_of(ortho).where(), "/camera/lens/aperture_radius");
+}
+
+}  // namespace
+}  // namespace scenes
