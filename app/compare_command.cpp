@@ -166,6 +166,7 @@ int run_compare(const CompareOptions& opt) {
   if (opt.frames) shot.output.frames = opt.frames;
   std::vector<scenes::FramingVariant> variants = scenes::parse_framing_list(opt.framing, shot);
   if (!loaded) load();
+  loaded->motion_steps = shot.motion_blur() ? shot.output.motion_steps : 1;
   const renderer::SceneDesc& desc = *loaded;
   const bool need_centre = std::any_of(variants.begin(), variants.end(), [](const auto& v) { return v.needs_scene_centre; });
   if (need_centre) {
@@ -231,12 +232,12 @@ int run_compare(const CompareOptions& opt) {
   for (std::size_t r = 0; r < variants.size(); ++r) {
     for (int c = 0; c < columns; ++c) {
       const int f = sheet_frames[static_cast<std::size_t>(c)];
-      if (animator.animated()) animator.apply(shot.frame_time(f), scene);  // the scene at the cell's time
+      if (animator.animated()) animator.apply(shot.frame_time(f), scene, shot.step_times(f));  // the scene at the cell's time
       const animation::Pose pose = rigs[r].pose(shot.frame_time(f));
       const renderer::Camera camera = scenes::pose_camera(pose, cell_w, cell_h);
-      const renderer::Image image = renderer::render_frame(
-          scene, camera,
-          {.integrator = integrator, .spp = opt.spp, .frame = static_cast<std::uint32_t>(f), .max_bounces = shot.output.max_bounces, .aovs = {}});
+      renderer::RenderSettings settings{.integrator = integrator, .spp = opt.spp, .frame = static_cast<std::uint32_t>(f), .max_bounces = shot.output.max_bounces};
+      settings.camera_at = scenes::shutter_camera(shot, rigs[r], f, cell_w, cell_h);
+      const renderer::Image image = renderer::render_frame(scene, camera, settings);
       grid.set_cell(static_cast<int>(r), c, image);
       samples += static_cast<std::uint64_t>(cell_w) * static_cast<std::uint64_t>(cell_h) * static_cast<std::uint64_t>(opt.spp);
       progress.update(++done, f, samples);

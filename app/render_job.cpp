@@ -60,6 +60,7 @@ RenderJob prepare_job(const RenderOptions& opt) {
   }
   // After the fps override: an animated glTF camera is sampled at the frame times.
   if (!(opt.shot && scenes::is_gltf_file(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
+  job.desc.motion_steps = shot.motion_blur() ? shot.output.motion_steps : 1;
   job.hash = shot_hash(job.source, shot);
   return job;
 }
@@ -84,13 +85,14 @@ RenderedFrame FrameRenderer::render(int frame) {
   RenderedFrame r;
   r.frame = frame;
   r.time = job_.shot.frame_time(frame);
-  if (job_.animator.animated()) r.update = job_.animator.apply(r.time, scene_);
+  if (job_.animator.animated()) r.update = job_.animator.apply(r.time, scene_, job_.shot.step_times(frame));
   const animation::Pose pose = rig_.pose(r.time);
   const renderer::Camera camera = scenes::shot_camera(job_.shot, pose);
   r.camera_from_world = camera.camera_from_world();
   r.ndc_from_world = camera.ndc_from_world();
   renderer::RenderSettings s = settings_;
   s.frame = static_cast<std::uint32_t>(frame);
+  s.camera_at = scenes::shutter_camera(job_.shot, rig_, frame, out.width, out.height);
   const auto t0 = std::chrono::steady_clock::now();
   r.image = renderer::render_frame(scene_, camera, s, &r.stats);
   r.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

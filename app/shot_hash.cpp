@@ -88,6 +88,10 @@ std::string shot_hash(const std::optional<fs::path>& file, const scenes::Shot& s
   const scenes::OutputSpec& o = shot.output;
   doc["output"] = {{"width", o.width},           {"height", o.height}, {"spp", o.spp},  {"integrator", o.integrator},
                    {"max_bounces", o.max_bounces}, {"fps", o.fps},       {"aovs", o.aovs}};
+  if (shot.motion_blur()) {  // absent without motion blur: hashes of earlier shots stay valid
+    doc["output"]["shutter"] = {o.shutter_open, o.shutter_close};
+    doc["output"]["motion_steps"] = o.motion_steps;
+  }
   doc["inputs"] = std::move(inputs);
   return renderer::sha256_hex(doc.dump());
 }

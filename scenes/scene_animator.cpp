@@ -334,12 +334,37 @@ void SceneAnimator::evaluate(double t, renderer::SceneDesc& desc) const {
   if (s.lights_changed) desc.lights = s.lights;
 }
 
-renderer::UpdateStats SceneAnimator::apply(double t, renderer::RayScene& scene) const {
+renderer::UpdateStats SceneAnimator::apply(double t, renderer::RayScene& scene, std::span<const double> step_times) const {
   const State s = state_at(t);
   for (const auto& [k, m] : s.instances) scene.set_instance_transform(k, m);
   for (const State::Vertices& v : s.meshes) scene.set_mesh_vertices(v.mesh, v.positions, v.normals, v.tangents);
   if (s.lights_changed) scene.set_lights(s.lights);
+  if (scene.desc().motion_steps > 1 && step_times.size() == static_cast<std::size_t>(scene.desc().motion_steps)) {
+    send_time_steps(step_times, scene);
+  }
   return scene.commit();
+}
+
+void SceneAnimator::send_time_steps(std::span<const double> step_times, renderer::RayScene& scene) const {
+  std::map<std::size_t, std::vector<glm::mat4>> transforms;
+  std::map<std::size_t, std::pair<std::vector<std::vector<glm::vec3>>, std::vector<std::vector<glm::vec3>>>> vertices;
+  for (double ts : step_times) {
+    State st = state_at(ts);
+    for (const auto& [k, m] : st.instances) transforms[k].push_back(m);
+    for (State::Vertices& v : st.meshes) {
+      auto& [positions, normals] = vertices[v.mesh];
+      positions.push_back(std::move(v.positions));
+      normals.push_back(std::move(v.normals));
+    }
+  }
+  for (const auto& [k, steps] : transforms) {
+    if (steps.size() == step_times.size()) scene.set_instance_motion(k, steps);
+  }
+  for (auto& [mesh, pn] : vertices) {
+    if (pn.first.size() != step_times.size()) continue;
+    const bool all_normals = std::all_of(pn.second.begin(), pn.second.end(), [](const auto& n) { return !n.empty(); });
+    scene.set_mesh_motion(mesh, pn.first, all_normals ? std::span<const std::vector<glm::vec3>>(pn.second) : std::span<const std::vector<glm::vec3>>());
+  }
 }
 
 std::optional<GltfCamera> SceneAnimator::camera(const std::string& name, double t) const {

@@ -21,6 +21,7 @@
 #include "scenes/gltf_motion.h"
 
 #include <memory>
+#include <span>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,7 +50,11 @@ class SceneAnimator {
   // Writes the state at time t into `desc` (a copy of rest, e.g. for export).
   void evaluate(double t, renderer::SceneDesc& desc) const;
   // Sends the state at time t to `scene` (built from mark_dynamic'ed rest) and commits it.
-  renderer::UpdateStats apply(double t, renderer::RayScene& scene) const;
+  // Motion blur: with step_times (one per SceneDesc::motion_steps of the scene, e.g.
+  // Shot::step_times), the states at those times also go to the scene as its time steps
+  // (RayScene::set_instance_motion / set_mesh_motion), so moving geometry blurs; lights keep
+  // their state at t.
+  renderer::UpdateStats apply(double t, renderer::RayScene& scene, std::span<const double> step_times = {}) const;
   // The shot's `deform` entries (scenes/deform_parse.h), resolved against `rest`: targets are
   // meshes baked in world space matching by mesh name, its prefix before "/primitive", or node
   // name ("*": every baked mesh). Each entry's default box is its target's rest world bounds
@@ -88,6 +93,7 @@ class SceneAnimator {
     std::shared_ptr<const GltfMotion::Morph> morph;  // for blends (a copy of the mesh's targets)
   };
   State state_at(double t) const;
+  void send_time_steps(std::span<const double> step_times, renderer::RayScene& scene) const;
   // d's mesh at t: its rest vertices (or `input`, the mesh as skinned at t) deformed.
   State::Vertices deform_at(const Deformed& d, double t, const State::Vertices* input) const;
   State::Vertices pose(const GltfMotion::Skin& k, const std::vector<glm::dmat4>& world, const std::vector<std::vector<double>>& weights) const;

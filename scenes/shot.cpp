@@ -454,6 +454,28 @@ animation::RigSpec parse_camera(const JsonObject& o) {
   return r;
 }
 
+// output.shutter (0 or [open, close] in frames) and output.motion_steps.
+void parse_shutter(const JsonObject& o, OutputSpec& out) {
+  if (o.has("shutter")) {
+    const nlohmann::json& v = o.raw("shutter");
+    const char* expected = "expected 0 (no motion blur) or [open, close] as fractions of a frame around its time, e.g. [-0.25, 0.25]";
+    if (v.is_number() && v.get<double>() == 0.0) {
+      out.shutter_open = out.shutter_close = 0.0;
+    } else if (v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number()) {
+      out.shutter_open = v[0].get<double>();
+      out.shutter_close = v[1].get<double>();
+      if (!(out.shutter_open >= -1.0 && out.shutter_close <= 1.0 && out.shutter_open <= out.shutter_close &&
+            out.shutter_close - out.shutter_open <= 1.0)) {
+        o.fail("shutter", "expected -1 <= open <= close <= 1 with close - open <= 1 (at most one frame open)");
+      }
+    } else {
+      o.fail("shutter", expected);
+    }
+  }
+  out.motion_steps = o.integer("motion_steps", out.motion_steps);
+  if (out.motion_steps < 2 || out.motion_steps > 129) o.fail("motion_steps", "expected time steps across the shutter in [2, 129]");
+}
+
 OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_dir) {
   OutputSpec out;
   const std::filesystem::path dir = o.string("dir", out.dir.string());
@@ -489,6 +511,7 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
   if (out.frames && (out.frames->first > out.frames->second || out.frames->first < 0 || out.frames->second > 9999999)) {
     o.fail("frames", "expected [first, last] with 0 <= first <= last <= 9999999");
   }
+  parse_shutter(o, out);
   if (o.has("aovs")) {
     const nlohmann::json& a = o.raw("aovs");
     if (!a.is_array()) o.fail("aovs", "expected an array of AOV names (depth, normal, albedo, id)");
@@ -510,6 +533,14 @@ int Shot::frame_count() const {
   const double n = std::ceil(duration * output.fps - 1e-9);
   return std::max(1, static_cast<int>(std::min(n, 1e8)));
 }
+std::vector<double> Shot::step_times(int frame) const {
+  std::vector<double> t;
+  if (!motion_blur()) return t;
+  const int n = std::max(output.motion_steps, 2);
+  for (int k = 0; k < n; ++k) t.push_back(shutter_time(frame, static_cast<double>(k) / (n - 1)));
+  return t;
+}
+
 int Shot::first_frame() const { return output.frames ? output.frames->first : 0; }
 int Shot::last_frame() const { return output.frames ? output.frames->second : frame_count() - 1; }
 
@@ -728,6 +759,12 @@ renderer::Camera pose_camera(const animation::Pose& pose, int width, int height)
 
 renderer::Camera shot_camera(const Shot& shot, const animation::Pose& pose) {
   return pose_camera(pose, shot.output.width, shot.output.height);
+}
+
+std::function<renderer::Camera(float)> shutter_camera(const Shot& shot, const animation::CameraRig& rig, int frame, int width, int height) {
+  if (!shot.motion_blur()) return {};
+  const double open = shot.shutter_time(frame, 0.0), close = shot.shutter_time(frame, 1.0);
+  return [&rig, open, close, width, height](float s) { return pose_camera(rig.pose(open + static_cast<double>(s) * (close - open)), width, height); };
 }
 
 bool parse_aov_names(const std::vector<std::string>& names, std::vector<std::string>& out, std::string& error) {

@@ -15,7 +15,10 @@
 //   camera.timing {duration, ease, ease_in, ease_out} | {key_times} | {speed, duration};
 //   camera.look {mode focus + target | tangent}; camera.up {mode world + vector}; camera.fov_y;
 //     camera.projection perspective | orthographic (+ ortho_height, metres, default 10);
-//   output {dir, name, fps, resolution, spp, integrator, frames, aovs};
+//     camera.lens {aperture_radius | aperture_f_stop, focus_distance (metres | keys | "target"),
+//     focal_length_mm (instead of fov_y), sensor_height_mm (default 24)};
+//   output {dir, name, fps, resolution, spp, integrator, max_bounces, frames, aovs, shutter,
+//     motion_steps};
 //   deform [{type twist | taper | bend | ffd | blend, target, ...}] (rules in deform_parse.h).
 // Validation rules (each violation is an InputError naming the JSON pointer):
 //   - the document and every block are objects; unknown keys are errors (with a suggestion);
@@ -32,7 +35,12 @@
 //   - fov_y in (0, 180) degrees; up vector non-zero; ortho_height > 0 and only with orthographic;
 //   - output: fps in (0, 1000]; resolution [w, h] each in [1, 16384]; spp in [1, 65536];
 //     name contains one run of '#' and ends in ".exr"; frames [first, last] with first <= last;
-//     integrator preview, direct or path; aovs: distinct names among depth, normal, albedo, id.
+//     integrator preview, direct or path; aovs: distinct names among depth, normal, albedo, id;
+//     shutter 0 or [open, close] frame fractions, -1 <= open <= close <= 1, close - open <= 1;
+//     motion_steps in [2, 129];
+//   - lens: one aperture key (radius >= 0 m, f-number > 0), focus distance > 0 m (required with
+//     an aperture unless look.mode is focus, where it defaults to "target"), not with
+//     orthographic projection; focal_length_mm > 0 and not with fov_y.
 // Relative paths (scene files, output.dir) are relative to the shot file's folder.
 #pragma once
 
@@ -42,9 +50,11 @@
 #include "scenes/deform_parse.h"
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace scenes {
 
@@ -105,6 +115,10 @@ struct OutputSpec {
   int max_bounces = 8;                        // path: bounces after the camera ray
   std::optional<std::pair<int, int>> frames;  // inclusive; default: every frame of the duration
   std::vector<std::string> aovs;              // subset of depth, normal, albedo, id (in the EXR)
+  // Motion blur: the shutter opens and closes at these fractions of a frame around the
+  // frame's time (e.g. -0.25, 0.25: a 180-degree shutter); equal (0, 0 by default): off.
+  double shutter_open = 0.0, shutter_close = 0.0;
+  int motion_steps = 3;  // Embree time steps of moving geometry across the shutter, [2, 129]
 };
 
 // Parses an AOV list ("depth,normal" on the command line); false and a message when a name is
@@ -125,6 +139,14 @@ struct Shot {
   int last_frame() const;
   // Time of frame f in seconds: f / fps.
   double frame_time(int frame) const { return frame / output.fps; }
+  bool motion_blur() const { return output.shutter_close > output.shutter_open; }
+  // Time in seconds at shutter fraction s in [0, 1] of frame f (frame_time without motion blur).
+  double shutter_time(int frame, double s) const {
+    return (frame + output.shutter_open + s * (output.shutter_close - output.shutter_open)) / output.fps;
+  }
+  // The times of the motion_steps geometry time steps of frame f (step k at s = k / (n - 1));
+  // empty without motion blur.
+  std::vector<double> step_times(int frame) const;
 };
 
 // Reads and validates a shot file. Throws InputError (file, JSON pointer, expectation) for
@@ -155,6 +177,10 @@ Shot model_shot(const std::filesystem::path& model, const glm::dvec3& bounds_min
 // width x height pixels, or at the shot's output resolution.
 renderer::Camera pose_camera(const animation::Pose& pose, int width, int height);
 renderer::Camera shot_camera(const Shot& shot, const animation::Pose& pose);
+// Motion blur of frame `frame`: the camera at shutter fraction s in [0, 1], from rig.pose at
+// that exact time (Shot::shutter_time), width x height pixels; for RenderSettings::camera_at.
+// An empty function without motion blur. `rig` must outlive the function (it is thread-safe).
+std::function<renderer::Camera(float)> shutter_camera(const Shot& shot, const animation::CameraRig& rig, int frame, int width, int height);
 
 // Replaces the run of '#' in `pattern` by the zero-padded frame number ("frame.####.exr", 7 ->
 // "frame.0007.exr"); numbers wider than the run are written in full.

@@ -35,7 +35,7 @@ flythrough_test(scenes_tests
 target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_tests
-  SOURCES app/cli_test.cpp app/sequence_cli_test.cpp app/compare_test.cpp app/morph_test.cpp app/export_look_test.cpp
+  SOURCES app/cli_test.cpp app/sequence_cli_test.cpp app/compare_test.cpp app/morph_test.cpp app/export_look_test.cpp app/camera_effects_test.cpp
   LIBS flythrough::renderer flythrough::scenes OpenImageIO::OpenImageIO)
 add_dependencies(app_tests flythrough)
 target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flythrough>"

@@ -212,7 +212,7 @@ TEST_F(Cli, PosesPrintsTheDocumentedColumns) {
   EXPECT_EQ(header, "frame,time,distance,px,py,pz,qw,qx,qy,qz,fx,fy,fz,ux,uy,uz,fov_y,aperture_radius,focus_distance");
   int rows = 0;
   while (std::getline(lines, row)) {
-    EXPECT_EQ(std::count(row.begin(), row.end(), ','), 16);
+    EXPECT_EQ(std::count(row.begin(), row.end(), ','), 18);
     ++rows;
   }
   EXPECT_EQ(rows, 3);
