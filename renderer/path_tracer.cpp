@@ -122,6 +122,52 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
   }
 }
 
+// What a ray that left the scene along `dir` brings its path: a camera ray (maybe through thin
+// glass) sees the sky and the sun's disc; a BSDF-sampled ray the sky with its MIS weight (the
+// sky was also sampled by next-event estimation).
+glm::vec3 escaped(const SceneDesc& desc, const Path& p, const glm::vec3& dir) {
+  if (p.depth == 0) return background_radiance(desc.sky, desc.sun, dir);
+  const float pdf_light = std::max(glm::dot(p.prev_normal, dir), 0.0f) / kPi;
+  return p.throughput * sky_radiance(desc.sky, desc.sun, dir) * power_heuristic(p.prev_pdf, pdf_light);
+}
+
+struct Depth {
+  int bounce, max_bounces;
+};
+
+// Continues path q (a copy of the path that made hit r) by sampling the BSDF with u (lobe,
+// direction 2, roulette): a scattering event, or a straight pass through thin glass (which
+// keeps the MIS state of the last scattering vertex: it is no event). Russian roulette from
+// the fourth scattering event. Returns false when the path ends; else q and nr are its next
+// state and ray.
+bool extend(const SurfacePoint& sp, const Bsdf& bsdf, const RayHit& r, Depth d, const std::array<float, 4>& u, Path& q, RayHit& nr) {
+  const bool glass = glass_weight(sp) > 0.0f;
+  if (!(q.depth < d.max_bounces || (glass && d.bounce < d.max_bounces + kMaxPasses))) return false;
+  const BsdfSample bs = bsdf.sample(u[0], u[1], u[2]);
+  const bool side_ok = bs.transmitted ? glm::dot(sp.ng, bs.wi) < 0.0f : glm::dot(sp.ng, bs.wi) > 0.0f;
+  if (!(bs.pdf > 0.0f && side_ok && (bs.pass ? d.bounce < d.max_bounces + kMaxPasses : q.depth < d.max_bounces))) return false;
+  q.throughput *= bs.weight;
+  if (!bs.pass && q.depth >= 3) {
+    const float survive = std::min(std::max({q.throughput.x, q.throughput.y, q.throughput.z}), 0.95f);
+    if (!(u[3] < survive)) return false;
+    q.throughput /= survive;
+  }
+  if (!bs.pass) {
+    q.prev_pdf = bs.pdf;
+    q.prev_normal = sp.ns;
+    ++q.depth;
+    if (bs.transmitted) q.sigma = sp.front ? absorption(*sp.material) : glm::vec3(0.0f);  // entering or leaving a volume
+  }
+  q.from_vertex = bs.pass ? q.from_vertex + r.ray.tfar : 0.0f;
+  q.travelled += r.ray.tfar;
+  nr = RayHit{};
+  nr.ray.origin = bs.transmitted ? sp.origin_back : sp.origin;
+  nr.ray.time = r.ray.time;
+  nr.ray.direction = bs.wi;
+  nr.ray.tfar = kInf;
+  return true;
+}
+
 // Traces this bounce's shadow rays, adds what reaches each path (in a fixed order), sends
 // finished paths to their pixels and keeps the living ones with their next rays.
 void settle(const RayScene& scene, Scratch& s, const std::vector<RayHit>& next_rays, TileFilm& film, FrameStats& count) {
@@ -208,15 +254,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           const auto pk = static_cast<std::size_t>(p.pixel);
           if (p.sigma != glm::vec3(0.0f)) p.throughput *= glm::exp(-p.sigma * r.ray.tfar);  // Beer-Lambert inside a volume
           if (r.hit.geom_id == kNoHit) {
-            if (p.depth == 0) {  // a camera ray (maybe through thin glass): sky and sun disc
-              p.radiance += background_radiance(desc.sky, desc.sun, dir);
-            } else {
-              // The sky was also sampled by next-event estimation: MIS weight of the BSDF sample.
-              const float pdf_light = std::max(glm::dot(p.prev_normal, dir), 0.0f) / kPi;
-              const float w = power_heuristic(p.prev_pdf, pdf_light);
-              p.radiance += p.throughput * sky_radiance(desc.sky, desc.sun, dir) * w;
-            }
-            film.sum[pk] += p.radiance;
+            film.sum[pk] += p.radiance + escaped(desc, p, dir);
             continue;
           }
           const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled, pixel_size);
@@ -231,46 +269,15 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           const Bsdf bsdf(sp, -dir);
           const NextEventInputs in{desc, fc, nee_emitters, r.ray.time, {u(p, dim), u(p, dim + 1), u(p, dim + 2), u(p, dim + 3), u(p, dim + 8), u(p, dim + 9), u(p, dim + 10)}};
           next_event(in, sp, bsdf, p.throughput, static_cast<int>(i), s);
-          // Continue the path: a scattering event, or a straight pass through thin glass (which
-          // keeps the MIS state of the last scattering vertex: it is no event).
-          const bool glass = glass_weight(sp) > 0.0f;
-          bool alive = p.depth < max_bounces || (glass && bounce < max_bounces + kMaxPasses);
-          BsdfSample bs;
-          if (alive) {
-            bs = bsdf.sample(u(p, dim + 4), u(p, dim + 5), u(p, dim + 6));
-            const bool side_ok = bs.transmitted ? glm::dot(sp.ng, bs.wi) < 0.0f : glm::dot(sp.ng, bs.wi) > 0.0f;
-            alive = bs.pdf > 0.0f && side_ok && (bs.pass ? bounce < max_bounces + kMaxPasses : p.depth < max_bounces);
-          }
           Path q = p;
-          if (alive) {
-            q.throughput *= bs.weight;
-            if (!bs.pass && p.depth >= 3) {
-              const float survive = std::min(std::max({q.throughput.x, q.throughput.y, q.throughput.z}), 0.95f);
-              if (!(u(p, dim + 7) < survive)) alive = false;
-              else q.throughput /= survive;
-            }
-          }
-          // Pending shadow contributions refer to path i of this bounce; radiance is settled
-          // below, before paths are compacted.
-          if (alive) {
-            if (!bs.pass) {
-              q.prev_pdf = bs.pdf;
-              q.prev_normal = sp.ns;
-              ++q.depth;
-              if (bs.transmitted) q.sigma = sp.front ? absorption(*sp.material) : glm::vec3(0.0f);  // entering or leaving a volume
-            }
-            q.from_vertex = bs.pass ? p.from_vertex + r.ray.tfar : 0.0f;
-            q.travelled = p.travelled + r.ray.tfar;
-            RayHit nr{};
-            nr.ray.origin = bs.transmitted ? sp.origin_back : sp.origin;
-            nr.ray.time = r.ray.time;
-            nr.ray.direction = bs.wi;
-            nr.ray.tfar = kInf;
+          RayHit nr{};
+          if (extend(sp, bsdf, r, {bounce, max_bounces}, {u(p, dim + 4), u(p, dim + 5), u(p, dim + 6), u(p, dim + 7)}, q, nr)) {
             next_rays.push_back(nr);
             s.next.push_back(q);
           } else {
+            // Finished: its radiance goes to the pixel once this bounce's NEE is settled.
             s.next.push_back(q);
-            s.next.back().pixel = -1 - p.pixel;  // finished: radiance goes to the pixel after NEE
+            s.next.back().pixel = -1 - p.pixel;
             next_rays.push_back(RayHit{});
           }
         }
