@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <fstream>
 #include <numbers>
@@ -376,6 +377,12 @@ animation::UpSpec parse_up(const JsonObject& o, const animation::TimingSpec& tim
   return u;
 }
 
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 // A number or [[t, value], ...] keys, each passing `check`: keys (one key for a number).
 std::vector<glm::dvec2> value_or_keys(const JsonObject& o, const std::string& key, const std::string& unit,
                                       const std::function<std::string(double)>& check) {
@@ -389,14 +396,18 @@ std::vector<glm::dvec2> value_or_keys(const JsonObject& o, const std::string& ke
 // sensor height and focal length (the latter sets the rig's fov, so fov_y must be absent).
 void parse_lens(const JsonObject& o, animation::RigSpec& r, bool has_fov) {
   animation::LensSpec& l = r.lens;
-  auto positive = [](const char* what) {
-    return [what](double v) { return v > 0.0 ? std::string() : std::string("expected ") + what + " > 0"; };
+  // Ranges wide enough for any real or exaggerated lens, narrow enough that no ray overflows.
+  auto within = [](const char* what, double lo, double hi, bool lo_open) {
+    return [=](double v) {
+      const bool ok = (lo_open ? v > lo : v >= lo) && v <= hi;
+      return ok ? std::string() : std::string("expected ") + what + " in " + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]";
+    };
   };
   l.sensor_height_m = o.number("sensor_height_mm", 24.0) * 1e-3;
-  if (!(l.sensor_height_m > 0.0)) o.fail("sensor_height_mm", "expected the sensor height in millimetres, > 0");
+  if (!(l.sensor_height_m > 0.0 && l.sensor_height_m <= 10.0)) o.fail("sensor_height_mm", "expected the sensor height in millimetres, in (0, 10000]");
   if (o.has("focal_length_mm")) {
     if (has_fov) o.fail("focal_length_mm", "give 'camera.fov_y' or 'camera.lens.focal_length_mm', not both");
-    std::vector<glm::dvec2> keys = value_or_keys(o, "focal_length_mm", "millimetres", positive("a focal length in millimetres"));
+    std::vector<glm::dvec2> keys = value_or_keys(o, "focal_length_mm", "millimetres", within("a focal length in millimetres", 0.1, 1e5, false));
     for (glm::dvec2& k : keys) k.y = 2.0 * std::atan(0.5 * l.sensor_height_m / (k.y * 1e-3));
     if (keys.size() == 1) r.fov_y_rad = keys[0].y;
     else r.fov_keys = keys;
@@ -404,12 +415,10 @@ void parse_lens(const JsonObject& o, animation::RigSpec& r, bool has_fov) {
   if (o.has("aperture_radius") && o.has("aperture_f_stop")) o.fail("aperture_f_stop", "give 'aperture_radius' or 'aperture_f_stop', not both");
   if (o.has("aperture_radius")) {
     l.aperture = animation::LensSpec::Aperture::kRadius;
-    l.aperture_keys = value_or_keys(o, "aperture_radius", "metres", [](double v) {
-      return v >= 0.0 ? std::string() : std::string("expected an aperture radius in metres >= 0");
-    });
+    l.aperture_keys = value_or_keys(o, "aperture_radius", "metres", within("an aperture radius in metres", 0.0, 1000.0, false));
   } else if (o.has("aperture_f_stop")) {
     l.aperture = animation::LensSpec::Aperture::kFStop;
-    l.aperture_keys = value_or_keys(o, "aperture_f_stop", "f-number", positive("an f-number"));
+    l.aperture_keys = value_or_keys(o, "aperture_f_stop", "f-number", within("an f-number", 0.05, 1e4, false));
   }
   const bool focus_mode = r.look.mode == animation::LookSpec::Mode::kFocus;
   if (o.has("focus_distance") && o.raw("focus_distance").is_string()) {
@@ -417,7 +426,7 @@ void parse_lens(const JsonObject& o, animation::RigSpec& r, bool has_fov) {
     if (!focus_mode) o.fail("focus_distance", "\"target\" focuses on camera.look.target: it needs \"look\": {\"mode\": \"focus\"}");
     l.focus_on_target = true;
   } else if (o.has("focus_distance")) {
-    l.focus_keys = value_or_keys(o, "focus_distance", "metres", positive("a focus distance in metres"));
+    l.focus_keys = value_or_keys(o, "focus_distance", "metres", within("a focus distance in metres", 0.0, 1e9, true));
   } else if (l.aperture != animation::LensSpec::Aperture::kNone) {
     if (!focus_mode) o.fail("focus_distance", "an aperture needs a focus distance: metres, [[t, metres], ...] keys, or \"target\" with look mode focus");
     l.focus_on_target = true;  // default with a focus target: autofocus on it

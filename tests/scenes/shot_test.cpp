@@ -424,6 +424,10 @@ TEST(Shot, LensRulesNameTheOffendingKey) {
   EXPECT_EQ(error_of(with_lens(R"({"aperture_radius": 0.1, "focus_distance": "near"})")).where(), "/camera/lens/focus_distance");
   EXPECT_EQ(error_of(with_lens(R"({"focal_length_mm": 35})")).where(), "/camera/lens/focal_length_mm");  // and fov_y
   EXPECT_EQ(error_of(with_lens(R"({"aperture_radius": 0.1, "focus": 3})")).where(), "/camera/lens/focus");
+  // Extremes that would overflow a ray: a 1e6 m aperture, f/0.001, a 1e12 m focus distance.
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_radius": 1e6, "focus_distance": 3})")).where(), "/camera/lens/aperture_radius");
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_f_stop": 0.001, "focus_distance": 3})")).where(), "/camera/lens/aperture_f_stop");
+  EXPECT_EQ(error_of(with_lens(R"({"aperture_f_stop": 2, "focus_distance": [[0, 3], [1, 1e12]]})")).where(), "/camera/lens/focus_distance/1/1");
   const std::string tangent = with(R"({ "mode": "focus", "target": [0, 1, 0] })", R"({ "mode": "tangent" })");
   auto in_tangent = [&](const std::string& lens) {
     std::string s = tangent;
