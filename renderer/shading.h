@@ -43,7 +43,7 @@
 namespace renderer {
 
 struct SurfacePoint {
-  glm::vec3 p{0.0f};       // hit position
+  glm::vec3 p{0.0f};       // hit position (triangles: from the barycentrics of the world-space vertices)
   glm::vec3 ng{0.0f};      // unit geometric normal facing the incoming ray
   glm::vec3 ns{0.0f};      // unit shading normal, same side as ng
   glm::vec3 origin{0.0f};  // p offset along ng: start of rays leaving on the incoming side
