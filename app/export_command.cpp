@@ -40,6 +40,11 @@ int run_export(const ExportOptions& opt) {
       samples.orientations.push_back(p.orientation);
     }
   }
+  // glTF cameras are pinholes with no shutter: say what the file leaves out.
+  if (shot.camera.lens.aperture != animation::LensSpec::Aperture::kNone) {
+    std::fprintf(stderr, "flythrough: warning: camera.lens is not exported (glTF cameras have no aperture or focus): the file's camera is a pinhole\n");
+  }
+  if (shot.motion_blur()) std::fprintf(stderr, "flythrough: warning: output.shutter is not exported (glTF has no motion blur)\n");
   scenes::write_gltf(opt.out, desc, cam, opt.animation ? &samples : nullptr);
   std::printf("flythrough: wrote %s (scene at t = %.6g s, %zu triangles, camera %s%s)\n", opt.out.string().c_str(), opt.time,
               desc.triangle_count(), pose.ortho_height > 0.0 ? "orthographic" : "perspective",

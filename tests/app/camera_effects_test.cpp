@@ -88,6 +88,17 @@ TEST_F(CameraEffects, ALensChangesThePictureAndVerifiesExactly) {
   EXPECT_EQ(v.code, 0) << v.out << v.err;
 }
 
+TEST_F(CameraEffects, ExportSaysItLeavesTheLensAndShutterOut) {
+  const std::string lens = std::string(kFast) + R"(, "look": {"mode": "focus", "target": [0, 0, 0]}, "lens": {"aperture_radius": 0.05})";
+  const cli_support::Result r = CliTest::run("export " + shot("ex", lens, R"("shutter": [-0.25, 0.25])").string() + " --out ex.glb");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("camera.lens is not exported"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("output.shutter is not exported"), std::string::npos) << r.err;
+  const cli_support::Result plain = CliTest::run("export " + shot("ex0", kFast, R"("shutter": 0)").string() + " --out ex0.glb");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_EQ(plain.err.find("not exported"), std::string::npos) << plain.err;
+}
+
 TEST_F(CameraEffects, BadShutterAndLensValuesNameTheirJsonPath) {
   struct Case {
     std::string camera, output, where;
