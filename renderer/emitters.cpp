@@ -8,8 +8,6 @@
 namespace renderer {
 namespace {
 
-float luminance(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
-
 const Material* material_of(const SceneDesc& desc, const Mesh& mesh) {
   return mesh.material < desc.materials.size() ? &desc.materials[mesh.material] : nullptr;
 }
@@ -31,26 +29,25 @@ Emitters::Emitters(const SceneDesc& desc) : desc_(desc), density_(desc.materials
   std::vector<float> weight(desc.materials.size());
   for (std::size_t i = 0; i < desc.materials.size(); ++i) weight[i] = weight_per_area(desc.materials[i]);
   double total = 0.0;
-  auto add = [&](std::uint32_t mesh, std::uint32_t instance, const glm::mat4* to_world) {
+  auto add = [&](std::uint32_t mesh, std::uint32_t instance) {
     const Mesh& m = desc.meshes[mesh];
     if (m.kind != Mesh::Kind::kTriangles || !material_of(desc, m) || !(weight[m.material] > 0.0f)) return;
     for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
-      const glm::uvec3 tri = m.triangles[t];
-      glm::vec3 v[3] = {m.positions[tri.x], m.positions[tri.y], m.positions[tri.z]};
-      if (to_world) for (glm::vec3& p : v) p = glm::vec3(*to_world * glm::vec4(p, 1.0f));
+      const Tri tri{mesh, t, instance};
+      glm::vec3 v[3];
+      vertices(tri, nullptr, v);
       const double area = 0.5 * glm::length(glm::dvec3(glm::cross(v[1] - v[0], v[2] - v[0])));
       if (!(area > 0.0) || !std::isfinite(area)) continue;
       total += area * weight[m.material];
-      tris_.push_back({mesh, t, instance});
+      tris_.push_back(tri);
       cdf_.push_back(total);
     }
   };
   for (std::uint32_t i = 0; i < desc.meshes.size(); ++i) {
-    if (!desc.meshes[i].prototype) add(i, kNoHit, nullptr);
+    if (!desc.meshes[i].prototype) add(i, kNoHit);
   }
   for (std::uint32_t k = 0; k < desc.instances.size(); ++k) {
-    const Instance& inst = desc.instances[k];
-    if (inst.mesh < desc.meshes.size()) add(inst.mesh, k, &inst.transform);
+    if (desc.instances[k].mesh < desc.meshes.size()) add(desc.instances[k].mesh, k);
   }
   if (!(total > 0.0) || !std::isfinite(total)) {
     tris_.clear();
@@ -60,6 +57,17 @@ Emitters::Emitters(const SceneDesc& desc) : desc_(desc), density_(desc.materials
   for (std::size_t i = 0; i < weight.size(); ++i) density_[i] = static_cast<float>(weight[i] / total);
 }
 
+void Emitters::vertices(const Tri& t, const float* time, glm::vec3 v[3]) const {
+  const Mesh& m = desc_.meshes[t.mesh];
+  const glm::uvec3 tri = m.triangles[t.prim];
+  const std::uint32_t idx[3] = {tri.x, tri.y, tri.z};
+  for (int k = 0; k < 3; ++k) v[k] = time ? mesh_position(m, idx[k], *time) : m.positions[idx[k]];
+  if (t.instance == kNoHit) return;
+  const Instance& inst = desc_.instances[t.instance];
+  const glm::mat4 to_world = time ? instance_transform(inst, *time) : inst.transform;
+  for (int k = 0; k < 3; ++k) v[k] = glm::vec3(to_world * glm::vec4(v[k], 1.0f));
+}
+
 EmitterSample Emitters::sample(const glm::vec3& from, float time, float u_select, float u1, float u2) const {
   EmitterSample out;
   if (tris_.empty()) return out;
@@ -67,15 +75,10 @@ EmitterSample Emitters::sample(const glm::vec3& from, float time, float u_select
   const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), target);
   const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(it - cdf_.begin()), tris_.size() - 1);
   const Tri& t = tris_[i];
-  const Mesh& m = desc_.meshes[t.mesh];
-  const glm::uvec3 tri = m.triangles[t.prim];
   // The triangle at the ray's time (motion blur); its probability is that of the frame time.
-  glm::vec3 v[3] = {mesh_position(m, tri.x, time), mesh_position(m, tri.y, time), mesh_position(m, tri.z, time)};
+  glm::vec3 v[3];
+  vertices(t, &time, v);
   const bool instanced = t.instance != kNoHit;
-  if (instanced) {
-    const glm::mat4 to_world = instance_transform(desc_.instances[t.instance], time);
-    for (glm::vec3& p : v) p = glm::vec3(to_world * glm::vec4(p, 1.0f));
-  }
   const double pmf = (cdf_[i] - (i > 0 ? cdf_[i - 1] : 0.0)) / cdf_.back();
   const float su = std::sqrt(u1), b1 = 1.0f - su, b2 = u2 * su, b0 = 1.0f - b1 - b2;
   const glm::vec3 q = b0 * v[0] + b1 * v[1] + b2 * v[2];

@@ -55,6 +55,8 @@ class Emitters {
     std::uint32_t instance = kNoHit;  // index into desc.instances, or kNoHit for a drawn mesh
   };
   float weight_per_area(const Material& m) const;
+  // A triangle's world-space vertices at ray time *time, or in the frame-time state (null).
+  void vertices(const Tri& t, const float* time, glm::vec3 v[3]) const;
   const SceneDesc& desc_;
   std::vector<Tri> tris_;
   std::vector<double> cdf_;                // inclusive running power, cdf_.back() = total

@@ -113,71 +113,54 @@ struct DirectFrame {
   const Emitters* emitters;  // null: no emissive triangles to sample
 };
 
-// The sun, punctual-light and sky rays of one shaded hit (its Shade counts them).
+// The sun, punctual-light, emitter and sky rays of one shaded hit (its Shade counts them).
 void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, std::uint32_t upx, std::uint32_t upy, std::uint32_t si,
                       Scratch& s, Shade& sh) {
-  const SceneDesc& desc = ctx.desc;
   const RenderSettings& settings = ctx.settings;
-  const int sky_n = ctx.sky_n;
   const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin_shadow;
-  const glm::vec3 sun_dir = ctx.c.sun_dir;
-  const float sun_cos_max = ctx.c.sun_cos_max;
-  const bool sun_on = ctx.c.sun_on;
-      const glm::vec3 l = cone_direction(sun_dir, sun_cos_max, sample_value(settings.frame, upx, upy, si, kDimSun),
-                                         sample_value(settings.frame, upx, upy, si, kDimSun + 1));
-      sh.sun_cos = sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
-      // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
-      const bool lifted = sp.origin_shadow != sp.origin;
-      if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
-      Ray shadow;
-      shadow.origin = o;
-      shadow.time = time;
-      shadow.direction = l;
-      shadow.tnear = 0.0f;
-      shadow.tfar = sh.sun_cos > 0.0f ? kInf : -kInf;  // -inf: counted as occluded, never traced
-      if (sh.sun_cos > 0.0f) s.shadow.push_back(shadow);
-      for (const Light& light : desc.lights) {
-        glm::vec3 to_light, e;
-        float tfar;
-        if (!light_incidence(light, o, to_light, tfar, e)) continue;
-        const float cos_l = glm::dot(ns, to_light);
-        if (!(cos_l > 0.0f) || (glm::dot(ng, to_light) <= 0.0f && !lifted)) continue;
-        Ray ray;
-        ray.origin = o;
-        ray.time = time;
-        ray.direction = to_light;
-        ray.tfar = tfar;
-        s.light.push_back(ray);
-        s.light_value.push_back(e * (cos_l / kPi));
-        ++sh.lights;
-      }
-      if (ctx.emitters) {
-        auto u = [&](std::uint32_t dim) { return sample_value(settings.frame, upx, upy, si, dim); };
-        const EmitterSample e = ctx.emitters->sample(o, time, u(kDimEmitter + 2), u(kDimEmitter), u(kDimEmitter + 1));
-        const float cos_l = glm::dot(ns, e.wi);
-        if (e.pdf > 0.0f && cos_l > 0.0f && (glm::dot(ng, e.wi) > 0.0f || lifted) && e.radiance != glm::vec3(0.0f)) {
-          Ray ray;
-          ray.origin = o;
-          ray.time = time;
-          ray.direction = e.wi;
-          ray.tfar = e.tfar;
-          s.light.push_back(ray);
-          s.light_value.push_back(e.radiance * (cos_l / (kPi * e.pdf)));
-          ++sh.lights;
-        }
-      }
-      for (int j = 0; j < sky_n; ++j) {
-        // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
-        const auto index = si * static_cast<std::uint32_t>(sky_n) + static_cast<std::uint32_t>(j);
-        Ray sky;
-        sky.origin = o;
-        sky.time = time;
-        sky.direction = cosine_direction(ns, sample_value(settings.frame, upx, upy, index, kDimSky),
-                                         sample_value(settings.frame, upx, upy, index, kDimSky + 1));
-        // Directions below the geometric surface cannot see the sky.
-        sky.tfar = glm::dot(sky.direction, ng) > 0.0f || lifted ? kInf : -kInf;
-        s.sky.push_back(sky);
-      }
+  auto u = [&](std::uint32_t index, std::uint32_t dim) { return sample_value(settings.frame, upx, upy, index, dim); };
+  auto ray_to = [&](const glm::vec3& dir, float tfar) {
+    Ray r;
+    r.origin = o;
+    r.time = time;
+    r.direction = dir;
+    r.tfar = tfar;
+    return r;
+  };
+  // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
+  const bool lifted = sp.origin_shadow != sp.origin;
+  const glm::vec3 l = cone_direction(ctx.c.sun_dir, ctx.c.sun_cos_max, u(si, kDimSun), u(si, kDimSun + 1));
+  sh.sun_cos = ctx.c.sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
+  if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
+  if (sh.sun_cos > 0.0f) s.shadow.push_back(ray_to(l, kInf));
+  // Punctual lights and a point on an emissive triangle: light rays with what each brings.
+  auto light_ray = [&](const glm::vec3& dir, float tfar, const glm::vec3& value) {
+    s.light.push_back(ray_to(dir, tfar));
+    s.light_value.push_back(value);
+    ++sh.lights;
+  };
+  for (const Light& light : ctx.desc.lights) {
+    glm::vec3 to_light, e;
+    float tfar;
+    if (!light_incidence(light, o, to_light, tfar, e)) continue;
+    const float cos_l = glm::dot(ns, to_light);
+    if (!(cos_l > 0.0f) || (glm::dot(ng, to_light) <= 0.0f && !lifted)) continue;
+    light_ray(to_light, tfar, e * (cos_l / kPi));
+  }
+  if (ctx.emitters) {
+    const EmitterSample e = ctx.emitters->sample(o, time, u(si, kDimEmitter + 2), u(si, kDimEmitter), u(si, kDimEmitter + 1));
+    const float cos_l = glm::dot(ns, e.wi);
+    if (e.pdf > 0.0f && cos_l > 0.0f && (glm::dot(ng, e.wi) > 0.0f || lifted) && e.radiance != glm::vec3(0.0f)) {
+      light_ray(e.wi, e.tfar, e.radiance * (cos_l / (kPi * e.pdf)));
+    }
+  }
+  for (int j = 0; j < ctx.sky_n; ++j) {
+    // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
+    const auto index = si * static_cast<std::uint32_t>(ctx.sky_n) + static_cast<std::uint32_t>(j);
+    const glm::vec3 dir = cosine_direction(ns, u(index, kDimSky), u(index, kDimSky + 1));
+    // Directions below the geometric surface cannot see the sky.
+    s.sky.push_back(ray_to(dir, glm::dot(dir, ng) > 0.0f || lifted ? kInf : -kInf));
+  }
 }
 
 // Shadow rays (coherent: all towards the sun), sky rays (incoherent) and light rays; thin glass

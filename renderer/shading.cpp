@@ -21,7 +21,25 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
-float luminance(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+// The material a mesh names, or the default material for an index out of range.
+const Material& material_of(const SceneDesc& desc, const Mesh& mesh) {
+  static const Material kFallback;
+  return mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
+}
+
+// The mesh a hit is on, and its instance (null for a drawn mesh): instance hits report the
+// instance geometry in inst_id (RayScene's numbering).
+struct HitMesh {
+  const Mesh* mesh;
+  const Instance* inst;
+};
+HitMesh hit_mesh(const SceneDesc& desc, const RayHit& r) {
+  if (r.hit.inst_id != kNoHit && r.hit.inst_id >= desc.meshes.size()) {
+    const Instance* inst = &desc.instances[r.hit.inst_id - desc.meshes.size()];
+    return {&desc.meshes[inst->mesh], inst};
+  }
+  return {&desc.meshes[r.hit.geom_id], nullptr};
+}
 
 // pbrt's gamma(n) = n eps / (1 - n eps): the relative error bound of n rounded operations.
 constexpr float gamma_bound(int n) {
@@ -290,8 +308,7 @@ glm::vec3 pattern_albedo(const Material& m, const SurfacePoint& sp, float width,
 // A hit on points or lines: a ray-facing disc or ribbon, shaded by base colour x COLOR_0
 // (interpolated along a segment) and emission; no textures, no layers.
 SurfacePoint strand_at(const SceneDesc& desc, const Mesh& mesh, const RayHit& r, SurfacePoint sp) {
-  static const Material kFallback;
-  const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
+  const Material& mat = material_of(desc, mesh);
   const glm::vec3 dir = r.ray.direction;
   sp.p = r.ray.origin + r.ray.tfar * dir;
   sp.ng = sp.ns = sp.nc = -glm::normalize(dir);
@@ -526,19 +543,17 @@ class TriangleHit {
 }  // namespace
 
 SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angle, float distance_before, float pixel_size) {
-  static const Material kFallback;
   SurfacePoint sp;
   // Direct hit, or a hit on an instance of a prototype (object space -> world by its transform).
-  const bool instanced = r.hit.inst_id != kNoHit && r.hit.inst_id >= desc.meshes.size();
-  const Instance* inst = instanced ? &desc.instances[r.hit.inst_id - desc.meshes.size()] : nullptr;
-  const Mesh& mesh = instanced ? desc.meshes[inst->mesh] : desc.meshes[r.hit.geom_id];
+  const auto [mesh_ptr, inst] = hit_mesh(desc, r);
+  const Mesh& mesh = *mesh_ptr;
   sp.mesh = &mesh;
-  sp.object = instanced ? r.hit.inst_id : r.hit.geom_id;
+  sp.object = inst ? r.hit.inst_id : r.hit.geom_id;
   sp.p = r.ray.origin + r.ray.tfar * r.ray.direction;
   if (mesh.kind != Mesh::Kind::kTriangles) return strand_at(desc, mesh, r, sp);
   TriangleHit hit(desc, mesh, inst, r);
   hit.normals(sp);
-  const Material& mat = mesh.material < desc.materials.size() ? desc.materials[mesh.material] : kFallback;
+  const Material& mat = material_of(desc, mesh);
   take_factors(sp, mat);  // then textures multiply them
   sp.p = hit.point();
   set_origins(sp, hit.point_error());
@@ -575,9 +590,8 @@ Ray camera_ray(const Camera& camera, const RenderSettings& settings, std::uint32
 }
 
 glm::vec3 emitted_radiance(const SceneDesc& desc, const RayHit& r) {
-  const bool instanced = r.hit.inst_id != kNoHit && r.hit.inst_id >= desc.meshes.size();
-  const Instance* inst = instanced ? &desc.instances[r.hit.inst_id - desc.meshes.size()] : nullptr;
-  const Mesh& mesh = instanced ? desc.meshes[inst->mesh] : desc.meshes[r.hit.geom_id];
+  const auto [mesh_ptr, inst] = hit_mesh(desc, r);
+  const Mesh& mesh = *mesh_ptr;
   if (mesh.kind != Mesh::Kind::kTriangles || mesh.material >= desc.materials.size()) return glm::vec3(0.0f);
   const Material& mat = desc.materials[mesh.material];
   SurfacePoint sp;

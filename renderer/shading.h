@@ -42,6 +42,9 @@
 
 namespace renderer {
 
+// Rec. 709 luminance of a linear colour (light selection, lobe probabilities).
+inline float luminance(const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+
 struct SurfacePoint {
   glm::vec3 p{0.0f};       // hit position (triangles: from the barycentrics of the world-space vertices)
   glm::vec3 ng{0.0f};      // unit geometric normal facing the incoming ray
