@@ -166,7 +166,7 @@ int run_compare(const CompareOptions& opt) {
   if (opt.frames) shot.output.frames = opt.frames;
   std::vector<scenes::FramingVariant> variants = scenes::parse_framing_list(opt.framing, shot);
   if (!loaded) load();
-  loaded->motion_steps = shot.motion_blur() ? shot.output.motion_steps : 1;
+  loaded->motion_steps = shot.geometry_steps();
   const renderer::SceneDesc& desc = *loaded;
   const bool need_centre = std::any_of(variants.begin(), variants.end(), [](const auto& v) { return v.needs_scene_centre; });
   if (need_centre) {

@@ -60,7 +60,7 @@ RenderJob prepare_job(const RenderOptions& opt) {
   }
   // After the fps override: an animated glTF camera is sampled at the frame times.
   if (!(opt.shot && scenes::is_gltf_file(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
-  job.desc.motion_steps = shot.motion_blur() ? shot.output.motion_steps : 1;
+  job.desc.motion_steps = shot.geometry_steps();
   job.hash = shot_hash(job.source, shot);
   return job;
 }

@@ -6,13 +6,6 @@
 #include <cmath>
 
 namespace renderer {
-namespace {
-
-const Material* material_of(const SceneDesc& desc, const Mesh& mesh) {
-  return mesh.material < desc.materials.size() ? &desc.materials[mesh.material] : nullptr;
-}
-
-}  // namespace
 
 float Emitters::weight_per_area(const Material& m) const {
   float w = luminance(m.emissive);
@@ -31,7 +24,7 @@ Emitters::Emitters(const SceneDesc& desc) : desc_(desc), density_(desc.materials
   double total = 0.0;
   auto add = [&](std::uint32_t mesh, std::uint32_t instance) {
     const Mesh& m = desc.meshes[mesh];
-    if (m.kind != Mesh::Kind::kTriangles || !material_of(desc, m) || !(weight[m.material] > 0.0f)) return;
+    if (m.kind != Mesh::Kind::kTriangles || m.material >= weight.size() || !(weight[m.material] > 0.0f)) return;
     for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
       const Tri tri{mesh, t, instance};
       glm::vec3 v[3];

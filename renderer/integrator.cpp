@@ -211,7 +211,8 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   const int spp = std::max(settings.spp, 1);
   const int sky_n = std::max(settings.sky_samples, 0);
   const FrameConstants fc = frame_constants(desc, camera);
-  const auto& [sun_dir, sun_cos_max, sun_on, forward, pixel_angle, pixel_size] = fc;
+  const glm::vec3 forward = fc.forward;
+  const float pixel_angle = fc.pixel_angle, pixel_size = fc.pixel_size;
   std::optional<Emitters> emitters;
   if (settings.sample_emitters && settings.integrator == Integrator::kDirect) emitters.emplace(desc);
   const DirectFrame ctx{desc, settings, fc, sky_n, emitters && !emitters->empty() ? &*emitters : nullptr};

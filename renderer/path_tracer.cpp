@@ -63,7 +63,7 @@ struct Scratch {
 struct NextEventInputs {
   const SceneDesc& desc;
   const FrameConstants& fc;
-  const Emitters* emitters;  // null: emissive meshes light only through BSDF sampling
+  const Emitters* emitters;  // null (also when there are none): emissive meshes light only through BSDF sampling
   float time;                // the path's ray time (motion blur)
   std::array<float, 7> u;
 };
@@ -107,7 +107,7 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
     float tfar;
     if (light_incidence(light, sp.origin_shadow, wi, tfar, e)) shadow_ray(wi, tfar, throughput * bsdf.eval(wi) * e);
   }
-  if (in.emitters && !in.emitters->empty()) {
+  if (in.emitters) {
     const EmitterSample e = in.emitters->sample(sp.origin_shadow, in.time, u[6], u[4], u[5]);
     if (e.pdf > 0.0f) {
       const float w = power_heuristic(e.pdf, bsdf.pdf(e.wi));

@@ -97,6 +97,23 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// An instance's transform to Embree: one per time step (motion blur), else the one.
+void upload_transforms(RTCGeometry g, const Instance& inst) {
+  if (inst.step_transforms.empty()) {
+    rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
+    return;
+  }
+  for (std::size_t step = 0; step < inst.step_transforms.size(); ++step) {
+    rtcSetGeometryTransform(g, static_cast<unsigned>(step), RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.step_transforms[step][0][0]);
+  }
+}
+
+// Pending indices in increasing order, each once.
+void sort_unique(std::vector<std::size_t>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
 }  // namespace
 
 // Points and lines: Embree geometries whose radii follow the camera (RayScene::face).
@@ -110,7 +127,7 @@ struct Strand {
 struct RayScene::Impl {
   std::vector<AlphaData> alpha;  // per mesh that needs an alpha filter (stable addresses)
   std::vector<Strand> strands;
-  std::optional<std::array<float, 9>> faced;  // the camera the strands were last sized for
+  std::optional<std::array<float, 5>> faced;  // the camera the strands were last sized for
   std::vector<RTCScene> prototypes;  // per mesh: its own scene when it is a prototype
   bool two_level = false;
   // Per mesh: its geometry and vertex buffer (dynamic meshes), the reference positions of the
@@ -251,12 +268,8 @@ RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
     if (inst.dynamic && desc_.motion_steps > 1) {
       rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(desc_.motion_steps));
       desc_.instances[k].step_transforms.assign(static_cast<std::size_t>(desc_.motion_steps), inst.transform);
-      for (int step = 0; step < desc_.motion_steps; ++step) {
-        rtcSetGeometryTransform(g, static_cast<unsigned>(step), RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
-      }
-    } else {
-      rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
     }
+    upload_transforms(g, inst);
     rtcCommitGeometry(g);
     rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(desc_.meshes.size() + k));
     rtcReleaseGeometry(g);
@@ -320,7 +333,7 @@ void RayScene::add_strand(std::size_t i) {
 bool RayScene::face(const Camera& camera) const {
   if (impl_->strands.empty()) return false;
   const glm::vec3 eye(camera.position());
-  const std::array<float, 9> key = {eye.x, eye.y, eye.z, camera.pixel_angle(), camera.pixel_size(), 0, 0, 0, 0};
+  const std::array<float, 5> key = {eye.x, eye.y, eye.z, camera.pixel_angle(), camera.pixel_size()};
   std::lock_guard lock(impl_->mutex);
   if (impl_->faced == key) return false;
   for (Strand& st : impl_->strands) {
@@ -369,7 +382,8 @@ void RayScene::set_mesh_vertices(std::size_t mesh, std::span<const glm::vec3> po
   std::copy(positions.begin(), positions.end(), m.positions.begin());
   if (!normals.empty()) m.normals.assign(normals.begin(), normals.end());
   if (!tangents.empty()) m.tangents.assign(tangents.begin(), tangents.end());
-  impl_->pending_meshes.push_back(mesh);
+  // Motion-blurred meshes reach Embree through their time steps (set_mesh_motion).
+  if (impl_->step_buffers[mesh].empty()) impl_->pending_meshes.push_back(mesh);
 }
 
 void RayScene::set_instance_motion(std::size_t instance, std::span<const glm::mat4> steps) {
@@ -411,11 +425,9 @@ void RayScene::set_lights(const std::vector<Light>& lights) {
 UpdateStats RayScene::commit() {
   const auto t0 = std::chrono::steady_clock::now();
   UpdateStats stats;
-  std::sort(impl_->pending_meshes.begin(), impl_->pending_meshes.end());
-  impl_->pending_meshes.erase(std::unique(impl_->pending_meshes.begin(), impl_->pending_meshes.end()), impl_->pending_meshes.end());
+  sort_unique(impl_->pending_meshes);
   for (std::size_t i : impl_->pending_meshes) {
     const Mesh& m = desc_.meshes[i];
-    if (!impl_->step_buffers[i].empty()) continue;  // motion blur: the time steps are what Embree sees
     RTCGeometry g = impl_->geometries[i];
     std::memcpy(impl_->vertex_buffers[i], m.positions.data(), m.positions.size() * sizeof(glm::vec3));
     rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
@@ -448,18 +460,10 @@ UpdateStats RayScene::commit() {
     impl_->check(("update of mesh '" + m.name + "'").c_str());
   }
   commit_motion(stats);
-  std::sort(impl_->pending_instances.begin(), impl_->pending_instances.end());
-  impl_->pending_instances.erase(std::unique(impl_->pending_instances.begin(), impl_->pending_instances.end()), impl_->pending_instances.end());
+  sort_unique(impl_->pending_instances);
   for (std::size_t k : impl_->pending_instances) {
     RTCGeometry g = rtcGetGeometry(impl_->scene, static_cast<unsigned>(desc_.meshes.size() + k));
-    const Instance& inst = desc_.instances[k];
-    if (inst.step_transforms.empty()) {
-      rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.transform[0][0]);
-    } else {
-      for (std::size_t step = 0; step < inst.step_transforms.size(); ++step) {
-        rtcSetGeometryTransform(g, static_cast<unsigned>(step), RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &inst.step_transforms[step][0][0]);
-      }
-    }
+    upload_transforms(g, desc_.instances[k]);
     rtcCommitGeometry(g);
   }
   stats.instances = impl_->pending_instances.size();
@@ -479,8 +483,7 @@ UpdateStats RayScene::commit() {
 // Uploads the time steps of motion-blurred meshes; each is rebuilt (Embree's refit does not
 // cover multi-segment motion).
 void RayScene::commit_motion(UpdateStats& stats) {
-  std::sort(impl_->pending_motion.begin(), impl_->pending_motion.end());
-  impl_->pending_motion.erase(std::unique(impl_->pending_motion.begin(), impl_->pending_motion.end()), impl_->pending_motion.end());
+  sort_unique(impl_->pending_motion);
   for (std::size_t i : impl_->pending_motion) {
     const Mesh& m = desc_.meshes[i];
     RTCGeometry g = impl_->geometries[i];

@@ -339,7 +339,8 @@ class TriangleHit {
     if (inst) xform_ = instance_transform(*inst, time_);
     v0_ = world_point(local(tri_.x));
     e1_ = world_point(local(tri_.y)) - v0_, e2_ = world_point(local(tri_.z)) - v0_;
-    normal_matrix_ = inst ? glm::transpose(glm::inverse(glm::mat3(xform_))) : glm::mat3(1.0f);
+    // Vertex normals (the only users of the normal matrix) go to world space by the inverse transpose.
+    if (inst && !mesh.normals.empty()) normal_matrix_ = glm::transpose(glm::inverse(glm::mat3(xform_)));
   }
 
   // Geometric normal (from the world-space triangle, facing the ray), front side, shading normal.
@@ -421,7 +422,7 @@ class TriangleHit {
     major_st_ = glm::vec2(g22 * ae1 - g12 * ae2, g11 * ae2 - g12 * ae1) / gdet;
     taps_ = std::min(static_cast<int>(std::ceil(ratio)), kMaxTaps);
     tap_widen_ = ratio / static_cast<float>(taps_);  // taps further apart than the minor width
-    return glm::normalize(along) * (width * ratio);
+    return a;
   }
 
   // A texture reference filtered over the footprint; its uv edge vectors in *duv1 / *duv2.

@@ -377,9 +377,11 @@ renderer::Mesh strand_mesh(const Reader& r, const tinygltf::Primitive& prim, int
   std::vector<glm::vec4> colors;
   if (const auto c_it = prim.attributes.find("COLOR_0"); c_it != prim.attributes.end()) colors = read_colors(r, c_it->second, nv, pwhere, file);
   // Points: the indexed vertices, in order. Lines: pairs, a strip, or a closed loop.
-  for (std::uint32_t v : (mode == TINYGLTF_MODE_POINTS ? idx : std::vector<std::uint32_t>{})) {
-    m.positions.push_back(glm::vec3(world * glm::dvec4(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2], 1.0)));
-    if (!colors.empty()) m.colors.push_back(colors[v]);
+  if (mode == TINYGLTF_MODE_POINTS) {
+    for (std::uint32_t v : idx) {
+      m.positions.push_back(glm::vec3(world * glm::dvec4(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2], 1.0)));
+      if (!colors.empty()) m.colors.push_back(colors[v]);
+    }
   }
   if (mode != TINYGLTF_MODE_POINTS) {
     for (std::size_t k = 0; k < nv; ++k) m.positions.push_back(glm::vec3(world * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0)));

@@ -545,7 +545,7 @@ int Shot::frame_count() const {
 std::vector<double> Shot::step_times(int frame) const {
   std::vector<double> t;
   if (!motion_blur()) return t;
-  const int n = std::max(output.motion_steps, 2);
+  const int n = geometry_steps();
   for (int k = 0; k < n; ++k) t.push_back(shutter_time(frame, static_cast<double>(k) / (n - 1)));
   return t;
 }

@@ -140,6 +140,8 @@ struct Shot {
   // Time of frame f in seconds: f / fps.
   double frame_time(int frame) const { return frame / output.fps; }
   bool motion_blur() const { return output.shutter_close > output.shutter_open; }
+  // Embree time steps for moving geometry (renderer::SceneDesc::motion_steps): 1 without motion blur.
+  int geometry_steps() const { return motion_blur() ? output.motion_steps : 1; }
   // Time in seconds at shutter fraction s in [0, 1] of frame f (frame_time without motion blur).
   double shutter_time(int frame, double s) const {
     return (frame + output.shutter_open + s * (output.shutter_close - output.shutter_open)) / output.fps;
