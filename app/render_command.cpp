@@ -137,7 +137,7 @@ RenderRecipe recipe_of(const RenderJob& job, const fs::path& manifest_dir) {
 
 int run_render(const RenderOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  const RenderJob job = prepare_job(opt);
+  RenderJob job = prepare_job(opt);
   const scenes::Shot& shot = job.shot;
   const scenes::OutputSpec& out = shot.output;
 
@@ -169,7 +169,7 @@ int run_render(const RenderOptions& opt) {
   if (!opt.quiet) {
     const std::string scene_name = shot.scene.files.empty() ? shot.scene.builtin : shot.scene.files.front().path.filename().string();
     std::fprintf(stderr, "flythrough: %s, scene \"%s\" (%zu triangles) loaded and built in %.2f s; path %.2f m over %.2f s\n",
-                 shot.source.c_str(), scene_name.c_str(), job.desc.triangle_count(), build_s, renderer.rig().path_length(),
+                 shot.source.c_str(), scene_name.c_str(), renderer.desc().triangle_count(), build_s, renderer.rig().path_length(),
                  renderer.rig().duration());
   }
 

@@ -65,8 +65,8 @@ RenderJob prepare_job(const RenderOptions& opt) {
   return job;
 }
 
-FrameRenderer::FrameRenderer(const RenderJob& job, int threads, int tile_size)
-    : job_(job), scene_(job.desc, threads > 0 ? "threads=" + std::to_string(threads) : ""), rig_(job.shot.camera) {
+FrameRenderer::FrameRenderer(RenderJob& job, int threads, int tile_size)
+    : job_(job), scene_(std::move(job.desc), threads > 0 ? "threads=" + std::to_string(threads) : ""), rig_(job.shot.camera) {
   const scenes::OutputSpec& out = job.shot.output;
   settings_.integrator = integrator_of(out.integrator);
   settings_.spp = out.spp;

@@ -53,13 +53,16 @@ struct RenderedFrame {
 
 class FrameRenderer {
  public:
-  // threads: Embree build threads (0: all); the caller limits TBB's parallelism.
-  FrameRenderer(const RenderJob& job, int threads, int tile_size = renderer::kTileSize);
+  // threads: Embree build threads (0: all); the caller limits TBB's parallelism. Moves
+  // job.desc into its scene (no copy; job.desc is empty afterwards, see desc()); keeps a
+  // reference to the rest of `job`, which must outlive it.
+  FrameRenderer(RenderJob& job, int threads, int tile_size = renderer::kTileSize);
   // Brings the scene to the frame's time (animated scenes), then renders it. Not thread-safe.
   RenderedFrame render(int frame);
   // Writes the frame's EXR atomically (metadata: camera matrices, fps, frame number).
   void write(const RenderedFrame& frame, const std::filesystem::path& path) const;
   const animation::CameraRig& rig() const { return rig_; }
+  const renderer::SceneDesc& desc() const { return scene_.desc(); }
 
  private:
   const RenderJob& job_;

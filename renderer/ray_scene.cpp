@@ -179,8 +179,8 @@ struct RayScene::Impl {
   }
 };
 
-RayScene::RayScene(const SceneDesc& desc, const std::string& device_config)
-    : impl_(std::make_unique<Impl>()), desc_(desc) {
+RayScene::RayScene(SceneDesc desc, const std::string& device_config)
+    : impl_(std::make_unique<Impl>()), desc_(std::move(desc)) {
   impl_->device = rtcNewDevice(device_config.empty() ? nullptr : device_config.c_str());
   if (!impl_->device) {
     throw Error("rtcNewDevice(\"" + device_config + "\") failed: Embree error " +

@@ -84,8 +84,9 @@ class RayScene {
   // Meshes whose material uses alpha MASK or BLEND, or is single-sided, get intersection and
   // occlusion filter functions that skip transparent hits (see Material::Alpha; coverage
   // includes Mesh::colors' alpha) and back-face hits (Material::double_sided).
-  // `device_config` is passed to rtcNewDevice (e.g. "threads=1", "isa=sse4.2").
-  explicit RayScene(const SceneDesc& desc, const std::string& device_config = "");
+  // `device_config` is passed to rtcNewDevice (e.g. "threads=1", "isa=sse4.2"). The scene keeps
+  // its own SceneDesc: pass an rvalue to move one in instead of copying it.
+  explicit RayScene(SceneDesc desc, const std::string& device_config = "");
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;

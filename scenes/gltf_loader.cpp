@@ -408,7 +408,7 @@ void pose_skinned(renderer::Mesh& m, const GltfMotion::Skin& skin, const std::ve
 
 }  // namespace
 
-void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
+void append_scene(renderer::SceneDesc& desc, renderer::SceneDesc g) {
   const auto base = static_cast<std::uint32_t>(desc.materials.size());
   const auto mesh_base = static_cast<std::uint32_t>(desc.meshes.size());
   for (renderer::Instance i : g.instances) {
@@ -424,7 +424,7 @@ void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g) {
     }
     desc.materials.push_back(m);
   }
-  for (renderer::Mesh m : g.meshes) {
+  for (renderer::Mesh& m : g.meshes) {
     m.material += base;
     desc.meshes.push_back(std::move(m));
   }
@@ -470,8 +470,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   decompress_gltf(model, patch ? *patch : LoadPatch{}, name, out.warnings);
   const Reader r(model, name);
 
-  // Textures are built on first use, decoded as sRGB (colour) or linear (data), and shared.
+  // Textures are built on first use, decoded as sRGB (colour) or linear (data), and shared. The
+  // first texture of an image takes its decoded bytes over (no copy); a later one of the same
+  // image (other colour space or sampler) copies them from it.
   std::vector<int> texture_slot[2] = {std::vector<int>(model.textures.size(), -2), std::vector<int>(model.textures.size(), -2)};
+  std::vector<int> image_texture(model.images.size(), -1);
   auto texture = [&](int index, bool srgb) -> int {
     if (index < 0) return -1;
     if (static_cast<std::size_t>(index) >= model.textures.size()) {
@@ -487,8 +490,9 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       out.warnings.push_back(where + ": no image source; using the material's factor alone");
       return slot;
     }
-    const tinygltf::Image& img = model.images[static_cast<std::size_t>(t.source)];
-    if (img.image.empty() || img.width < 1 || img.height < 1 || img.bits != 8 || img.component < 1 || img.component > 4) {
+    tinygltf::Image& img = model.images[static_cast<std::size_t>(t.source)];
+    int& first = image_texture[static_cast<std::size_t>(t.source)];
+    if (first < 0 && (img.image.empty() || img.width < 1 || img.height < 1 || img.bits != 8 || img.component < 1 || img.component > 4)) {
       out.warnings.push_back("images[" + std::to_string(t.source) + "] (" + (img.uri.empty() ? img.name : img.uri) +
                              "): missing or undecodable; using the material's factor alone");
       return slot;
@@ -503,8 +507,19 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       ws = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapS);
       wt = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapT);
     }
-    out.desc.textures.push_back(renderer::Texture::from_8bit(img.width, img.height, img.component, img.image, srgb, ws, wt));
+    renderer::Texture tex;
+    if (first >= 0) {
+      const std::span<const std::uint8_t> held = out.desc.textures[static_cast<std::size_t>(first)].rgba8();
+      tex = renderer::Texture::from_rgba8(img.width, img.height, std::vector<std::uint8_t>(held.begin(), held.end()), srgb, ws, wt);
+    } else if (img.component == 4) {
+      tex = renderer::Texture::from_rgba8(img.width, img.height, std::move(img.image), srgb, ws, wt);
+    } else {
+      tex = renderer::Texture::from_8bit(img.width, img.height, img.component, img.image, srgb, ws, wt);
+      img.image = {};
+    }
+    out.desc.textures.push_back(std::move(tex));
     slot = static_cast<int>(out.desc.textures.size()) - 1;
+    if (first < 0) first = slot;
     return slot;
   };
   // A texture reference: image, uv set and KHR_texture_transform (uv' = T(offset) R(rotation)

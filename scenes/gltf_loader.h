@@ -107,7 +107,7 @@ inline bool is_gltf_file(const std::filesystem::path& file) {
   return ext == ".gltf" || ext == ".glb";
 }
 
-// Adds `g`'s meshes and materials to `desc` (material indices shifted).
-void append_scene(renderer::SceneDesc& desc, const renderer::SceneDesc& g);
+// Moves `g`'s meshes, instances, materials, textures and lights into `desc` (indices shifted).
+void append_scene(renderer::SceneDesc& desc, renderer::SceneDesc g);
 
 }  // namespace scenes

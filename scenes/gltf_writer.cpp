@@ -137,7 +137,10 @@ double linear_to_srgb(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * st
 
 // The texture's full-resolution texels as an 8-bit PNG file in memory.
 std::vector<unsigned char> encode_png(const renderer::Texture& t, bool srgb) {
-  const std::span<const glm::vec4> texels = t.texels();
+  std::vector<glm::vec4> texels;
+  texels.reserve(static_cast<std::size_t>(t.width()) * static_cast<std::size_t>(t.height()));
+  for (int y = 0; y < t.height(); ++y)
+    for (int x = 0; x < t.width(); ++x) texels.push_back(t.texel(x, y));
   bool opaque = true;
   for (const glm::vec4& c : texels) opaque = opaque && c.a >= 1.0f;
   const int channels = opaque ? 3 : 4;

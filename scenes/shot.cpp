@@ -688,7 +688,7 @@ renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* 
         for (glm::vec3& p : m.positions) p = glm::vec3(opt.transform * glm::dvec4(glm::dvec3(p), 1.0));
         for (glm::vec3& n : m.normals) n = glm::vec3(glm::normalize(nm * glm::dvec3(n)));
       }
-      append_scene(desc, b);
+      append_scene(desc, std::move(b));
       continue;
     }
     GltfScene g = load_gltf(f.path, opt);
@@ -696,7 +696,7 @@ renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* 
       animator->add_file(std::move(g.motion), g.cameras, static_cast<std::uint32_t>(desc.meshes.size()),
                          static_cast<std::uint32_t>(desc.instances.size()), static_cast<std::uint32_t>(desc.lights.size()));
     }
-    append_scene(desc, g.desc);
+    append_scene(desc, std::move(g.desc));
     if (cameras) cameras->insert(cameras->end(), g.cameras.begin(), g.cameras.end());
     if (warnings) {
       for (const std::string& w : g.warnings) warnings->push_back(f.path.string() + ": " + w);

@@ -204,11 +204,11 @@ TEST_F(GltfWriter, SmallSceneLoadsBackWithTheSameGeometryMaterialsLightsAndCamer
       ASSERT_EQ(tex.height(), 3);
       EXPECT_EQ(tex.wrap_s(), renderer::Wrap::kClamp);
       EXPECT_EQ(tex.wrap_t(), renderer::Wrap::kMirror);
-      const auto want = d.textures[0].texels();
-      const auto got = tex.texels();
+      const renderer::Texture& want = d.textures[0];
       // The occlusion image holds the same linear values, quantised linearly to 8 bits.
       const float tol = t == tm.base_color_map.texture ? 1e-6f : 0.5f / 255.0f + 1e-6f;
-      for (std::size_t k = 0; k < want.size(); ++k) EXPECT_LE(glm::length(got[k] - want[k]), tol * 2) << k;
+      for (int y = 0; y < want.height(); ++y)
+        for (int x = 0; x < want.width(); ++x) EXPECT_LE(glm::length(tex.texel(x, y) - want.texel(x, y)), tol * 2) << x << "," << y;
     }
     for (int c = 0; c < 3; ++c) {
       for (int r = 0; r < 3; ++r) EXPECT_NEAR(tm.base_color_map.transform[c][r], d.materials[2].base_color_map.transform[c][r], 1e-6);
@@ -464,10 +464,12 @@ TEST_F(GltfWriter, SampleModelRoundTripsThroughTheWriter) {
   EXPECT_LT(glm::length(back.bounds_max - duck.bounds_max), 1e-5);
   ASSERT_EQ(back.desc.textures.size(), duck.desc.textures.size());
   for (std::size_t t = 0; t < duck.desc.textures.size(); ++t) {
-    const auto a = duck.desc.textures[t].texels(), b = back.desc.textures[t].texels();
-    ASSERT_EQ(a.size(), b.size());
+    const renderer::Texture &a = duck.desc.textures[t], &b = back.desc.textures[t];
+    ASSERT_EQ(a.width(), b.width());
+    ASSERT_EQ(a.height(), b.height());
     std::size_t differ = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) differ += glm::length(a[k] - b[k]) > 1e-6f;
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x) differ += glm::length(a.texel(x, y) - b.texel(x, y)) > 1e-6f;
     EXPECT_EQ(differ, 0u) << "texture " << t;  // 8-bit sRGB in, 8-bit sRGB out: exact
   }
   for (std::size_t i = 0; i + 1 < duck.desc.materials.size(); ++i) {

@@ -107,11 +107,11 @@ TEST(PatternBake, GridUvsArePlanarAndTheTileKeepsThinLines) {
   EXPECT_EQ(tex.wrap_s(), renderer::Wrap::kRepeat);
   EXPECT_EQ(tex.wrap_t(), renderer::Wrap::kRepeat);
   const glm::vec3 line = scene.materials[0].secondary_color, asphalt = scene.materials[0].base_color;
-  EXPECT_EQ(glm::vec3(tex.texels()[0]), line);          // the lines run along the tile's edges
-  EXPECT_EQ(glm::vec3(tex.texels()[255]), line);
-  EXPECT_EQ(glm::vec3(tex.texels()[128 * 256]), line);
-  EXPECT_EQ(glm::vec3(tex.texels()[2 * 256 + 2]), asphalt);
-  EXPECT_EQ(glm::vec3(tex.texels()[128 * 256 + 128]), asphalt);
+  EXPECT_EQ(glm::vec3(tex.texel(0, 0)), line);          // the lines run along the tile's edges
+  EXPECT_EQ(glm::vec3(tex.texel(255, 0)), line);
+  EXPECT_EQ(glm::vec3(tex.texel(0, 128)), line);
+  EXPECT_EQ(glm::vec3(tex.texel(2, 2)), asphalt);
+  EXPECT_EQ(glm::vec3(tex.texel(128, 128)), asphalt);
   const pattern_check::Agreement r = pattern_check::compare(scene.materials[0], baked, tex, 0, 0.3f);
   EXPECT_EQ(r.mismatches, 0) << r.first_mismatch;
   EXPECT_GT(r.compared, r.samples / 2);
