@@ -12,7 +12,10 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <tiny_gltf.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -397,6 +400,44 @@ renderer::Mesh strand_mesh(const Reader& r, const tinygltf::Primitive& prim, int
   return m;
 }
 
+// Images are decoded after parsing, all at once in parallel: tinygltf hands each image's
+// encoded bytes to keep_encoded (its image loader), decode_images then runs tinygltf's own
+// decoder (stb_image, 8-bit RGBA) on each. A decoder failure is kept as the image's reason.
+struct EncodedImages {
+  struct Entry {
+    std::vector<unsigned char> bytes;
+    int width = 0, height = 0;  // what the file declares, 0: any
+  };
+  std::vector<Entry> images;  // by image index
+  std::vector<std::string> errors;
+};
+
+bool keep_encoded(tinygltf::Image*, const int index, std::string*, std::string*, int width, int height, const unsigned char* bytes,
+                  int size, void* user) {
+  auto& e = *static_cast<EncodedImages*>(user);
+  if (index < 0 || size < 0) return false;
+  if (e.images.size() <= static_cast<std::size_t>(index)) e.images.resize(static_cast<std::size_t>(index) + 1);
+  e.images[static_cast<std::size_t>(index)] = {std::vector<unsigned char>(bytes, bytes + size), width, height};
+  return true;
+}
+
+void decode_images(tinygltf::Model& model, EncodedImages& e) {
+  const std::size_t n = std::min(e.images.size(), model.images.size());
+  e.errors.assign(model.images.size(), "");
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    EncodedImages::Entry& in = e.images[i];
+    if (in.bytes.empty()) return;
+    std::string err, warn;
+    if (!tinygltf::LoadImageData(&model.images[i], static_cast<int>(i), &err, &warn, in.width, in.height, in.bytes.data(),
+                                 static_cast<int>(in.bytes.size()), nullptr)) {
+      model.images[i].image.clear();
+      while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+      e.errors[i] = err.empty() ? "the decoder failed" : err;
+    }
+    in.bytes = {};
+  });
+}
+
 // Poses a skinned mesh (object-space bind vertices in `m`) with joint matrices `matrices`.
 void pose_skinned(renderer::Mesh& m, const GltfMotion::Skin& skin, const std::vector<glm::dmat4>& matrices) {
   animation::SkinnedVertices v;
@@ -437,6 +478,7 @@ std::string lower_extension(const std::filesystem::path& file) {
 }
 
 GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
   const std::string name = file.string();
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
@@ -454,6 +496,9 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   const std::string base_dir = file.parent_path().string();
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   loader.SetStoreOriginalJSONForExtrasAndExtensions(true);  // compression extensions are re-read exactly
+  EncodedImages encoded;
+  loader.SetImageLoader(&keep_encoded, &encoded);
+  GltfScene out;
   if (bytes.size() >= (std::size_t{1} << 32)) throw InputError(name, "", "larger than 4 GiB");
   const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned int>(bytes.size()), base_dir)
                       : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base_dir);
@@ -464,7 +509,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   for (const std::string& req : model.extensionsRequired) {
     if (!extension_implemented(req)) throw InputError(name, "extensionsRequired", "unsupported required extension " + req);
   }
-  GltfScene out;
+  const auto t_parsed = std::chrono::steady_clock::now();
+  decode_images(model, encoded);
+  const auto t_decoded = std::chrono::steady_clock::now();
+  out.times.parse_s = std::chrono::duration<double>(t_parsed - t_start).count();
+  out.times.decode_s = std::chrono::duration<double>(t_decoded - t_parsed).count();
   out.warnings = coverage_warnings(model);
   // Draco primitives and meshopt views become plain accessors and views before anything is read.
   decompress_gltf(model, patch ? *patch : LoadPatch{}, name, out.warnings);
@@ -493,8 +542,9 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     tinygltf::Image& img = model.images[static_cast<std::size_t>(t.source)];
     int& first = image_texture[static_cast<std::size_t>(t.source)];
     if (first < 0 && (img.image.empty() || img.width < 1 || img.height < 1 || img.bits != 8 || img.component < 1 || img.component > 4)) {
-      out.warnings.push_back("images[" + std::to_string(t.source) + "] (" + (img.uri.empty() ? img.name : img.uri) +
-                             "): missing or undecodable; using the material's factor alone");
+      const std::string& why = encoded.errors[static_cast<std::size_t>(t.source)];
+      out.warnings.push_back("images[" + std::to_string(t.source) + "] (" + (img.uri.empty() ? img.name : img.uri) + "): " +
+                             (why.empty() ? "missing" : "undecodable (" + why + ")") + "; using the material's factor alone");
       return slot;
     }
     auto wrap = [](int mode) {
@@ -507,6 +557,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       ws = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapS);
       wt = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapT);
     }
+    const auto t0 = std::chrono::steady_clock::now();
     renderer::Texture tex;
     if (first >= 0) {
       const std::span<const std::uint8_t> held = out.desc.textures[static_cast<std::size_t>(first)].rgba8();
@@ -518,6 +569,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       img.image = {};
     }
     out.desc.textures.push_back(std::move(tex));
+    out.times.textures_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     slot = static_cast<int>(out.desc.textures.size()) - 1;
     if (first < 0) first = slot;
     return slot;
@@ -1027,6 +1079,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   // Each warning once per file, in first-seen order.
   std::set<std::string> seen;
   std::erase_if(out.warnings, [&](const std::string& w) { return !seen.insert(w).second; });
+  out.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;
 }
 

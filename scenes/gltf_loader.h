@@ -89,6 +89,14 @@ struct GltfCamera {
   double ymag = 1.0;           // orthographic half height
 };
 
+// Where load_gltf's time went, wall seconds (for start-up reports).
+struct GltfLoadTimes {
+  double parse_s = 0.0;     // reading the JSON, buffers and encoded images (tinygltf)
+  double decode_s = 0.0;    // decoding the images (PNG, JPEG: stb_image), all images in parallel
+  double textures_s = 0.0;  // building textures and their MIP levels
+  double total_s = 0.0;     // all of load_gltf, from the start of parsing (the above included)
+};
+
 struct GltfScene {
   renderer::SceneDesc desc;    // meshes and materials; the sun and sky are left at their defaults
   std::vector<GltfCamera> cameras;
@@ -96,6 +104,7 @@ struct GltfScene {
   std::vector<std::string> warnings;  // e.g. a missing texture image (the factor alone is used)
   glm::dvec3 bounds_min{0.0}, bounds_max{0.0};  // world-space bounds of all positions (at rest)
   GltfMotion motion;  // the selected animations and what they move (see gltf_motion.h)
+  GltfLoadTimes times{};
 };
 
 GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options = {});

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 namespace scenes {
@@ -191,9 +192,34 @@ TEST(GltfLoader, AMissingTextureIsAWarningAndFallsBackToTheFactor) {
   const GltfScene g = load_gltf(dir / "cube.gltf");  // the two PNGs are not there
   EXPECT_EQ(g.desc.triangle_count(), 12u);
   EXPECT_EQ(g.warnings.size(), 2u);
-  for (const auto& w : g.warnings) EXPECT_NE(w.find("missing or undecodable"), std::string::npos) << w;
+  for (const auto& w : g.warnings) EXPECT_NE(w.find("): missing; using the material's factor alone"), std::string::npos) << w;
   EXPECT_TRUE(g.desc.textures.empty());
   EXPECT_EQ(g.desc.materials[g.desc.meshes[0].material].base_color_map.texture, -1);
+  fs::remove_all(dir);
+}
+
+TEST(GltfLoader, AnUndecodableImageIsAWarningThatSaysWhy) {
+  // Images are decoded after parsing, in parallel; one whose bytes are not an image costs its
+  // texture (with the decoder's reason), not the model; the other image still decodes.
+  const fs::path dir = fs::temp_directory_path() / ("flythrough_badimg_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ifstream in(sample("AnimatedCube/AnimatedCube.gltf"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string png = "\"AnimatedCube_BaseColor.png\"";
+  text.replace(text.find(png), png.size(), "\"data:image/png;base64,bm90IGFuIGltYWdlIGF0IGFsbA==\"");
+  std::ofstream(dir / "cube.gltf") << text;
+  fs::copy_file(sample("AnimatedCube/AnimatedCube.bin"), dir / "AnimatedCube.bin", fs::copy_options::overwrite_existing);
+  fs::copy_file(sample("AnimatedCube/AnimatedCube_MetallicRoughness.png"), dir / "AnimatedCube_MetallicRoughness.png",
+                fs::copy_options::overwrite_existing);
+  const GltfScene g = load_gltf(dir / "cube.gltf");
+  ASSERT_EQ(g.warnings.size(), 1u);
+  EXPECT_NE(g.warnings[0].find("images[0]"), std::string::npos) << g.warnings[0];
+  EXPECT_NE(g.warnings[0].find("undecodable ("), std::string::npos) << g.warnings[0];
+  EXPECT_EQ(g.desc.textures.size(), 1u);  // the metallic-roughness image
+  EXPECT_EQ(g.desc.materials[g.desc.meshes[0].material].base_color_map.texture, -1);
+  EXPECT_GE(g.desc.materials[g.desc.meshes[0].material].metallic_roughness_map.texture, 0);
+  EXPECT_GE(g.times.decode_s, 0.0);
+  EXPECT_LE(g.times.parse_s + g.times.decode_s + g.times.textures_s, g.times.total_s);
   fs::remove_all(dir);
 }
 
