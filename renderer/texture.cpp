@@ -105,6 +105,7 @@ std::vector<glm::vec4> downsample(int w, int h, const Texel& texel) {
 }
 
 int wrap(int i, int n, Wrap w) {
+  if (i >= 0 && i < n) return i;  // the common case, for every mode
   switch (w) {
     case Wrap::kClamp: return std::clamp(i, 0, n - 1);
     case Wrap::kMirror: {
@@ -114,6 +115,7 @@ int wrap(int i, int n, Wrap w) {
     }
     case Wrap::kRepeat: break;
   }
+  if (i >= -n && i < 2 * n) return i < 0 ? i + n : i - n;  // one period off, as sample()'s coordinates are
   return ((i % n) + n) % n;
 }
 
@@ -239,8 +241,9 @@ glm::vec4 Texture::bilinear(const Level& l, const glm::vec2& uv) const {
   const float fx = std::floor(x), fy = std::floor(y);
   const float ax = x - fx, ay = y - fy;
   const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
-  auto at = [&](int i, int j) { return fetch(l, wrap(i, l.width, wrap_s_), wrap(j, l.height, wrap_t_)); };
-  return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) + ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
+  const int xa = wrap(x0, l.width, wrap_s_), xb = wrap(x0 + 1, l.width, wrap_s_);
+  const int ya = wrap(y0, l.height, wrap_t_), yb = wrap(y0 + 1, l.height, wrap_t_);
+  return (1 - ay) * ((1 - ax) * fetch(l, xa, ya) + ax * fetch(l, xb, ya)) + ay * ((1 - ax) * fetch(l, xa, yb) + ax * fetch(l, xb, yb));
 }
 
 glm::vec4 Texture::sample(const glm::vec2& uv_in, float lod) const {
