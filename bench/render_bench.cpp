@@ -15,6 +15,7 @@
 #include "renderer/integrator.h"
 #include "renderer/ray_scene.h"
 #include "renderer/sampler.h"
+#include "renderer/shading.h"
 #include "scenes/builtin_scenes.h"
 #include "scenes/gltf_loader.h"
 #include "scenes/shot.h"
@@ -44,6 +45,35 @@ double best_seconds(int repeats, const std::function<void()>& fn, const std::fun
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return best;
+}
+
+// One frame's work by ray class, from FrameStats' clocks: CPU seconds inside Embree against all
+// the tiles' work (the rest is shading, sampling and the film). The run with the best wall time
+// of `repeats` is reported.
+void print_breakdown(const char* label, const renderer::RayScene& scene, const renderer::Camera& cam, const renderer::RenderSettings& s,
+                     int repeats) {
+  renderer::FrameStats best;
+  double best_wall = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < repeats; ++i) {
+    renderer::FrameStats st;
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer::render_frame(scene, cam, s, &st);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (wall < best_wall) {
+      best_wall = wall;
+      best = st;
+    }
+  }
+  const double trace = best.trace_total();
+  std::printf("%-34s %7.3f s  inside Embree %5.1f%%  (shading+sampling+film)/trace %5.2f |", label, best_wall,
+              100.0 * trace / best.tile_s, (best.tile_s - trace) / trace);
+  static const char* names[] = {"camera", "bounce", "shadow", "sky"};
+  for (int c = 0; c < renderer::kRayClasses; ++c) {
+    if (best.class_rays[static_cast<std::size_t>(c)] == 0) continue;
+    std::printf(" %s %.1f Mrays/s/thread", names[c],
+                static_cast<double>(best.class_rays[static_cast<std::size_t>(c)]) / best.trace_s[static_cast<std::size_t>(c)] * 1e-6);
+  }
+  std::printf("\n");
 }
 
 }  // namespace
@@ -146,6 +176,48 @@ int main(int argc, char** argv) {
       },
       reset_shadow);
 
+  // Sky and bounce rays: from every camera hit, one cosine-weighted direction about the facing
+  // normal; sky rays as occlusion queries (what `direct` traces), bounce rays as closest hits
+  // (what `path` traces), both incoherent batches against one call per ray.
+  std::vector<std::vector<renderer::Ray>> sky(fresh.size());
+  std::vector<std::vector<renderer::RayHit>> bounce(fresh.size());
+  std::size_t n_sky = 0;
+  for (std::size_t t = 0; t < fresh.size(); ++t) {
+    for (std::size_t k = 0; k < fresh[t].size(); ++k) {
+      const renderer::RayHit& r = fresh[t][k];
+      if (r.hit.geom_id == renderer::kNoHit) continue;
+      glm::vec3 ng = glm::normalize(r.hit.ng);
+      if (glm::dot(ng, r.ray.direction) > 0.0f) ng = -ng;
+      renderer::Ray s;
+      s.origin = r.ray.origin + r.ray.tfar * r.ray.direction + ng * 1e-3f;
+      s.direction = renderer::cosine_direction(ng, renderer::sample_value(1, static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(k), 0, 0),
+                                               renderer::sample_value(1, static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(k), 0, 1));
+      s.tfar = std::numeric_limits<float>::infinity();
+      sky[t].push_back(s);
+      renderer::RayHit b;
+      b.ray = s;
+      bounce[t].push_back(b);
+    }
+    n_sky += sky[t].size();
+  }
+  auto sky_work = sky;
+  auto bounce_work = bounce;
+  const auto reset_sky = [&] { sky_work = sky; };
+  const auto reset_bounce = [&] { bounce_work = bounce; };
+  const double sky_single = best_seconds(
+      repeats, [&] { tbb::parallel_for(std::size_t{0}, sky_work.size(), [&](std::size_t t) { for (auto& r : sky_work[t]) scene.occluded1(r); }); },
+      reset_sky);
+  const double sky_batched = best_seconds(
+      repeats, [&] { tbb::parallel_for(std::size_t{0}, sky_work.size(), [&](std::size_t t) { scene.occluded(sky_work[t], false); }); },
+      reset_sky);
+  const double bounce_single = best_seconds(
+      repeats,
+      [&] { tbb::parallel_for(std::size_t{0}, bounce_work.size(), [&](std::size_t t) { for (auto& r : bounce_work[t]) scene.intersect1(r); }); },
+      reset_bounce);
+  const double bounce_batched = best_seconds(
+      repeats, [&] { tbb::parallel_for(std::size_t{0}, bounce_work.size(), [&](std::size_t t) { scene.intersect(bounce_work[t], false); }); },
+      reset_bounce);
+
   renderer::FrameStats stats;
   const renderer::RenderSettings settings{.spp = 4, .sky_samples = 4, .frame = static_cast<std::uint32_t>(frame)};
   const double full = best_seconds(std::max(1, repeats / 2), [&] { renderer::render_frame(scene, cam, settings, &stats); });
@@ -159,6 +231,12 @@ int main(int argc, char** argv) {
   std::printf("%-44s %10.1f %10s\n", "shadow rays, rtcOccluded1 per ray", static_cast<double>(n_shadow) / shadow_single * 1e-6, "1.00");
   std::printf("%-44s %10.1f %10.2f\n", "shadow rays, coherent rtcOccluded1M per tile",
               static_cast<double>(n_shadow) / shadow_batched * 1e-6, shadow_single / shadow_batched);
+  std::printf("%-44s %10.1f %10s\n", "sky rays, rtcOccluded1 per ray", static_cast<double>(n_sky) / sky_single * 1e-6, "1.00");
+  std::printf("%-44s %10.1f %10.2f\n", "sky rays, incoherent rtcOccluded1M per tile", static_cast<double>(n_sky) / sky_batched * 1e-6,
+              sky_single / sky_batched);
+  std::printf("%-44s %10.1f %10s\n", "bounce rays, rtcIntersect1 per ray", static_cast<double>(n_sky) / bounce_single * 1e-6, "1.00");
+  std::printf("%-44s %10.1f %10.2f\n", "bounce rays, incoherent rtcIntersect1M per tile",
+              static_cast<double>(n_sky) / bounce_batched * 1e-6, bounce_single / bounce_batched);
   std::printf("%-44s %10.1f %10.2f\n", "render_frame direct 4 spp x 4 sky, all rays",
               static_cast<double>(stats.total()) / full * 1e-6,
               (static_cast<double>(stats.total()) / full) / (n_rays / single));
@@ -166,6 +244,14 @@ int main(int argc, char** argv) {
               static_cast<double>(stats.total()) * 1e-6, static_cast<double>(stats.camera_rays) * 1e-6,
               static_cast<double>(stats.shadow_rays) * 1e-6, static_cast<double>(stats.sky_rays) * 1e-6);
   std::printf("ratio column: throughput relative to one rtcIntersect1/rtcOccluded1 per ray on the same rays\n");
+
+  // Where a frame's time goes, per integrator (CPU seconds summed over threads).
+  std::printf("\nwhere a frame's time goes (the rest of a tile's work is shading, sampling and the film):\n");
+  const renderer::Camera small(pose.position, pose.orientation, pose.fov_y_rad, 640, 360);
+  print_breakdown("city direct 640x360 4 spp", scene, small, settings, repeats);
+  print_breakdown("city direct 1280x720 4 spp", scene, cam, settings, repeats);
+  print_breakdown("city path 640x360 4 spp", scene, small,
+                  {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = static_cast<std::uint32_t>(frame)}, repeats);
 
   // Samples per second of each integrator on a real model, framed as `flythrough render MODEL`.
   if (!model.empty() && std::filesystem::exists(model)) {
@@ -182,6 +268,8 @@ int main(int argc, char** argv) {
       });
       std::printf("  %-8s %8.2f Msamples/s  (%.3f s per frame)\n", name, n_rays * 4.0 / sec * 1e-6, sec);
     }
+    const renderer::Camera msmall(mp.position, mp.orientation, mp.fov_y_rad, 640, 360);
+    print_breakdown("model path 640x360 4 spp", mscene, msmall, {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = 1}, repeats);
   }
   return 0;
 }

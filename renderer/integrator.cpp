@@ -118,7 +118,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
                       Scratch& s, Shade& sh) {
   const RenderSettings& settings = ctx.settings;
   const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin_shadow;
-  auto u = [&](std::uint32_t index, std::uint32_t dim) { return sample_value(settings.frame, upx, upy, index, dim); };
+  auto pair = [&](std::uint32_t index, std::uint32_t dim) { return sample_pair(settings.frame, upx, upy, index, dim); };
   auto ray_to = [&](const glm::vec3& dir, float tfar) {
     Ray r;
     r.origin = o;
@@ -129,7 +129,8 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
   };
   // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
   const bool lifted = sp.origin_shadow != sp.origin;
-  const glm::vec3 l = cone_direction(ctx.c.sun_dir, ctx.c.sun_cos_max, u(si, kDimSun), u(si, kDimSun + 1));
+  const SamplePair sun = pair(si, kDimSun);
+  const glm::vec3 l = cone_direction(ctx.c.sun_dir, ctx.c.sun_cos_max, sun.u0, sun.u1);
   sh.sun_cos = ctx.c.sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
   if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
   if (sh.sun_cos > 0.0f) s.shadow.push_back(ray_to(l, kInf));
@@ -148,16 +149,19 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
     light_ray(to_light, tfar, e * (cos_l / kPi));
   }
   if (ctx.emitters) {
-    const EmitterSample e = ctx.emitters->sample(o, time, u(si, kDimEmitter + 2), u(si, kDimEmitter), u(si, kDimEmitter + 1));
+    const SamplePair point = pair(si, kDimEmitter);
+    const EmitterSample e = ctx.emitters->sample(o, time, pair(si, kDimEmitter + 2).u0, point.u0, point.u1);
     const float cos_l = glm::dot(ns, e.wi);
     if (e.pdf > 0.0f && cos_l > 0.0f && (glm::dot(ng, e.wi) > 0.0f || lifted) && e.radiance != glm::vec3(0.0f)) {
       light_ray(e.wi, e.tfar, e.radiance * (cos_l / (kPi * e.pdf)));
     }
   }
+  const std::uint32_t sky_seed = pair_seed(settings.frame, upx, upy, kDimSky / 2);
   for (int j = 0; j < ctx.sky_n; ++j) {
     // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
     const auto index = si * static_cast<std::uint32_t>(ctx.sky_n) + static_cast<std::uint32_t>(j);
-    const glm::vec3 dir = cosine_direction(ns, u(index, kDimSky), u(index, kDimSky + 1));
+    const SamplePair v = sample_pair(sky_seed, index);
+    const glm::vec3 dir = cosine_direction(ns, v.u0, v.u1);
     // Directions below the geometric surface cannot see the sky.
     s.sky.push_back(ray_to(dir, glm::dot(dir, ng) > 0.0f || lifted ? kInf : -kInf));
   }
@@ -169,11 +173,9 @@ void trace_light_rays(const RayScene& scene, Scratch& s, FrameStats& count) {
   s.shadow_value.assign(s.shadow.size(), glm::vec3(1.0f));
   s.sky_value.assign(s.sky.size(), glm::vec3(1.0f));
   s.light_transmit.assign(s.light.size(), glm::vec3(1.0f));
-  FrameStats sky_count;
-  shadow_transmittance(scene, s.shadow, s.shadow_value, /*coherent=*/true, count);
-  shadow_transmittance(scene, s.sky, s.sky_value, /*coherent=*/false, sky_count);
-  shadow_transmittance(scene, s.light, s.light_transmit, /*coherent=*/true, count);
-  count.sky_rays += sky_count.shadow_rays;
+  shadow_transmittance(scene, s.shadow, s.shadow_value, /*coherent=*/true, kShadowRays, count);
+  shadow_transmittance(scene, s.sky, s.sky_value, /*coherent=*/false, kSkyRays, count);
+  shadow_transmittance(scene, s.light, s.light_transmit, /*coherent=*/true, kShadowRays, count);
 }
 
 // Each shaded hit's light into its pixel, in a fixed order.
@@ -233,14 +235,12 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
       for (int k = 0; k < n; ++k) {
         const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
         const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
-        const float jx = sample_value(settings.frame, upx, upy, si, kDimPixel);
-        const float jy = sample_value(settings.frame, upx, upy, si, kDimPixel + 1);
+        const auto [jx, jy] = sample_pair(settings.frame, upx, upy, si, kDimPixel);
         RayHit& r = s.camera[static_cast<std::size_t>(k)];
         r = RayHit{};
         r.ray = camera_ray(camera, settings, upx, upy, si, static_cast<float>(px) + jx, static_cast<float>(py) + jy);
       }
-      scene.intersect(s.camera, /*coherent=*/true);
-      count.camera_rays += static_cast<std::uint64_t>(n);
+      trace(scene, s.camera, /*coherent=*/true, kCameraRays, count);
 
       // 2. Shade hits; build shadow and sky rays. Misses see the background. Transmissive
       // hits also send the camera ray on behind them (see_through), layer by layer.
@@ -254,8 +254,7 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
       s.camera_weight.assign(static_cast<std::size_t>(n), glm::vec3(1.0f));
       for (int layer = 0; !s.camera.empty(); ++layer) {
       if (layer > 0) {
-        scene.intersect(s.camera, /*coherent=*/false);
-        count.camera_rays += s.camera.size();
+        trace(scene, s.camera, /*coherent=*/false, kCameraRays, count);
       }
       s.behind.clear();
       s.behind_pixel.clear();

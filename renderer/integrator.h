@@ -22,6 +22,7 @@
 #include "renderer/image.h"
 #include "renderer/ray_scene.h"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 
@@ -72,11 +73,24 @@ struct RenderSettings {
   int tile_size = kTileSize;
 };
 
+// Classes of rays, for statistics: camera rays (with the layers they continue through glass),
+// bounce rays of paths (kPath), shadow rays towards the sun, lights and emitters, and the
+// sky-light occlusion rays of `direct`.
+enum RayClass : int { kCameraRays, kBounceRays, kShadowRays, kSkyRays, kRayClasses };
+
 struct FrameStats {
   std::uint64_t camera_rays = 0;  // kPath: camera and bounce rays
   std::uint64_t shadow_rays = 0;
   std::uint64_t sky_rays = 0;
   std::uint64_t total() const { return camera_rays + shadow_rays + sky_rays; }
+  // Per RayClass: rays traced, and CPU seconds spent inside Embree's batch calls on them.
+  std::array<std::uint64_t, kRayClasses> class_rays{};
+  std::array<double, kRayClasses> trace_s{};
+  // CPU seconds of all tiles' work: tracing, shading, sampling and the film. Seconds are summed
+  // over threads (steady clock around each call), so trace_total() / tile_s is the share of
+  // the frame's work done inside Embree.
+  double tile_s = 0.0;
+  double trace_total() const { return trace_s[0] + trace_s[1] + trace_s[2] + trace_s[3]; }
 };
 
 // Renders with the TBB arena of the caller (limit threads with tbb::global_control or a

@@ -173,7 +173,7 @@ bool extend(const SurfacePoint& sp, const Bsdf& bsdf, const RayHit& r, Depth d, 
 void settle(const RayScene& scene, Scratch& s, const std::vector<RayHit>& next_rays, TileFilm& film, FrameStats& count) {
   s.values.resize(s.pending.size());
   for (std::size_t j = 0; j < s.pending.size(); ++j) s.values[j] = s.pending[j].value;
-  shadow_transmittance(scene, s.shadow, s.values, /*coherent=*/false, count);
+  shadow_transmittance(scene, s.shadow, s.values, /*coherent=*/false, kShadowRays, count);
   std::vector<glm::vec3> add(s.paths.size(), glm::vec3(0.0f));
   for (std::size_t j = 0; j < s.pending.size(); ++j) {
     if (s.shadow[j].tfar >= 0.0f) add[static_cast<std::size_t>(s.pending[j].path)] += s.values[j];
@@ -223,9 +223,9 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
     const auto n = film.pixels.size();
     for (int sample = 0; sample < spp; ++sample) {
       const auto si = static_cast<std::uint32_t>(sample);
-      auto u = [&](const Path& p, std::uint32_t dim) {
+      auto pair = [&](const Path& p, std::uint32_t dim) {  // dim even
         const glm::ivec2 px = film.pixels[static_cast<std::size_t>(p.pixel)];
-        return sample_value(settings.frame, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, dim);
+        return sample_pair(settings.frame, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, dim);
       };
       s.paths.assign(n, Path{});
       s.rays.resize(n);
@@ -234,13 +234,13 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
         p.pixel = static_cast<int>(k);
         RayHit& r = s.rays[k];
         r = RayHit{};
-        const float cx = static_cast<float>(film.pixels[k].x) + u(p, 0), cy = static_cast<float>(film.pixels[k].y) + u(p, 1);
+        const SamplePair jitter = pair(p, 0);
+        const float cx = static_cast<float>(film.pixels[k].x) + jitter.u0, cy = static_cast<float>(film.pixels[k].y) + jitter.u1;
         const glm::ivec2 px = film.pixels[k];
         r.ray = camera_ray(camera, settings, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, cx, cy);
       }
       for (int bounce = 0; !s.paths.empty(); ++bounce) {
-        scene.intersect(s.rays, /*coherent=*/bounce == 0);
-        count.camera_rays += s.rays.size();
+        trace(scene, s.rays, /*coherent=*/bounce == 0, bounce == 0 ? kCameraRays : kBounceRays, count);
         s.shadow.clear();
         s.pending.clear();
         s.next.clear();
@@ -267,11 +267,12 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
             film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
           }
           const Bsdf bsdf(sp, -dir);
-          const NextEventInputs in{desc, fc, nee_emitters, r.ray.time, {u(p, dim), u(p, dim + 1), u(p, dim + 2), u(p, dim + 3), u(p, dim + 8), u(p, dim + 9), u(p, dim + 10)}};
+          const SamplePair a = pair(p, dim), b = pair(p, dim + 2), c = pair(p, dim + 4), d = pair(p, dim + 6), e = pair(p, dim + 8);
+          const NextEventInputs in{desc, fc, nee_emitters, r.ray.time, {a.u0, a.u1, b.u0, b.u1, e.u0, e.u1, pair(p, dim + 10).u0}};
           next_event(in, sp, bsdf, p.throughput, static_cast<int>(i), s);
           Path q = p;
           RayHit nr{};
-          if (extend(sp, bsdf, r, {bounce, max_bounces}, {u(p, dim + 4), u(p, dim + 5), u(p, dim + 6), u(p, dim + 7)}, q, nr)) {
+          if (extend(sp, bsdf, r, {bounce, max_bounces}, {c.u0, c.u1, d.u0, d.u1}, q, nr)) {
             next_rays.push_back(nr);
             s.next.push_back(q);
           } else {

@@ -70,14 +70,40 @@ constexpr std::uint32_t sobol1(std::uint32_t i) {
 inline constexpr std::uint32_t kDimLens = 0xffffff00u;  // and kDimLens + 1
 inline constexpr std::uint32_t kDimTime = 0xffffff02u;
 
-// A value in [0, 1). Integer maths only: identical on every platform.
-inline float sample_value(std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t sample,
-                          std::uint32_t dim) {
-  const std::uint32_t seed = hash32(hash32(hash32(hash32((dim >> 1) + 0x9e3779b9u) ^ frame) ^ px) ^ (py * 0x85ebca6bu));
+// The scrambling seed of dimension pair `pair` (dimensions 2 pair and 2 pair + 1) at pixel
+// (px, py) of `frame`; it does not depend on the sample index, so callers may keep it.
+constexpr std::uint32_t pair_seed(std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t pair) {
+  return hash32(hash32(hash32(hash32(pair + 0x9e3779b9u) ^ frame) ^ px) ^ (py * 0x85ebca6bu));
+}
+
+constexpr float to_unit(std::uint32_t v) { return static_cast<float>(v >> 8) * (1.0f / 16777216.0f); }
+
+// Dimension d & 1 of sample `sample` of the pair with seed `seed`, as a 32-bit fraction.
+constexpr std::uint32_t pair_bits(std::uint32_t seed, std::uint32_t index, std::uint32_t odd) {
+  const std::uint32_t raw = odd ? sobol1(index) : reverse_bits(index);
+  return nested_uniform_scramble(raw, hash32(seed ^ (0x68bc21ebu + odd)));
+}
+
+struct SamplePair {
+  float u0 = 0.0f, u1 = 0.0f;  // dimensions 2 pair and 2 pair + 1, each in [0, 1)
+};
+
+// Both values of sample `sample` of the pair with seed `seed`: the same bits as two
+// sample_value calls, at about half their cost (one seed, one index scramble).
+constexpr SamplePair sample_pair(std::uint32_t seed, std::uint32_t sample) {
   const std::uint32_t index = nested_uniform_scramble(sample, seed);
-  const std::uint32_t raw = (dim & 1u) ? sobol1(index) : reverse_bits(index);
-  const std::uint32_t v = nested_uniform_scramble(raw, hash32(seed ^ (0x68bc21ebu + (dim & 1u))));
-  return static_cast<float>(v >> 8) * (1.0f / 16777216.0f);
+  return {to_unit(pair_bits(seed, index, 0)), to_unit(pair_bits(seed, index, 1))};
+}
+
+// Dimensions (dim, dim + 1) for an even dim.
+constexpr SamplePair sample_pair(std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t sample, std::uint32_t dim) {
+  return sample_pair(pair_seed(frame, px, py, dim >> 1), sample);
+}
+
+// A value in [0, 1). Integer maths only: identical on every platform.
+constexpr float sample_value(std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t sample, std::uint32_t dim) {
+  const std::uint32_t seed = pair_seed(frame, px, py, dim >> 1);
+  return to_unit(pair_bits(seed, nested_uniform_scramble(sample, seed), dim & 1u));
 }
 
 }  // namespace renderer

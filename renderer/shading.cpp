@@ -10,6 +10,7 @@
 #include <glm/matrix.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <string>
 #include <cmath>
@@ -218,6 +219,11 @@ void combine_stats(tbb::combinable<FrameStats>& counts, FrameStats* stats) {
     stats->camera_rays += c.camera_rays;
     stats->shadow_rays += c.shadow_rays;
     stats->sky_rays += c.sky_rays;
+    for (int k = 0; k < kRayClasses; ++k) {
+      stats->class_rays[k] += c.class_rays[k];
+      stats->trace_s[k] += c.trace_s[k];
+    }
+    stats->tile_s += c.tile_s;
   });
 }
 
@@ -571,7 +577,8 @@ namespace {
 Ray lens_ray(const Camera& camera, std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t si, float x, float y) {
   Ray r;
   if (camera.aperture_radius() > 0.0) {
-    camera.ray(x, y, sample_value(frame, px, py, si, kDimLens), sample_value(frame, px, py, si, kDimLens + 1), r.origin, r.direction);
+    const SamplePair lens = sample_pair(frame, px, py, si, kDimLens);
+    camera.ray(x, y, lens.u0, lens.u1, r.origin, r.direction);
   } else {
     r.origin = camera.origin(x, y);
     r.direction = camera.direction(x, y);
@@ -715,11 +722,33 @@ bool has_thin_glass(const SceneDesc& desc) {
   return std::any_of(desc.materials.begin(), desc.materials.end(), [](const Material& m) { return m.transmission > 0.0f; });
 }
 
-void shadow_transmittance(const RayScene& scene, std::span<Ray> rays, std::span<glm::vec3> value, bool coherent, FrameStats& count) {
+namespace {
+
+void add_rays(FrameStats& stats, RayClass c, std::size_t n, std::chrono::steady_clock::time_point t0) {
+  stats.trace_s[c] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats.class_rays[c] += n;
+  (c == kShadowRays ? stats.shadow_rays : c == kSkyRays ? stats.sky_rays : stats.camera_rays) += n;
+}
+
+}  // namespace
+
+void trace(const RayScene& scene, std::span<RayHit> rays, bool coherent, RayClass c, FrameStats& stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  scene.intersect(rays, coherent);
+  add_rays(stats, c, rays.size(), t0);
+}
+
+void trace(const RayScene& scene, std::span<Ray> rays, bool coherent, RayClass c, FrameStats& stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  scene.occluded(rays, coherent);
+  add_rays(stats, c, rays.size(), t0);
+}
+
+void shadow_transmittance(const RayScene& scene, std::span<Ray> rays, std::span<glm::vec3> value, bool coherent, RayClass c,
+                          FrameStats& count) {
   const SceneDesc& desc = scene.desc();
   if (!has_thin_glass(desc)) {
-    scene.occluded(rays, coherent);
-    count.shadow_rays += rays.size();
+    trace(scene, rays, coherent, c, count);
     for (std::size_t i = 0; i < rays.size(); ++i)
       if (rays[i].tfar < 0.0f) value[i] = glm::vec3(0.0f);
     return;
@@ -734,8 +763,7 @@ void shadow_transmittance(const RayScene& scene, std::span<Ray> rays, std::span<
   for (int layer = 0; layer < kMaxLayers && !active.empty(); ++layer) {
     hits.assign(active.size(), RayHit{});
     for (std::size_t k = 0; k < active.size(); ++k) hits[k].ray = rays[active[k]];
-    scene.intersect(hits, coherent && layer == 0);
-    count.shadow_rays += hits.size();
+    trace(scene, hits, coherent && layer == 0, c, count);
     std::vector<std::size_t> next;
     for (std::size_t k = 0; k < active.size(); ++k) {
       const std::size_t i = active[k];

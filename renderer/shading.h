@@ -37,6 +37,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <chrono>
 #include <span>
 #include <vector>
 
@@ -127,7 +128,13 @@ glm::vec3 absorption(const Material& m);
 // through them (weighted by pass_through_weight) until they meet an opaque surface (0) or
 // their end. `value[i]` is multiplied by ray i's transmittance. Without such materials this
 // is RayScene::occluded (value 0 where occluded). Pure function of the rays: deterministic.
-void shadow_transmittance(const RayScene& scene, std::span<Ray> rays, std::span<glm::vec3> value, bool coherent, FrameStats& count);
+void shadow_transmittance(const RayScene& scene, std::span<Ray> rays, std::span<glm::vec3> value, bool coherent, RayClass c,
+                          FrameStats& count);
+
+// scene.intersect / scene.occluded, with the rays and the time inside Embree added to
+// stats' class c (and to its ray counters: camera_rays for camera and bounce rays).
+void trace(const RayScene& scene, std::span<RayHit> rays, bool coherent, RayClass c, FrameStats& stats);
+void trace(const RayScene& scene, std::span<Ray> rays, bool coherent, RayClass c, FrameStats& stats);
 bool has_thin_glass(const SceneDesc& desc);
 
 // Shading data of a hit of `r` (which must have hit). The texture filter width at the hit is
@@ -191,7 +198,9 @@ void for_each_tile(int width, int height, int tile, tbb::enumerable_thread_speci
     Scratch& s = scratch.local();
     FrameStats& count = counts.local();
     for (int t = range.begin(); t != range.end(); ++t) {
+      const auto t0 = std::chrono::steady_clock::now();
       fn((t % tiles_x) * tile, (t / tiles_x) * tile, s, count);
+      count.tile_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   });
 }

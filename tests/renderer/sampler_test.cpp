@@ -44,6 +44,25 @@ TEST(Sampler, SamplesOfAPixelFormA02Net) {
   }
 }
 
+TEST(Sampler, PairsAndKeptSeedsGiveTheSameBitsAsSingleValues) {
+  // sample_pair (one seed, one index scramble for both dimensions) is an evaluation order, not
+  // another sampler: every value equals sample_value's, for seeds kept across samples too.
+  for (std::uint32_t frame : {0u, 7u, 123456u}) {
+    for (std::uint32_t px = 0; px < 40; px += 3) {
+      for (std::uint32_t dim = 0; dim < 40; dim += 2) {
+        const std::uint32_t seed = pair_seed(frame, px, 2 * px + 1, dim / 2);
+        for (std::uint32_t s = 0; s < 70; s += 5) {
+          const SamplePair p = sample_pair(frame, px, 2 * px + 1, s, dim), q = sample_pair(seed, s);
+          ASSERT_EQ(p.u0, sample_value(frame, px, 2 * px + 1, s, dim));
+          ASSERT_EQ(p.u1, sample_value(frame, px, 2 * px + 1, s, dim + 1));
+          ASSERT_EQ(q.u0, p.u0);
+          ASSERT_EQ(q.u1, p.u1);
+        }
+      }
+    }
+  }
+}
+
 TEST(Sampler, BitReversalAndSobolAreCorrect) {
   EXPECT_EQ(reverse_bits(1u), 0x80000000u);
   EXPECT_EQ(reverse_bits(0x12345678u), 0x1e6a2c48u);
