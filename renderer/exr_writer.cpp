@@ -12,7 +12,10 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -47,20 +50,63 @@ void exr_world_to_camera(const glm::dmat4& world_to_camera, RowMatrix out) {
 
 void exr_world_to_ndc(const glm::dmat4& world_to_ndc, RowMatrix out) { to_rows(world_to_ndc, out); }
 
-void write_exr(const std::filesystem::path& path, const Image& image, const ExrMetadata& meta) {
-  if (image.width <= 0 || image.height <= 0) throw Error(path.string() + ": cannot write an empty image");
+FramePixels exr_pixels(const Image& image) {
+  if (image.width <= 0 || image.height <= 0) throw Error("cannot write an empty image");
   const std::size_t n = image.pixels.size();
-  const auto w = static_cast<std::size_t>(image.width);
   auto check = [&](std::size_t size, const char* what) {
-    if (size != 0 && size != n) throw Error(path.string() + std::string(": AOV '") + what + "' has the wrong size");
+    if (size != 0 && size != n) throw Error(std::string("AOV '") + what + "' has the wrong size");
   };
   check(image.depth.size(), "depth");
   check(image.normal.size(), "normal");
   check(image.albedo.size(), "albedo");
   check(image.object_id.size(), "id");
   check(image.material_id.size(), "id");
+  FramePixels p;
+  p.width = image.width;
+  p.height = image.height;
+  // Colour-like channels as half, depth and ids as float.
+  auto add = [&](const char* name, ChannelType type, auto value) {
+    FrameChannel c{name, type, std::vector<std::uint32_t>(n)};
+    for (std::size_t i = 0; i < n; ++i) {
+      c.bits[i] = type == ChannelType::kHalf ? to_half(value(i)).bits() : std::bit_cast<std::uint32_t>(value(i));
+    }
+    p.channels.push_back(std::move(c));
+  };
+  const char* rgba[] = {"R", "G", "B", "A"};
+  for (int c = 0; c < 4; ++c) add(rgba[c], ChannelType::kHalf, [&](std::size_t i) { return image.pixels[i][c]; });
+  auto add_vec3 = [&](const std::vector<glm::vec3>& src, const char* const names[3]) {
+    if (src.empty()) return;
+    for (int c = 0; c < 3; ++c) add(names[c], ChannelType::kHalf, [&](std::size_t i) { return src[i][c]; });
+  };
+  auto add_float = [&](const std::vector<float>& src, const char* name) {
+    if (!src.empty()) add(name, ChannelType::kFloat, [&](std::size_t i) { return src[i]; });
+  };
+  static const char* const kNormal[3] = {"N.X", "N.Y", "N.Z"};
+  static const char* const kAlbedo[3] = {"albedo.R", "albedo.G", "albedo.B"};
+  add_float(image.depth, "Z");
+  add_vec3(image.normal, kNormal);
+  add_vec3(image.albedo, kAlbedo);
+  add_float(image.object_id, "id.object");
+  add_float(image.material_id, "id.material");
+  // OpenEXR's order: by name, byte-wise (what read_frame_pixels returns).
+  std::sort(p.channels.begin(), p.channels.end(), [](const FrameChannel& a, const FrameChannel& b) { return a.name < b.name; });
+  return p;
+}
 
-  Imf::Header header(image.width, image.height);
+void write_exr(const std::filesystem::path& path, const Image& image, const ExrMetadata& meta) {
+  FramePixels pixels;
+  try {
+    pixels = exr_pixels(image);
+  } catch (const Error& e) {
+    throw Error(path.string() + ": " + e.what());
+  }
+  write_exr(path, pixels, meta);
+}
+
+void write_exr(const std::filesystem::path& path, const FramePixels& pixels, const ExrMetadata& meta) {
+  static_assert(std::endian::native == std::endian::little, "HALF slices read the low 16 bits of each 32-bit value");
+  if (pixels.width <= 0 || pixels.height <= 0) throw Error(path.string() + ": cannot write an empty image");
+  Imf::Header header(pixels.width, pixels.height);
   header.compression() = Imf::ZIP_COMPRESSION;
   header.zipCompressionLevel() = 4;
   RowMatrix w2c, w2n;
@@ -75,42 +121,17 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrM
                                 : Imf::Rational(static_cast<int>(std::lround(fps * 1001.0)), 1001);
   Imf::addFramesPerSecond(header, rate);
   header.insert("flythrough:frame", Imf::IntAttribute(meta.frame));
-
-  // Channel data, converted once: colour-like channels as half, depth and ids as float.
+  // Every channel straight from its 32-bit values (a HALF channel's bits are the low 16).
   Imf::FrameBuffer fb;
-  std::vector<half> rgba(4 * n);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 4; ++c) rgba[4 * i + static_cast<std::size_t>(c)] = to_half(image.pixels[i][c]);
-  const char* rgba_names[] = {"R", "G", "B", "A"};
-  for (int c = 0; c < 4; ++c) {
-    header.channels().insert(rgba_names[c], Imf::Channel(Imf::HALF));
-    fb.insert(rgba_names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgba.data() + c), 4 * sizeof(half), 4 * sizeof(half) * w));
+  const std::size_t row = sizeof(std::uint32_t) * static_cast<std::size_t>(pixels.width);
+  const std::size_t n = static_cast<std::size_t>(pixels.width) * static_cast<std::size_t>(pixels.height);
+  for (const FrameChannel& c : pixels.channels) {
+    if (c.bits.size() != n) throw Error(path.string() + ": channel " + c.name + " has the wrong size");
+    const auto type = static_cast<Imf::PixelType>(static_cast<int>(c.type));
+    header.channels().insert(c.name, Imf::Channel(type));
+    fb.insert(c.name, Imf::Slice(type, const_cast<char*>(reinterpret_cast<const char*>(c.bits.data())), sizeof(std::uint32_t), row));
   }
-  auto add_vec3 = [&](const std::vector<glm::vec3>& src, std::vector<half>& dst, const char* const names[3]) {
-    if (src.empty()) return;
-    dst.resize(3 * n);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) dst[3 * i + static_cast<std::size_t>(c)] = to_half(src[i][c]);
-    for (int c = 0; c < 3; ++c) {
-      header.channels().insert(names[c], Imf::Channel(Imf::HALF));
-      fb.insert(names[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(dst.data() + c), 3 * sizeof(half), 3 * sizeof(half) * w));
-    }
-  };
-  auto add_float = [&](const std::vector<float>& src, const char* name) {
-    if (src.empty()) return;
-    header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-    fb.insert(name, Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(src.data())), sizeof(float), sizeof(float) * w));
-  };
-  std::vector<half> normal, albedo;
-  static const char* const kNormal[3] = {"N.X", "N.Y", "N.Z"};
-  static const char* const kAlbedo[3] = {"albedo.R", "albedo.G", "albedo.B"};
-  add_float(image.depth, "Z");
-  add_vec3(image.normal, normal, kNormal);
-  add_vec3(image.albedo, albedo, kAlbedo);
-  add_float(image.object_id, "id.object");
-  add_float(image.material_id, "id.material");
-
-  write_exr_file(path, header, fb, image.height);
+  write_exr_file(path, header, fb, pixels.height);
 }
 
 void write_exr_file(const std::filesystem::path& path, const Imf::Header& header, const Imf::FrameBuffer& fb, int rows) {

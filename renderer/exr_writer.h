@@ -11,8 +11,14 @@
 // camera space by negating camera z), worldToNDC, framesPerSecond (as a rational). Pixel values
 // that are NaN or infinite are written as 0 / the largest half; none occur in our renders.
 // The file is written atomically (see atomic_file.h).
+//
+// exr_pixels() is the conversion alone: the channels, types and raw bits write_exr stores, in
+// OpenEXR's channel order. ZIP is lossless, so reading the file back gives exactly these bits:
+// frame_checksum(exr_pixels(image)) equals file_checksum of the written file, without reading
+// it back (tested).
 #pragma once
 
+#include "renderer/frame_checksum.h"
 #include "renderer/image.h"
 
 #include <glm/mat4x4.hpp>
@@ -28,7 +34,12 @@ struct ExrMetadata {
   int frame = 0;                    // written as the int attribute "flythrough:frame"
 };
 
+// Throws renderer::Error for an empty image or an AOV of the wrong size.
+FramePixels exr_pixels(const Image& image);
+// write_exr(path, exr_pixels(image), meta).
 void write_exr(const std::filesystem::path& path, const Image& image, const ExrMetadata& meta);
+// Writes the channels of `pixels` (HALF, FLOAT or UINT, data window at the origin) as they are.
+void write_exr(const std::filesystem::path& path, const FramePixels& pixels, const ExrMetadata& meta);
 
 // The matrices as OpenEXR stores them (row vectors, p' = p M), exposed for tests:
 // element [i][j] of the returned array is M[i][j].

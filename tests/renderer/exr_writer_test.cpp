@@ -95,6 +95,38 @@ TEST(ExrWriter, AovsGoIntoTheSameFileWithCompositorNames) {
   fs::remove_all(dir);
 }
 
+TEST(ExrWriter, ChecksumOfTheConvertedPixelsEqualsTheFileReadBack) {
+  // The render loop checksums exr_pixels() instead of re-reading the file: the bits must be the
+  // ones the file holds, for every channel type and awkward value (NaN, inf, -0, beyond half,
+  // subnormal), with and without AOVs.
+  const fs::path dir = fresh_dir("exr_sum");
+  Image img(37, 11);
+  const float odd[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -0.0f, 1e6f, -1e6f, 3e-8f,
+                       0.1f, 65504.0f, 1.0f / 3.0f};
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    for (int c = 0; c < 4; ++c) img.pixels[i][c] = odd[(i + static_cast<std::size_t>(c)) % 9] * (i % 2 ? 1.0f : 0.37f);
+  }
+  write_exr(dir / "plain.exr", img, {});
+  EXPECT_EQ(frame_checksum(exr_pixels(img)), file_checksum(dir / "plain.exr"));
+  img.depth.assign(img.pixels.size(), 0.0f);
+  img.normal.assign(img.pixels.size(), glm::vec3(0.0f));
+  img.albedo.assign(img.pixels.size(), glm::vec3(0.5f));
+  img.object_id.assign(img.pixels.size(), 0.0f);
+  img.material_id.assign(img.pixels.size(), 0.0f);
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    img.depth[i] = odd[i % 9];
+    img.normal[i] = glm::vec3(odd[(i + 1) % 9], odd[(i + 2) % 9], -odd[i % 9]);
+    img.object_id[i] = static_cast<float>(i);
+    img.material_id[i] = odd[(i + 4) % 9];
+  }
+  write_exr(dir / "aovs.exr", img, {.fps = 30.0, .frame = 4});
+  const FramePixels p = exr_pixels(img);
+  EXPECT_EQ(p.channels.size(), 13u);
+  EXPECT_EQ(frame_checksum(p), file_checksum(dir / "aovs.exr"));
+  EXPECT_NE(frame_checksum(p), file_checksum(dir / "plain.exr"));
+  fs::remove_all(dir);
+}
+
 TEST(ExrWriter, UnwritableDirectoryThrowsAndLeavesNothing) {
   const fs::path dir = fresh_dir("exr_missing");
   Image img(4, 4);
