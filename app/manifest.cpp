@@ -44,14 +44,32 @@ T get(const json& j, const char* key, const std::string& file, const std::string
   }
 }
 
+json frame_json(const ManifestFrame& e) {
+  return {{"frame", e.frame}, {"file", e.file},   {"checksum", e.checksum}, {"render_s", e.render_s},
+          {"samples", e.samples}, {"rays", e.rays}, {"host", e.host}};
+}
+
+ManifestFrame parse_frame(const json& e, const std::string& name, const std::string& where) {
+  if (!e.is_object()) throw scenes::InputError(name, where, "expected an object");
+  ManifestFrame f;
+  f.frame = get<int>(e, "frame", name, where);
+  f.file = get<std::string>(e, "file", name, where);
+  if (f.file.empty() || f.file.find('/') != std::string::npos) {
+    throw scenes::InputError(name, where + "/file", "expected a file name inside the manifest's directory");
+  }
+  f.checksum = get<std::string>(e, "checksum", name, where);
+  f.render_s = get<double>(e, "render_s", name, where);
+  f.samples = get<std::uint64_t>(e, "samples", name, where);
+  f.rays = get<std::uint64_t>(e, "rays", name, where);
+  f.host = get<std::string>(e, "host", name, where);
+  return f;
+}
+
 }  // namespace
 
 std::string manifest_json(const Manifest& m) {
   json frames = json::array();
-  for (const auto& [f, e] : m.frames) {
-    frames.push_back({{"frame", e.frame}, {"file", e.file}, {"checksum", e.checksum}, {"render_s", e.render_s},
-                      {"samples", e.samples}, {"rays", e.rays}, {"host", e.host}});
-  }
+  for (const auto& [f, e] : m.frames) frames.push_back(frame_json(e));
   const RenderRecipe& r = m.recipe;
   json render = {{"shot", r.shot ? json(*r.shot) : json(nullptr)}, {"name", r.name}, {"resolution", {r.width, r.height}},
                  {"spp", r.spp}, {"integrator", r.integrator}, {"fps", r.fps}, {"aovs", r.aovs}};
@@ -61,7 +79,9 @@ std::string manifest_json(const Manifest& m) {
   return doc.dump(2) + "\n";
 }
 
-std::optional<Manifest> read_manifest_file(const fs::path& file) {
+namespace {
+
+std::optional<Manifest> read_manifest_json(const fs::path& file) {
   std::ifstream in(file);
   if (!in) {
     std::error_code ec;
@@ -107,21 +127,83 @@ std::optional<Manifest> read_manifest_file(const fs::path& file) {
   if (!frames.is_array()) throw scenes::InputError(name, "/frames", "expected an array");
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const std::string where = "/frames/" + std::to_string(i);
-    const json& e = frames[i];
-    if (!e.is_object()) throw scenes::InputError(name, where, "expected an object");
-    ManifestFrame f;
-    f.frame = get<int>(e, "frame", name, where);
-    f.file = get<std::string>(e, "file", name, where);
-    if (f.file.empty() || f.file.find('/') != std::string::npos) {
-      throw scenes::InputError(name, where + "/file", "expected a file name inside the manifest's directory");
-    }
-    f.checksum = get<std::string>(e, "checksum", name, where);
-    f.render_s = get<double>(e, "render_s", name, where);
-    f.samples = get<std::uint64_t>(e, "samples", name, where);
-    f.rays = get<std::uint64_t>(e, "rays", name, where);
-    f.host = get<std::string>(e, "host", name, where);
+    const ManifestFrame f = parse_frame(frames[i], name, where);
     if (!m.frames.emplace(f.frame, f).second) throw scenes::InputError(name, where + "/frame", "frame listed twice");
   }
+  return m;
+}
+
+// The journal beside a manifest: DIR/.manifest.json.journal.
+fs::path journal_of(const fs::path& manifest_file) {
+  std::string name(1, '.');
+  name += manifest_file.filename().string();
+  name += ".journal";
+  return manifest_file.parent_path() / name;
+}
+
+// The journal's claim line (its first): the shot hash it records frames of.
+std::string journal_header(const std::string& shot_hash) { return json({{"journal", kFormat}, {"shot_hash", shot_hash}}).dump() + "\n"; }
+
+// The shot hash of the journal's first line; empty when there is no journal or no valid line.
+std::string journal_shot(const fs::path& journal) {
+  std::ifstream in(journal);
+  std::string line;
+  if (!in || !std::getline(in, line) || in.eof()) return "";  // a first line without its newline is torn
+  const json j = json::parse(line, nullptr, false);
+  return j.is_object() && j.contains("shot_hash") && j["shot_hash"].is_string() ? j["shot_hash"].get<std::string>() : "";
+}
+
+// Applies the journal's complete frame lines to m when the journal records m's shot. A line
+// that does not parse (torn by a crash while it was appended, so never acknowledged) is skipped.
+void apply_journal(const fs::path& journal, Manifest& m) {
+  if (journal_shot(journal) != m.shot_hash) return;
+  std::ifstream in(journal);
+  std::string line;
+  std::getline(in, line);  // the claim
+  while (std::getline(in, line)) {
+    if (in.eof()) break;  // no newline: torn
+    const json j = json::parse(line, nullptr, false);
+    if (!j.is_object() || !j.contains("frame")) continue;
+    try {
+      const ManifestFrame f = parse_frame(j["frame"], journal.string(), "");
+      m.frames[f.frame] = f;
+    } catch (const scenes::InputError&) {
+      continue;
+    }
+  }
+}
+
+// Appends one line and fsyncs it; starts on a new line if the last append was torn.
+void append_line(const fs::path& file, const std::string& line) {
+  const int fd = ::open(file.c_str(), O_RDWR | O_APPEND | O_CLOEXEC);
+  if (fd < 0) throw renderer::Error(file.string() + ": cannot open the manifest journal: " + std::strerror(errno));
+  const off_t size = ::lseek(fd, 0, SEEK_END);
+  char last = '\n';
+  if (size > 0 && ::pread(fd, &last, 1, size - 1) != 1) last = '\n';
+  std::string text;
+  if (last != '\n') text.push_back('\n');
+  text += line;
+  std::size_t done = 0;
+  int err = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (err == 0 && ::fdatasync(fd) != 0) err = errno;
+  ::close(fd);
+  if (err != 0) throw renderer::Error(file.string() + ": cannot record a frame: " + std::strerror(err));
+}
+
+}  // namespace
+
+std::optional<Manifest> read_manifest_file(const fs::path& file) {
+  std::optional<Manifest> m = read_manifest_json(file);
+  if (m) apply_journal(journal_of(file), *m);
   return m;
 }
 
@@ -156,20 +238,48 @@ std::optional<Manifest> check_manifest(const fs::path& dir, const std::string& s
   return m;
 }
 
-void record_frame(const fs::path& dir, const Manifest& header, const ManifestFrame& frame, bool overwrite) {
-  const ManifestLock lock(dir);
+namespace {
+
+// Under the lock: the directory's manifest (with its journal) merged with `header` and written
+// atomically, and a fresh journal claiming the directory for header's shot. Returns what was
+// there for the same shot (nullopt: nothing, or another shot's, replaced when `overwrite`).
+std::optional<Manifest> claim_locked(const fs::path& dir, const Manifest& header, bool overwrite) {
   std::optional<Manifest> current = read_manifest(dir);
+  if (current && current->shot_hash != header.shot_hash) {
+    if (!overwrite) conflict(dir, current->shot_hash, header.shot_hash);
+    current.reset();
+  }
   Manifest out = header;
   out.frames.clear();
   if (current) {
-    if (current->shot_hash == header.shot_hash) {
-      out.frames = std::move(current->frames);
-      out.planned.insert(current->planned.begin(), current->planned.end());
-    }
-    else if (!overwrite) conflict(dir, current->shot_hash, header.shot_hash);
+    out.frames = current->frames;
+    out.planned.insert(current->planned.begin(), current->planned.end());
   }
-  out.frames[frame.frame] = frame;
   renderer::write_file_atomically(dir / kManifestName, manifest_json(out));
+  renderer::write_file_atomically(journal_of(dir / kManifestName), journal_header(header.shot_hash));
+  return current;
+}
+
+}  // namespace
+
+std::optional<Manifest> claim_manifest(const fs::path& dir, const Manifest& header, bool overwrite) {
+  const ManifestLock lock(dir);
+  return claim_locked(dir, header, overwrite);
+}
+
+void record_frame(const fs::path& dir, const Manifest& header, const ManifestFrame& frame, bool overwrite) {
+  const ManifestLock lock(dir);
+  const fs::path journal = journal_of(dir / kManifestName);
+  if (journal_shot(journal) != header.shot_hash) claim_locked(dir, header, overwrite);  // first record, or another shot's
+  append_line(journal, json({{"frame", frame_json(frame)}}).dump() + "\n");
+}
+
+void merge_journal(const fs::path& dir) {
+  const ManifestLock lock(dir);
+  const std::optional<Manifest> m = read_manifest(dir);
+  if (!m) return;
+  renderer::write_file_atomically(dir / kManifestName, manifest_json(*m));
+  renderer::write_file_atomically(journal_of(dir / kManifestName), journal_header(m->shot_hash));
 }
 
 }  // namespace app

@@ -1,12 +1,19 @@
 // app/manifest.h: manifest.json, the record of a shot's rendered frames in an output directory.
 //
 //   app::Manifest m{.program = "flythrough 0.1.0", .shot_hash = hash, .recipe = recipe};
-//   app::record_frame(dir, m, entry, /*overwrite=*/false);   // lock, read, merge, atomic write
+//   app::claim_manifest(dir, m, /*overwrite=*/false);  // before any frame: refuses another shot's directory
+//   app::record_frame(dir, m, entry, false);           // O(1): one fsync'ed line in the journal
+//   app::merge_journal(dir);                           // at the end: manifest.json holds every frame
 //
-// One file per output directory, shared by every process that renders into it (shards on one
-// or many machines): each update takes an exclusive flock(2) on DIR/.manifest.json.lock, reads
-// the current manifest, merges, writes it to a temporary, fsyncs and renames it into place, so
-// concurrent writers never lose each other's frames and readers never see a partial file.
+// One manifest per output directory, shared by every process that renders into it (shards on
+// one or many machines). Every operation takes an exclusive flock(2) on DIR/.manifest.json.lock.
+// manifest.json is only ever replaced whole (temporary, fsync, rename), so readers never see a
+// partial file. Frames are recorded in an append-only journal, DIR/.manifest.json.journal: its
+// first line claims the directory for a shot hash, each further line is one frame entry,
+// appended and fdatasync'ed before record_frame returns, so recording costs the same for the
+// 10,000th frame as for the first, and a crash loses no recorded frame (a line torn by a crash
+// was never acknowledged and is skipped). Reading a manifest applies its journal (later lines
+// win); claim_manifest and merge_journal fold the journal into manifest.json and start it anew.
 // Format (JSON, keys as below; frames sorted by number):
 //   {"format": "flythrough-manifest", "version": 1, "program": "flythrough X.Y.Z",
 //    "checksum": "flythrough-frame-checksum/1 sha256", "shot_hash": HEX,
@@ -61,8 +68,8 @@ struct Manifest {
 
 inline constexpr const char* kManifestName = "manifest.json";
 
-// Reads DIR/manifest.json (nullopt when there is none). Throws scenes::InputError naming the
-// file and JSON pointer when it is not a valid manifest.
+// Reads DIR/manifest.json with its journal applied (nullopt when there is none); read-only.
+// Throws scenes::InputError naming the file and JSON pointer when it is not a valid manifest.
 std::optional<Manifest> read_manifest_file(const std::filesystem::path& file);
 std::optional<Manifest> read_manifest(const std::filesystem::path& dir);
 std::string manifest_json(const Manifest& m);  // the text written (pretty-printed, newline-terminated)
@@ -85,9 +92,20 @@ class ManifestLock {
 // unless `overwrite`, in which case nullopt (its frames will be dropped from the manifest).
 std::optional<Manifest> check_manifest(const std::filesystem::path& dir, const std::string& shot_hash, bool overwrite);
 
-// Under the lock: merges `frame` into the directory's manifest (replacing an entry with the same
-// number) with `header`'s program, shot hash and recipe, and writes it atomically. A manifest of a
-// different shot is replaced when `overwrite`, else renderer::Error as in check_manifest.
+// Under the lock: claims the directory for header's shot: the manifest (journal folded in) is
+// rewritten with header's program, recipe and planned frames (planned merged as a union) and a
+// new journal claims it. Returns the frames recorded before for the same shot (nullopt when
+// none). Another shot's manifest: renderer::Error as in check_manifest, or replaced (its frames
+// dropped) when `overwrite`.
+std::optional<Manifest> claim_manifest(const std::filesystem::path& dir, const Manifest& header, bool overwrite);
+
+// Under the lock: records `frame` (replacing an entry with the same number) by appending it to
+// the journal. When the journal does not claim the directory for header's shot (the first
+// record, or another shot's frames), claims it first as claim_manifest does.
 void record_frame(const std::filesystem::path& dir, const Manifest& header, const ManifestFrame& frame, bool overwrite);
+
+// Under the lock: folds the journal into manifest.json (written atomically) and starts a new
+// journal for the same shot. No manifest: nothing to do.
+void merge_journal(const std::filesystem::path& dir);
 
 }  // namespace app

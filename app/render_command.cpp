@@ -3,11 +3,13 @@
 #include "app/commands.h"
 #include "app/interrupt.h"
 #include "app/manifest.h"
+#include "app/ordered_worker.h"
 #include "app/progress.h"
 #include "app/render_job.h"
 #include "app/sequence.h"
 #include "renderer/contact_sheet.h"
 #include "renderer/error.h"
+#include "renderer/exr_writer.h"
 #include "renderer/frame_checksum.h"
 
 #include <tbb/global_control.h>
@@ -22,6 +24,8 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <optional>
 #include <set>
 
 namespace app {
@@ -63,7 +67,8 @@ renderer::Image beauty_of(const renderer::FramePixels& p) {
   return img;
 }
 
-// Per-frame JSON lines (--log-json FILE, "-" for stdout), flushed after each line.
+// Per-frame JSON lines (--log-json FILE, "-" for stdout), flushed after each line. Written by
+// the output worker alone, so lines come in frame order.
 class FrameLog {
  public:
   explicit FrameLog(const std::optional<fs::path>& path) {
@@ -93,6 +98,18 @@ class FrameLog {
   bool owned_ = false;
 };
 
+// What the output worker needs to write and record a frame (all of it outlives the worker).
+struct Recorder {
+  const fs::path& dir;
+  const Manifest& header;
+  std::string host;
+  bool overwrite = false;
+  const FrameRenderer& frame_renderer;
+  FrameLog& log;
+  bool animated = false;
+  void output(const RenderedFrame& r, const std::string& name, const fs::path& path) const;
+};
+
 }  // namespace
 
 std::optional<std::pair<int, int>> parse_frame_range(const std::string& text) {
@@ -115,6 +132,52 @@ std::optional<std::pair<int, int>> parse_resolution(const std::string& text) {
   if (w < 1 || h < 1 || w > 16384 || h > 16384) return std::nullopt;
   return std::make_pair(w, h);
 }
+
+namespace {
+
+constexpr std::size_t kQueuedFrames = 2;  // rendered frames waiting for the output worker
+
+// A frame --resume keeps: recorded under this name, on disk, and its pixels' checksum as
+// recorded; its pixels (for the contact sheet), else nullopt (missing, changed, unreadable).
+std::optional<renderer::FramePixels> kept_frame(const Manifest& previous, int f, const std::string& name, const fs::path& path) {
+  const auto it = previous.frames.find(f);
+  std::error_code ec;
+  if (it == previous.frames.end() || it->second.file != name || !fs::exists(path, ec)) return std::nullopt;
+  try {
+    renderer::FramePixels pixels = renderer::read_frame_pixels(path);
+    if (renderer::frame_checksum(pixels) == it->second.checksum) return pixels;
+  } catch (const renderer::Error&) {
+    // unreadable or truncated: render it again
+  }
+  return std::nullopt;
+}
+
+// The output of one rendered frame, run on the output worker: convert, write atomically
+// (fsync'ed), checksum the converted pixels (the file's bits: exr_writer.h), record it in the
+// manifest and log it. Only then is the frame recorded: a crash loses no recorded frame.
+void Recorder::output(const RenderedFrame& r, const std::string& name, const fs::path& path) const {
+  const auto w0 = std::chrono::steady_clock::now();
+  const renderer::FramePixels pixels = renderer::exr_pixels(r.image);
+  frame_renderer.write(r, path, &pixels);
+  const std::string checksum = renderer::frame_checksum(pixels);
+  record_frame(dir, header,
+               {.frame = r.frame, .file = name, .checksum = checksum, .render_s = r.render_s, .samples = r.samples,
+                .rays = r.stats.total(), .host = host},
+               overwrite);
+  const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  nlohmann::json entry = {{"frame", r.frame},        {"file", name},     {"status", "rendered"}, {"time_s", r.render_s + write_s},
+                          {"render_s", r.render_s}, {"write_s", write_s}, {"samples", r.samples}, {"rays", r.stats.total()},
+                          {"checksum", checksum}};
+  if (animated) {
+    // What the scene update before this frame changed, and its cost.
+    const renderer::UpdateStats& u = r.update;
+    entry["update"] = {{"instances", u.instances}, {"refitted", u.refitted}, {"rebuilt", u.rebuilt},
+                       {"vertices", u.vertices},   {"lights", u.lights},     {"seconds", u.seconds}};
+  }
+  log.line(entry);
+}
+
+}  // namespace
 
 RenderRecipe recipe_of(const RenderJob& job, const fs::path& manifest_dir) {
   const scenes::OutputSpec& out = job.shot.output;
@@ -150,13 +213,14 @@ int run_render(const RenderOptions& opt) {
                 shot.first_frame(), shot.last_frame(), opt.step);
     return kExitOk;
   }
-  // Fails early (before the BVH build) on a read-only directory or another shot's frames.
-  const std::optional<Manifest> previous = check_manifest(out.dir, job.hash, opt.overwrite);
   Manifest header;
   header.program = std::string("flythrough ") + FLYTHROUGH_VERSION;
   header.shot_hash = job.hash;
   header.recipe = recipe_of(job, out.dir);
   for (int f : select_frames(shot.first_frame(), shot.last_frame(), opt.step, Shard{})) header.planned.insert(f);  // every shard's
+  // Claims the directory before any frame is written (and before the BVH build): fails early on
+  // a read-only directory or another shot's frames.
+  const std::optional<Manifest> previous = claim_manifest(out.dir, header, opt.overwrite);
   FrameLog log(opt.log_json);
 
   std::optional<tbb::global_control> thread_limit;
@@ -178,71 +242,56 @@ int run_render(const RenderOptions& opt) {
   const std::set<int> on_sheet = sheet_on ? sheet_frames(plan) : std::set<int>{};
   renderer::ContactSheet sheet(kSheetColumns, kSheetCellWidth);
   Progress progress(static_cast<int>(plan.size()), opt.quiet);
-  const std::string host = host_name();
+  const Recorder recorder{out.dir, header, host_name(), opt.overwrite, renderer, log, job.animator.animated()};
   std::uint64_t samples = 0;
   int rendered = 0, skipped = 0, done = 0;
   renderer::UpdateStats updates;  // summed over the frames
-  for (const int f : plan) {
-    if (pending_interrupt() != 0) break;
-    const std::string name = scenes::frame_file_name(out.name, f);
-    const fs::path path = out.dir / name;
-    char label[64];
-    std::snprintf(label, sizeof label, "frame %d  t=%.3f s", f, shot.frame_time(f));
-    if (opt.resume && previous) {
-      const auto it = previous->frames.find(f);
-      if (it != previous->frames.end() && it->second.file == name && fs::exists(path, ec)) {
-        try {
-          const renderer::FramePixels pixels = renderer::read_frame_pixels(path);
-          if (renderer::frame_checksum(pixels) == it->second.checksum) {
-            ++skipped;
-            ++done;
-            if (on_sheet.count(f)) sheet.add(label, beauty_of(pixels));
-            log.line({{"frame", f}, {"file", name}, {"status", "skipped"}, {"checksum", it->second.checksum}});
-            progress.update(done, f, samples);
-            continue;
-          }
-        } catch (const renderer::Error&) {
-          // unreadable or truncated: render it again
+  {
+    // Frame N is encoded, written, checksummed and recorded on the worker while N + 1 renders.
+    OrderedWorker output(kQueuedFrames);
+    for (const int f : plan) {
+      if (pending_interrupt() != 0) break;
+      const std::string name = scenes::frame_file_name(out.name, f);
+      const fs::path path = out.dir / name;
+      char label[64];
+      std::snprintf(label, sizeof label, "frame %d  t=%.3f s", f, shot.frame_time(f));
+      if (opt.resume && previous) {
+        if (std::optional<renderer::FramePixels> kept = kept_frame(*previous, f, name, path)) {
+          ++skipped;
+          ++done;
+          if (on_sheet.count(f)) sheet.add(label, beauty_of(*kept));
+          output.submit([&log, f, name, sum = previous->frames.at(f).checksum] {
+            log.line({{"frame", f}, {"file", name}, {"status", "skipped"}, {"checksum", sum}});
+          });
+          progress.update(done, f, samples);
+          continue;
         }
       }
+      auto r = std::make_shared<RenderedFrame>(renderer.render(f));
+      if (on_sheet.count(f)) sheet.add(label, r->image);
+      samples += r->samples;
+      ++rendered;
+      ++done;
+      std::string note;
+      if (job.animator.animated()) {
+        const renderer::UpdateStats& u = r->update;
+        updates.instances += u.instances;
+        updates.refitted += u.refitted;
+        updates.rebuilt += u.rebuilt;
+        updates.vertices += u.vertices;
+        updates.seconds += u.seconds;
+        // The scene update before this frame: what changed and what it cost.
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "update %.1f ms: %zu instances, %zu refit, %zu rebuilt, %zu vertices", 1e3 * u.seconds,
+                      u.instances, u.refitted, u.rebuilt, u.vertices);
+        note = buf;
+      }
+      output.submit([&recorder, r, name, path] { recorder.output(*r, name, path); });
+      progress.update(done, f, samples, note);
     }
-    const RenderedFrame r = renderer.render(f);
-    const auto w0 = std::chrono::steady_clock::now();
-    renderer.write(r, path);
-    const std::string checksum = renderer::file_checksum(path);
-    record_frame(out.dir, header,
-                 {.frame = f, .file = name, .checksum = checksum, .render_s = r.render_s, .samples = r.samples,
-                  .rays = r.stats.total(), .host = host},
-                 opt.overwrite);
-    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    nlohmann::json entry = {{"frame", f},           {"file", name},     {"status", "rendered"}, {"time_s", r.render_s + write_s},
-                            {"render_s", r.render_s}, {"write_s", write_s}, {"samples", r.samples}, {"rays", r.stats.total()},
-                            {"checksum", checksum}};
-    if (job.animator.animated()) {
-      // What the scene update before this frame changed, and its cost.
-      entry["update"] = {{"instances", r.update.instances}, {"refitted", r.update.refitted}, {"rebuilt", r.update.rebuilt},
-                         {"vertices", r.update.vertices},   {"lights", r.update.lights},     {"seconds", r.update.seconds}};
-      updates.instances += r.update.instances;
-      updates.refitted += r.update.refitted;
-      updates.rebuilt += r.update.rebuilt;
-      updates.vertices += r.update.vertices;
-      updates.seconds += r.update.seconds;
-    }
-    log.line(entry);
-    if (on_sheet.count(f)) sheet.add(label, r.image);
-    samples += r.samples;
-    ++rendered;
-    ++done;
-    std::string note;
-    if (job.animator.animated()) {
-      // The scene update before this frame: what changed and what it cost.
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "update %.1f ms: %zu instances, %zu refit, %zu rebuilt, %zu vertices", 1e3 * r.update.seconds,
-                    r.update.instances, r.update.refitted, r.update.rebuilt, r.update.vertices);
-      note = buf;
-    }
-    progress.update(done, f, samples, note);
+    output.finish();  // every frame rendered is on disk and recorded before the summary
   }
+  merge_journal(out.dir);
   const double seconds = progress.finish();
 
   if (const int sig = pending_interrupt(); sig != 0) {

@@ -100,9 +100,10 @@ RenderedFrame FrameRenderer::render(int frame) {
   return r;
 }
 
-void FrameRenderer::write(const RenderedFrame& r, const std::filesystem::path& path) const {
-  renderer::write_exr(path, r.image,
-                      {.world_to_camera = r.camera_from_world, .world_to_ndc = r.ndc_from_world, .fps = job_.shot.output.fps, .frame = r.frame});
+void FrameRenderer::write(const RenderedFrame& r, const std::filesystem::path& path, const renderer::FramePixels* pixels) const {
+  const renderer::ExrMetadata meta{.world_to_camera = r.camera_from_world, .world_to_ndc = r.ndc_from_world, .fps = job_.shot.output.fps, .frame = r.frame};
+  if (pixels) renderer::write_exr(path, *pixels, meta);
+  else renderer::write_exr(path, r.image, meta);
 }
 
 }  // namespace app

@@ -11,6 +11,7 @@
 #include "animation/camera_rig.h"
 #include "app/commands.h"
 #include "renderer/camera.h"
+#include "renderer/frame_checksum.h"
 
 #include <glm/mat4x4.hpp>
 #include "renderer/image.h"
@@ -59,8 +60,10 @@ class FrameRenderer {
   FrameRenderer(RenderJob& job, int threads, int tile_size = renderer::kTileSize);
   // Brings the scene to the frame's time (animated scenes), then renders it. Not thread-safe.
   RenderedFrame render(int frame);
-  // Writes the frame's EXR atomically (metadata: camera matrices, fps, frame number).
-  void write(const RenderedFrame& frame, const std::filesystem::path& path) const;
+  // Writes the frame's EXR atomically (metadata: camera matrices, fps, frame number): its
+  // image, or `pixels` (renderer::exr_pixels of it) when given. Thread-safe: reads only what
+  // does not change after construction.
+  void write(const RenderedFrame& frame, const std::filesystem::path& path, const renderer::FramePixels* pixels = nullptr) const;
   const animation::CameraRig& rig() const { return rig_; }
   const renderer::SceneDesc& desc() const { return scene_.desc(); }
 

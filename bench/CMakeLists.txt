@@ -14,3 +14,7 @@ target_link_libraries(flythrough_deform_bench PRIVATE flythrough::animation benc
 # flythrough_update_bench: deform + BVH update per frame for a 1M-triangle mesh (refit vs rebuild).
 add_executable(flythrough_update_bench update_bench.cpp)
 target_link_libraries(flythrough_update_bench PRIVATE flythrough::renderer flythrough::animation TBB::tbb flythrough_warnings)
+
+# flythrough_output_bench: the cost of writing and recording frames (overlapped vs after each frame).
+add_executable(flythrough_output_bench output_bench.cpp)
+target_link_libraries(flythrough_output_bench PRIVATE flythrough_app_core TBB::tbb flythrough_warnings)

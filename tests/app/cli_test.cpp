@@ -69,7 +69,7 @@ TEST_F(Cli, RenderWritesExactlyTheExpectedFramesWithMetadata) {
   EXPECT_NE(r.out.find("frames"), std::string::npos) << r.out;  // says where the frames are
   EXPECT_NE(r.err.find("frame 3/3"), std::string::npos) << r.err;  // progress
   const fs::path frames = dir_ / "frames";  // relative to the shot file
-  EXPECT_EQ(files_in(frames), (std::set<std::string>{"shot.000.exr", "shot.001.exr", "shot.002.exr", "contact_sheet.png", "manifest.json", ".manifest.json.lock"}));
+  EXPECT_EQ(files_in(frames), (std::set<std::string>{"shot.000.exr", "shot.001.exr", "shot.002.exr", "contact_sheet.png", "manifest.json", ".manifest.json.lock", ".manifest.json.journal"}));
   std::vector<float> first;
   for (int f = 0; f < 3; ++f) {
     OIIO::ImageSpec spec;
@@ -110,7 +110,7 @@ TEST_F(Cli, FramesAndOutOptionsOverrideTheShot) {
                        "' --quiet --no-contact-sheet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
-  EXPECT_EQ(files_in(dir_ / "o"), (std::set<std::string>{"shot.001.exr", "shot.002.exr", "manifest.json", ".manifest.json.lock"}));
+  EXPECT_EQ(files_in(dir_ / "o"), (std::set<std::string>{"shot.001.exr", "shot.002.exr", "manifest.json", ".manifest.json.lock", ".manifest.json.journal"}));
   // A frame does not depend on the range it was rendered in.
   ASSERT_EQ(run("render '" + shot.string() + "' --frames 2 -q --out '" + (dir_ / "alone").string() + "'").code, 0);
   EXPECT_EQ(read_pixels(dir_ / "o" / "shot.002.exr"), read_pixels(dir_ / "alone" / "shot.002.exr"));
@@ -138,7 +138,7 @@ TEST_F(Cli, AModelFileIsFlownAroundWithOverrides) {
   const std::string box = std::string(FLYTHROUGH_SOURCE_DIR) + "/../shared/gltf/Box/Box.glb";
   const Result r = run("render '" + box + "' --frames 0-1 --resolution 48x32 --spp 2 --fps 12 -q --out '" + (dir_ / "box").string() + "'");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(files_in(dir_ / "box"), (std::set<std::string>{"frame.0000.exr", "frame.0001.exr", "contact_sheet.png", "manifest.json", ".manifest.json.lock"}));
+  EXPECT_EQ(files_in(dir_ / "box"), (std::set<std::string>{"frame.0000.exr", "frame.0001.exr", "contact_sheet.png", "manifest.json", ".manifest.json.lock", ".manifest.json.journal"}));
   OIIO::ImageSpec spec;
   const std::vector<float> px = read_pixels(dir_ / "box" / "frame.0000.exr", &spec);
   EXPECT_EQ(spec.width, 48);

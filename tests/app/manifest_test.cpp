@@ -10,11 +10,13 @@
 #include "tests/scratch.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 namespace app {
@@ -143,10 +145,66 @@ TEST(Manifest, ConcurrentWritersLoseNoFrame) {
   const std::optional<Manifest> m = read_manifest(d);
   ASSERT_TRUE(m);
   EXPECT_EQ(m->frames.size(), static_cast<std::size_t>(kProcesses * kFrames));
-  // Only the manifest and its lock file remain: no temporaries.
+  // Only the manifest, its journal and its lock file remain: no temporaries. Merged, the
+  // manifest alone holds every frame.
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(d)) names.insert(e.path().filename().string());
-  EXPECT_EQ(names, (std::set<std::string>{"manifest.json", ".manifest.json.lock"}));
+  EXPECT_EQ(names, (std::set<std::string>{"manifest.json", ".manifest.json.lock", ".manifest.json.journal"}));
+  merge_journal(d);
+  fs::remove(d / ".manifest.json.journal");
+  EXPECT_EQ(read_manifest(d)->frames.size(), static_cast<std::size_t>(kProcesses * kFrames));
+  fs::remove_all(d);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+long lines(const fs::path& p) {
+  const std::string s = slurp(p);
+  return static_cast<long>(std::count(s.begin(), s.end(), '\n'));
+}
+
+TEST(Manifest, FramesAreAppendedToAJournalNotRewritten) {
+  // After the claim, recording a frame appends one line: manifest.json is not rewritten (same
+  // inode, same bytes) however many frames are recorded; readers see them all; merging folds
+  // them into manifest.json and starts the journal anew.
+  const fs::path d = fresh_dir("journal");
+  ASSERT_FALSE(claim_manifest(d, header("h"), false));
+  const std::string claimed = slurp(d / "manifest.json");
+  struct stat before {};
+  ASSERT_EQ(::stat((d / "manifest.json").c_str(), &before), 0);
+  for (int i = 0; i < 100; ++i) record_frame(d, header("h"), entry(i), false);
+  struct stat after {};
+  ASSERT_EQ(::stat((d / "manifest.json").c_str(), &after), 0);
+  EXPECT_EQ(after.st_ino, before.st_ino);
+  EXPECT_EQ(slurp(d / "manifest.json"), claimed);
+  EXPECT_EQ(lines(d / ".manifest.json.journal"), 101);
+  EXPECT_EQ(read_manifest(d)->frames.size(), 100u);
+  merge_journal(d);
+  EXPECT_EQ(lines(d / ".manifest.json.journal"), 1);
+  fs::remove(d / ".manifest.json.journal");
+  EXPECT_EQ(read_manifest(d)->frames.size(), 100u);  // manifest.json alone
+  // A later claim by the same shot keeps them; by another shot it is refused.
+  EXPECT_EQ(claim_manifest(d, header("h"), false)->frames.size(), 100u);
+  EXPECT_THROW(claim_manifest(d, header("other"), false), renderer::Error);
+  fs::remove_all(d);
+}
+
+TEST(Manifest, ALineTornByACrashIsSkippedAndTheNextRecordSurvives) {
+  const fs::path d = fresh_dir("torn");
+  record_frame(d, header("h"), entry(0), false);
+  std::ofstream(d / ".manifest.json.journal", std::ios::app) << R"({"frame": {"frame": 1, "file": "f.1.e)";  // killed mid-write
+  EXPECT_EQ(read_manifest(d)->frames.size(), 1u);
+  record_frame(d, header("h"), entry(2), false);  // starts on a new line
+  const std::optional<Manifest> m = read_manifest(d);
+  ASSERT_EQ(m->frames.size(), 2u);
+  EXPECT_TRUE(m->frames.count(0) && m->frames.count(2));
+  // A journal of another shot (a stale one) is not applied.
+  std::ofstream(d / ".manifest.json.journal") << R"({"journal": "flythrough-manifest", "shot_hash": "zz"})" "\n"
+                                              << R"({"frame": {"frame": 9, "file": "f.9.exr", "checksum": "c", "render_s": 1, "samples": 1, "rays": 1, "host": "x"}})" "\n";
+  EXPECT_EQ(read_manifest(d)->frames.size(), 0u);  // manifest.json had only the claim
   fs::remove_all(d);
 }
 

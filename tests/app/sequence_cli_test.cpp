@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -160,9 +161,14 @@ TEST_F(Sequence, InterruptLeavesOnlyCompleteFramesAndResumeMatchesAnUninterrupte
     argv.push_back(nullptr);
     pid_t pid = 0;
     ASSERT_EQ(::posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-    // Wait for the first recorded frame, then signal.
+    // Wait for the first recorded frame (the journal's second line: its first claims the
+    // directory), then signal.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!fs::exists(out / "manifest.json") && std::chrono::steady_clock::now() < deadline) {
+    auto recorded_lines = [&] {
+      const std::string j = slurp(out / ".manifest.json.journal");
+      return std::count(j.begin(), j.end(), '\n');
+    };
+    while (recorded_lines() < 2 && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     ASSERT_EQ(::kill(pid, sig), 0);
@@ -170,15 +176,15 @@ TEST_F(Sequence, InterruptLeavesOnlyCompleteFramesAndResumeMatchesAnUninterrupte
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
-    // Only final frames, the manifest and its lock: no temporaries, and every frame complete
-    // (checksum as recorded).
+    // Only final frames, the manifest, its journal and its lock: no temporaries, and every frame
+    // complete (checksum as recorded; the journal was merged into manifest.json on the way out).
     const std::map<std::string, std::string> on_disk = checksums(out);
     const std::map<std::string, std::string> recorded = manifest_checksums(slurp(out / "manifest.json"));
     EXPECT_GE(on_disk.size(), 1u);
     EXPECT_LT(on_disk.size(), 16u) << "the render finished before the signal: make frames slower";
     EXPECT_EQ(on_disk, recorded);
     for (const std::string& n : names(out)) {
-      EXPECT_TRUE(n == "manifest.json" || n == ".manifest.json.lock" || on_disk.count(n)) << n;
+      EXPECT_TRUE(n == "manifest.json" || n == ".manifest.json.lock" || n == ".manifest.json.journal" || on_disk.count(n)) << n;
     }
   }
   // Resume the SIGTERM'd render; compare with a render that was never interrupted.
@@ -258,9 +264,14 @@ TEST_F(Sequence, AFailedFrameWriteKeepsEarlierFramesIntact) {
   const Result r = sh("ulimit -f 16; trap '' XFSZ; \"$F\" render s.json -q --frames 2-3");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("frame.0002.exr: cannot write EXR"), std::string::npos) << r.err;
-  EXPECT_EQ(names(dir_ / "o"), (std::set<std::string>{"frame.0000.exr", "frame.0001.exr", "manifest.json", ".manifest.json.lock"}));
+  EXPECT_EQ(names(dir_ / "o"), (std::set<std::string>{"frame.0000.exr", "frame.0001.exr", "manifest.json", ".manifest.json.lock",
+                                                       ".manifest.json.journal"}));
   EXPECT_EQ(checksums(dir_ / "o"), before);
-  EXPECT_EQ(sh("\"$F\" verify --files o/manifest.json").code, 0);
+  // The failed render had claimed frames 2-3 before it started: verify names them missing.
+  const Result v = sh("\"$F\" verify --files o/manifest.json");
+  EXPECT_EQ(v.code, 1);
+  EXPECT_EQ(count_of(v.out, "  OK\n"), 2u) << v.out;
+  EXPECT_EQ(count_of(v.out, "MISSING"), 2u) << v.out;
 }
 
 TEST_F(Sequence, VerifyNamesAnAlteredFrameWithItsDifference) {
