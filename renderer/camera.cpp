@@ -1,5 +1,7 @@
 #include "renderer/camera.h"
 
+#include "renderer/portable_math.h"
+
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -40,13 +42,14 @@ void Camera::ray(float x, float y, float u1, float u2, glm::vec3& o, glm::vec3& 
   }
   // Concentric map of [0, 1)^2 onto the unit disc (Shirley and Chiu 1997).
   const float a = 2.0f * u1 - 1.0f, b = 2.0f * u2 - 1.0f;
-  float r = 0.0f, phi = 0.0f;
+  float r = 0.0f, turns = 0.0f;  // the angle in turns (1 = 2 pi)
   if (a != 0.0f || b != 0.0f) {
-    constexpr float kQuarterPi = 0.785398163f;
-    if (std::abs(a) > std::abs(b)) r = a, phi = kQuarterPi * (b / a);
-    else r = b, phi = 2.0f * kQuarterPi - kQuarterPi * (a / b);
+    if (std::abs(a) > std::abs(b)) r = a, turns = 0.125f * (b / a);
+    else r = b, turns = 0.25f - 0.125f * (a / b);
   }
-  const glm::vec3 lens = static_cast<float>(lens_radius_) * r * (std::cos(phi) * right_ + std::sin(phi) * up_);
+  float sin_phi, cos_phi;
+  sincos_turns(turns, sin_phi, cos_phi);
+  const glm::vec3 lens = static_cast<float>(lens_radius_) * r * (cos_phi * right_ + sin_phi * up_);
   // The pinhole direction has a forward component of exactly 1: it reaches the plane of focus
   // after focus_distance.
   const glm::vec3 focus = static_cast<float>(focus_distance_) * (x * du_ + y * dv_ + d0_);

@@ -2,6 +2,7 @@
 
 #include "renderer/error.h"
 #include "renderer/integrator.h"
+#include "renderer/portable_math.h"
 #include "renderer/sampler.h"
 
 #include <glm/common.hpp>
@@ -107,17 +108,21 @@ void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
 glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) {
   glm::vec3 t, b;
   basis(n, t, b);
-  const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+  const float r = std::sqrt(u1);
   const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
-  return glm::normalize(r * std::cos(phi) * t + r * std::sin(phi) * b + z * n);
+  float sin_phi, cos_phi;
+  sincos_turns(u2, sin_phi, cos_phi);
+  return glm::normalize(r * cos_phi * t + r * sin_phi * b + z * n);
 }
 
 glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2) {
   glm::vec3 t, b;
   basis(axis, t, b);
   const float c = 1.0f - u1 * (1.0f - cos_max);
-  const float s = std::sqrt(std::max(0.0f, 1.0f - c * c)), phi = 2.0f * kPi * u2;
-  return glm::normalize(s * std::cos(phi) * t + s * std::sin(phi) * b + c * axis);
+  const float s = std::sqrt(std::max(0.0f, 1.0f - c * c));
+  float sin_phi, cos_phi;
+  sincos_turns(u2, sin_phi, cos_phi);
+  return glm::normalize(s * cos_phi * t + s * sin_phi * b + c * axis);
 }
 
 bool light_incidence(const Light& light, const glm::vec3& origin, glm::vec3& wi, float& tfar, glm::vec3& e) {
@@ -624,10 +629,12 @@ float smith_g1(float a2, float c) {
 // A GGX microfacet normal about n: cos^2(theta_h) = (1 - u) / (1 + (a^2 - 1) u).
 glm::vec3 ggx_normal(const glm::vec3& n, float a2, float u1, float u2) {
   const float c2 = (1.0f - u1) / (1.0f + (a2 - 1.0f) * u1);
-  const float c = std::sqrt(std::max(c2, 0.0f)), sn = std::sqrt(std::max(1.0f - c2, 0.0f)), phi = 2.0f * kPi * u2;
+  const float c = std::sqrt(std::max(c2, 0.0f)), sn = std::sqrt(std::max(1.0f - c2, 0.0f));
   glm::vec3 t, b;
   basis(n, t, b);
-  return glm::normalize(sn * std::cos(phi) * t + sn * std::sin(phi) * b + c * n);
+  float sin_phi, cos_phi;
+  sincos_turns(u2, sin_phi, cos_phi);
+  return glm::normalize(sn * cos_phi * t + sn * sin_phi * b + c * n);
 }
 // A GGX reflection lobe with a constant factor: f cos (F applied by the caller) and its pdf.
 float ggx_reflect_eval(const glm::vec3& n, float a2, const glm::vec3& wo, const glm::vec3& wi, float* pdf) {

@@ -27,7 +27,9 @@ glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
   const glm::vec3 s = glm::normalize(sun.direction);
   const float c = std::max(glm::dot(s, dir), 0.0f);
   // The glow scales with the horizon's brightness and takes the sun's tint: a black sky has none.
-  const float glow = 0.6f * std::pow(c, 48.0f) + 0.15f * std::pow(c, 6.0f);
+  // c^48 and c^6 by multiplication (no libm pow: the same bits on every CPU, and cheaper).
+  const float c2 = c * c, c6 = c2 * c2 * c2, c12 = c6 * c6, c24 = c12 * c12, c48 = c24 * c24;
+  const float glow = 0.6f * c48 + 0.15f * c6;
   const float m = std::max({sun.irradiance.x, sun.irradiance.y, sun.irradiance.z, 1e-6f});
   return base + glow * sky.horizon * (sun.irradiance / m) * (e > -0.05f ? 1.0f : 0.0f);
 }

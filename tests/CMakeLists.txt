@@ -17,7 +17,7 @@ flythrough_test(animation_tests
   LIBS flythrough::animation)
 
 flythrough_test(renderer_tests
-  SOURCES renderer/camera_test.cpp renderer/sampler_test.cpp renderer/integrator_test.cpp
+  SOURCES renderer/camera_test.cpp renderer/sampler_test.cpp renderer/portable_math_test.cpp renderer/integrator_test.cpp
           renderer/exr_writer_test.cpp renderer/contact_sheet_test.cpp renderer/texture_test.cpp renderer/shading_test.cpp renderer/sky_test.cpp
           renderer/mesh_ops_test.cpp renderer/plot_test.cpp renderer/frame_checksum_test.cpp renderer/ray_scene_update_test.cpp
           renderer/surface_features_test.cpp renderer/material_layers_test.cpp renderer/ray_origin_test.cpp renderer/emitters_test.cpp
