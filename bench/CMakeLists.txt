@@ -18,3 +18,8 @@ target_link_libraries(flythrough_update_bench PRIVATE flythrough::renderer flyth
 # flythrough_output_bench: the cost of writing and recording frames (overlapped vs after each frame).
 add_executable(flythrough_output_bench output_bench.cpp)
 target_link_libraries(flythrough_output_bench PRIVATE flythrough_app_core TBB::tbb flythrough_warnings)
+
+# flythrough_startup_bench: from the command to the first traced ray, per model (own process each).
+add_executable(flythrough_startup_bench startup_bench.cpp)
+target_link_libraries(flythrough_startup_bench PRIVATE flythrough::renderer flythrough::scenes flythrough::animation flythrough_warnings)
+target_compile_definitions(flythrough_startup_bench PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -74,6 +75,29 @@ void print_breakdown(const char* label, const renderer::RayScene& scene, const r
                 static_cast<double>(best.class_rays[static_cast<std::size_t>(c)]) / best.trace_s[static_cast<std::size_t>(c)] * 1e-6);
   }
   std::printf("\n");
+}
+
+// BVH build quality: build time of kHigh and kMedium against the CPU time inside Embree of the
+// same frame (best of `repeats`), and after how many frames kHigh's faster tracing pays.
+void compare_bvh_quality(const char* label, const renderer::SceneDesc& desc, const renderer::Camera& cam, const renderer::RenderSettings& s,
+                         int repeats) {
+  double build[2] = {}, trace[2] = {};
+  for (int q = 0; q < 2; ++q) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const renderer::RayScene scene(desc, "", q == 0 ? renderer::BvhQuality::kHigh : renderer::BvhQuality::kMedium);
+    build[q] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    trace[q] = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < repeats; ++i) {
+      renderer::FrameStats st;
+      renderer::render_frame(scene, cam, s, &st);
+      trace[q] = std::min(trace[q], st.trace_total());
+    }
+  }
+  const double gain = trace[1] - trace[0];
+  std::printf("BVH quality, %s: build HIGH %.0f ms, MEDIUM %.0f ms (%.2fx); inside Embree per frame HIGH %.4f s, MEDIUM %.4f s CPU "
+              "(HIGH %+.1f%%): HIGH pays after %s frames\n",
+              label, build[0] * 1e3, build[1] * 1e3, build[0] / build[1], trace[0], trace[1], 100.0 * (trace[0] / trace[1] - 1.0),
+              gain > 0.0 ? std::to_string(static_cast<long>(std::ceil((build[0] - build[1]) / gain))).c_str() : "no");
 }
 
 }  // namespace
@@ -253,6 +277,8 @@ int main(int argc, char** argv) {
   print_breakdown("city path 640x360 4 spp", scene, small,
                   {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = static_cast<std::uint32_t>(frame)}, repeats);
 
+  compare_bvh_quality("city, direct 640x360", desc, small, settings, repeats);
+
   // Samples per second of each integrator on a real model, framed as `flythrough render MODEL`.
   if (!model.empty() && std::filesystem::exists(model)) {
     const scenes::GltfScene g = scenes::load_gltf(model);
@@ -270,6 +296,7 @@ int main(int argc, char** argv) {
     }
     const renderer::Camera msmall(mp.position, mp.orientation, mp.fov_y_rad, 640, 360);
     print_breakdown("model path 640x360 4 spp", mscene, msmall, {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = 1}, repeats);
+    compare_bvh_quality("model, path 640x360", g.desc, msmall, {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = 1}, repeats);
   }
   return 0;
 }

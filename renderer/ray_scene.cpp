@@ -130,6 +130,7 @@ struct RayScene::Impl {
   std::optional<std::array<float, 5>> faced;  // the camera the strands were last sized for
   std::vector<RTCScene> prototypes;  // per mesh: its own scene when it is a prototype
   bool two_level = false;
+  RTCBuildQuality quality = RTC_BUILD_QUALITY_HIGH;  // of static geometry and full rebuilds
   // Per mesh: its geometry and vertex buffer (dynamic meshes), the reference positions of the
   // refit rule and their bounding-box diagonal; pending changes until commit().
   std::vector<RTCGeometry> geometries;
@@ -179,8 +180,9 @@ struct RayScene::Impl {
   }
 };
 
-RayScene::RayScene(SceneDesc desc, const std::string& device_config)
+RayScene::RayScene(SceneDesc desc, const std::string& device_config, BvhQuality quality)
     : impl_(std::make_unique<Impl>()), desc_(std::move(desc)) {
+  impl_->quality = quality == BvhQuality::kMedium ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_HIGH;
   impl_->device = rtcNewDevice(device_config.empty() ? nullptr : device_config.c_str());
   if (!impl_->device) {
     throw Error("rtcNewDevice(\"" + device_config + "\") failed: Embree error " +
@@ -191,7 +193,7 @@ RayScene::RayScene(SceneDesc desc, const std::string& device_config)
   for (const Mesh& m : desc_.meshes) impl_->two_level |= m.dynamic || m.kind != Mesh::Kind::kTriangles;
   for (const Instance& i : desc_.instances) impl_->two_level |= i.dynamic;
   impl_->scene = rtcNewScene(impl_->device);
-  rtcSetSceneBuildQuality(impl_->scene, impl_->two_level ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneBuildQuality(impl_->scene, impl_->two_level ? RTC_BUILD_QUALITY_LOW : impl_->quality);
   rtcSetSceneFlags(impl_->scene, impl_->two_level ? RTC_SCENE_FLAG_DYNAMIC : RTC_SCENE_FLAG_NONE);
   impl_->check("rtcNewScene");
   impl_->geometries.assign(desc_.meshes.size(), nullptr);
@@ -223,7 +225,7 @@ RayScene::RayScene(SceneDesc desc, const std::string& device_config)
     impl_->check("rtcSetNewGeometryBuffer");
     std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(glm::vec3));
     std::memcpy(t, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
-    rtcSetGeometryBuildQuality(g, moving ? RTC_BUILD_QUALITY_LOW : m.dynamic ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_HIGH);
+    rtcSetGeometryBuildQuality(g, moving ? RTC_BUILD_QUALITY_LOW : m.dynamic ? RTC_BUILD_QUALITY_REFIT : impl_->quality);
     if (m.dynamic) {
       rtcRetainGeometry(g);
       impl_->geometries[i] = g;
@@ -248,7 +250,7 @@ RayScene::RayScene(SceneDesc desc, const std::string& device_config)
       // Its own scene, instanced below.
       impl_->prototypes.resize(desc_.meshes.size(), nullptr);
       RTCScene proto = rtcNewScene(impl_->device);
-      rtcSetSceneBuildQuality(proto, m.dynamic ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_HIGH);  // LOW: per-geometry quality (refit)
+      rtcSetSceneBuildQuality(proto, m.dynamic ? RTC_BUILD_QUALITY_LOW : impl_->quality);  // LOW: per-geometry quality (refit)
       rtcAttachGeometryByID(proto, g, 0);
       rtcCommitScene(proto);
       impl_->prototypes[i] = proto;
@@ -444,7 +446,7 @@ UpdateStats RayScene::commit() {
       const glm::vec3 d = m.positions[k] - ref[k] - meanf;
       rebuild = glm::dot(d, d) > limit2;
     }
-    rtcSetGeometryBuildQuality(g, rebuild ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_REFIT);
+    rtcSetGeometryBuildQuality(g, rebuild ? impl_->quality : RTC_BUILD_QUALITY_REFIT);
     rtcCommitGeometry(g);
     if (rebuild) {
       impl_->reference[i] = m.positions;

@@ -75,6 +75,8 @@ struct UpdateStats {
   double seconds = 0.0;       // wall time of the commit (Embree BVH work)
 };
 
+enum class BvhQuality { kMedium, kHigh };
+
 class RayScene {
  public:
   // Builds one Embree geometry per mesh (geometry id = mesh index) at high build quality, and
@@ -85,8 +87,12 @@ class RayScene {
   // occlusion filter functions that skip transparent hits (see Material::Alpha; coverage
   // includes Mesh::colors' alpha) and back-face hits (Material::double_sided).
   // `device_config` is passed to rtcNewDevice (e.g. "threads=1", "isa=sse4.2"). The scene keeps
-  // its own SceneDesc: pass an rvalue to move one in instead of copying it.
-  explicit RayScene(SceneDesc desc, const std::string& device_config = "");
+  // its own SceneDesc: pass an rvalue to move one in instead of copying it. `quality` is Embree's
+  // build quality for static geometry and rebuilt meshes (dynamic ones refit). Measured by
+  // flythrough_bench on the city (334k triangles): kHigh builds 2-3x slower than kMedium (190-245
+  // against 60-110 ms) and traces 0-3% faster, so it is the default for sequences (at 3% it has
+  // paid after about 30 frames of `direct` at 640x360); kMedium suits one-frame previews.
+  explicit RayScene(SceneDesc desc, const std::string& device_config = "", BvhQuality quality = BvhQuality::kHigh);
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
