@@ -27,6 +27,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <thread>
 
 namespace app {
 namespace {
@@ -152,6 +153,52 @@ std::optional<renderer::FramePixels> kept_frame(const Manifest& previous, int f,
   return std::nullopt;
 }
 
+// What the frame loop did, for the summary.
+struct Tally {
+  std::uint64_t samples = 0;
+  int rendered = 0, skipped = 0, done = 0;
+  renderer::UpdateStats updates{};  // summed over the frames
+};
+
+// The progress note for a frame's scene update (what changed and what it cost); adds it to sum.
+std::string update_note(const renderer::UpdateStats& u, renderer::UpdateStats& sum) {
+  sum.instances += u.instances;
+  sum.refitted += u.refitted;
+  sum.rebuilt += u.rebuilt;
+  sum.vertices += u.vertices;
+  sum.seconds += u.seconds;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "update %.1f ms: %zu instances, %zu refit, %zu rebuilt, %zu vertices", 1e3 * u.seconds, u.instances,
+                u.refitted, u.rebuilt, u.vertices);
+  return buf;
+}
+
+// The written files on stdout (frames, manifest, contact sheet, which it writes) and the timing
+// summary on stderr.
+void print_summary(const RenderOptions& opt, const RenderJob& job, const std::vector<int>& plan, const Tally& t, double seconds,
+                   const renderer::ContactSheet& sheet) {
+  const scenes::OutputSpec& out = job.shot.output;
+  std::printf("flythrough: wrote %d frame%s (%d-%d) to %s", t.rendered, t.rendered == 1 ? "" : "s", plan.front(), plan.back(),
+              (out.dir / out.name).string().c_str());
+  if (t.skipped > 0) std::printf("; %d complete frame%s kept (--resume)", t.skipped, t.skipped == 1 ? "" : "s");
+  std::printf("\nflythrough: manifest %s\n", (out.dir / kManifestName).string().c_str());
+  if (sheet.size() > 0) {
+    const fs::path sheet_path = out.dir / "contact_sheet.png";
+    sheet.write(sheet_path);
+    std::printf("flythrough: contact sheet %s\n", sheet_path.string().c_str());
+  }
+  if (opt.quiet || t.rendered == 0) return;
+  std::fprintf(stderr, "flythrough: %.2f s for %d frames (%.3f s per frame, %dx%d, %d spp)\n", seconds, t.rendered, seconds / t.rendered,
+               out.width, out.height, out.spp);
+  if (!job.animator.animated()) return;
+  const std::vector<std::string> names = job.animator.animation_names();
+  const renderer::UpdateStats& u = t.updates;
+  std::fprintf(stderr,
+               "flythrough: scene updates (glTF animation %s): %.2f ms per frame; %zu instance transforms, %zu mesh refits, "
+               "%zu rebuilds, %zu vertices in all (per frame: --log-json)\n",
+               names.empty() ? "" : names.front().c_str(), 1e3 * u.seconds / t.rendered, u.instances, u.refitted, u.rebuilt, u.vertices);
+}
+
 // The output of one rendered frame, run on the output worker: convert, write atomically
 // (fsync'ed), checksum the converted pixels (the file's bits: exr_writer.h), record it in the
 // manifest and log it. Only then is the frame recorded: a crash loses no recorded frame.
@@ -228,6 +275,9 @@ int run_render(const RenderOptions& opt) {
     thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(opt.threads));
   }
   install_interrupt_handlers();
+  // The output worker's compression spreads over OpenEXR's own pool, so it keeps up with
+  // renders on many cores.
+  renderer::set_exr_threads(opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency()));
   FrameRenderer renderer(job, opt.threads, opt.tile_size);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!opt.quiet) {
@@ -243,9 +293,7 @@ int run_render(const RenderOptions& opt) {
   renderer::ContactSheet sheet(kSheetColumns, kSheetCellWidth);
   Progress progress(static_cast<int>(plan.size()), opt.quiet);
   const Recorder recorder{out.dir, header, host_name(), opt.overwrite, renderer, log, job.animator.animated()};
-  std::uint64_t samples = 0;
-  int rendered = 0, skipped = 0, done = 0;
-  renderer::UpdateStats updates;  // summed over the frames
+  Tally tally;
   {
     // Frame N is encoded, written, checksummed and recorded on the worker while N + 1 renders.
     OrderedWorker output(kQueuedFrames);
@@ -257,37 +305,24 @@ int run_render(const RenderOptions& opt) {
       std::snprintf(label, sizeof label, "frame %d  t=%.3f s", f, shot.frame_time(f));
       if (opt.resume && previous) {
         if (std::optional<renderer::FramePixels> kept = kept_frame(*previous, f, name, path)) {
-          ++skipped;
-          ++done;
+          ++tally.skipped;
+          ++tally.done;
           if (on_sheet.count(f)) sheet.add(label, beauty_of(*kept));
           output.submit([&log, f, name, sum = previous->frames.at(f).checksum] {
             log.line({{"frame", f}, {"file", name}, {"status", "skipped"}, {"checksum", sum}});
           });
-          progress.update(done, f, samples);
+          progress.update(tally.done, f, tally.samples);
           continue;
         }
       }
       auto r = std::make_shared<RenderedFrame>(renderer.render(f));
       if (on_sheet.count(f)) sheet.add(label, r->image);
-      samples += r->samples;
-      ++rendered;
-      ++done;
-      std::string note;
-      if (job.animator.animated()) {
-        const renderer::UpdateStats& u = r->update;
-        updates.instances += u.instances;
-        updates.refitted += u.refitted;
-        updates.rebuilt += u.rebuilt;
-        updates.vertices += u.vertices;
-        updates.seconds += u.seconds;
-        // The scene update before this frame: what changed and what it cost.
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "update %.1f ms: %zu instances, %zu refit, %zu rebuilt, %zu vertices", 1e3 * u.seconds,
-                      u.instances, u.refitted, u.rebuilt, u.vertices);
-        note = buf;
-      }
+      tally.samples += r->samples;
+      ++tally.rendered;
+      ++tally.done;
+      const std::string note = job.animator.animated() ? update_note(r->update, tally.updates) : "";
       output.submit([&recorder, r, name, path] { recorder.output(*r, name, path); });
-      progress.update(done, f, samples, note);
+      progress.update(tally.done, f, tally.samples, note);
     }
     output.finish();  // every frame rendered is on disk and recorded before the summary
   }
@@ -298,30 +333,10 @@ int run_render(const RenderOptions& opt) {
     std::fprintf(stderr,
                  "flythrough: interrupted by %s after %d of %zu frames; every frame file written is complete "
                  "(continue with --resume)\n",
-                 sig == SIGINT ? "SIGINT" : "SIGTERM", done, plan.size());
+                 sig == SIGINT ? "SIGINT" : "SIGTERM", tally.done, plan.size());
     return 128 + sig;
   }
-  std::printf("flythrough: wrote %d frame%s (%d-%d) to %s", rendered, rendered == 1 ? "" : "s", plan.front(), plan.back(),
-              (out.dir / out.name).string().c_str());
-  if (skipped > 0) std::printf("; %d complete frame%s kept (--resume)", skipped, skipped == 1 ? "" : "s");
-  std::printf("\nflythrough: manifest %s\n", (out.dir / kManifestName).string().c_str());
-  if (sheet.size() > 0) {
-    const fs::path sheet_path = out.dir / "contact_sheet.png";
-    sheet.write(sheet_path);
-    std::printf("flythrough: contact sheet %s\n", sheet_path.string().c_str());
-  }
-  if (!opt.quiet && rendered > 0) {
-    std::fprintf(stderr, "flythrough: %.2f s for %d frames (%.3f s per frame, %dx%d, %d spp)\n", seconds, rendered,
-                 seconds / rendered, out.width, out.height, out.spp);
-    if (job.animator.animated()) {
-      const std::vector<std::string> names = job.animator.animation_names();
-      std::fprintf(stderr,
-                   "flythrough: scene updates (glTF animation %s): %.2f ms per frame; %zu instance transforms, %zu mesh refits, "
-                   "%zu rebuilds, %zu vertices in all (per frame: --log-json)\n",
-                   names.empty() ? "" : names.front().c_str(),
-                   1e3 * updates.seconds / rendered, updates.instances, updates.refitted, updates.rebuilt, updates.vertices);
-    }
-  }
+  print_summary(opt, job, plan, tally, seconds, sheet);
   return kExitOk;
 }
 

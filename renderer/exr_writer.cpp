@@ -11,6 +11,7 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfThreading.h>
 
 #include <algorithm>
 #include <bit>
@@ -49,6 +50,8 @@ void exr_world_to_camera(const glm::dmat4& world_to_camera, RowMatrix out) {
 }
 
 void exr_world_to_ndc(const glm::dmat4& world_to_ndc, RowMatrix out) { to_rows(world_to_ndc, out); }
+
+void set_exr_threads(int threads) { Imf::setGlobalThreadCount(std::max(threads, 0)); }
 
 FramePixels exr_pixels(const Image& image) {
   if (image.width <= 0 || image.height <= 0) throw Error("cannot write an empty image");

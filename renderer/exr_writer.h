@@ -41,6 +41,10 @@ void write_exr(const std::filesystem::path& path, const Image& image, const ExrM
 // Writes the channels of `pixels` (HALF, FLOAT or UINT, data window at the origin) as they are.
 void write_exr(const std::filesystem::path& path, const FramePixels& pixels, const ExrMetadata& meta);
 
+// Threads OpenEXR may use to compress a file's line blocks in parallel (OpenEXR's global
+// pool; 0: compress on the calling thread). The bytes written do not depend on it.
+void set_exr_threads(int threads);
+
 // The matrices as OpenEXR stores them (row vectors, p' = p M), exposed for tests:
 // element [i][j] of the returned array is M[i][j].
 using RowMatrix = float[4][4];
