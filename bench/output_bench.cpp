@@ -1,13 +1,16 @@
 // flythrough_output_bench: what writing frames adds to rendering them, and what recording a
 // frame in the manifest costs as the sequence grows, measured in one run.
 //
-//   build/bench/flythrough_output_bench [--frames N] [--width W] [--height H] [--records R] [--dir D]
+//   build/bench/flythrough_output_bench [--frames N] [--width W] [--height H] [--records R] [--rounds K] [--dir D]
 //
 // 1. N frames of the default shot (`direct`, 4 spp, default 1920x1080) rendered three ways:
 //    rendering only; rendering with each frame's output (exr_pixels, atomic fsync'ed EXR,
 //    checksum of the converted pixels, manifest journal record) done right after it; and with
 //    the output on an OrderedWorker while the next frame renders, as `flythrough render` does.
-//    Prints wall times and the output's share of the rendering-only time.
+//    The three alternate for K rounds (default 2), the best of each counts. Prints wall times and
+//    the output's share of the rendering-only time; then one pass with every stage timed alone
+//    (scene update, render with its time inside Embree, convert, encode + write, checksum,
+//    manifest record) as shares.
 // 2. R frame records (default 10,000) appended to one manifest: the time of the first 10 and
 //    of the last 10 (each record is fdatasync'ed, so the figures are the disk's), then the
 //    merge into manifest.json.
@@ -27,6 +30,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 
 namespace {
 
@@ -55,6 +59,32 @@ void output(const app::FrameRenderer& fr, const app::Manifest& header, const fs:
   app::record_frame(dir, header, {.frame = r.frame, .file = name, .checksum = renderer::frame_checksum(pixels), .host = "bench"}, false);
 }
 
+// One pass over the frames with every stage timed on its own, summed over the frames: the
+// frame-time breakdown (render: scene update, and inside the tiles CPU time in Embree against
+// shading, sampling and film; output: convert, encode + write + fsync, checksum, record).
+void breakdown(app::FrameRenderer& fr, const app::Manifest& header, const fs::path& dir, int first, int frames) {
+  double update = 0, render = 0, trace_cpu = 0, tiles_cpu = 0, convert = 0, write = 0, checksum = 0, record = 0;
+  for (int f = first; f < first + frames; ++f) {
+    const app::RenderedFrame r = fr.render(f);
+    update += r.update.seconds;
+    render += r.render_s;
+    trace_cpu += r.stats.trace_total();
+    tiles_cpu += r.stats.tile_s;
+    renderer::FramePixels pixels;
+    convert += seconds_of([&] { pixels = renderer::exr_pixels(r.image); });
+    const std::string name = "frame." + std::to_string(f) + ".exr";
+    write += seconds_of([&] { fr.write(r, dir / name, &pixels); });
+    std::string sum;
+    checksum += seconds_of([&] { sum = renderer::frame_checksum(pixels); });
+    record += seconds_of([&] { app::record_frame(dir, header, {.frame = f, .file = name, .checksum = sum, .host = "bench"}, false); });
+  }
+  const double total = update + render + convert + write + checksum + record;
+  std::printf("breakdown, shares of %.2f s (serial, %d frames): scene update %.1f%%, render %.1f%% (of its CPU time: inside Embree %.0f%%, "
+              "shading + sampling + film %.0f%%), convert %.1f%%, encode + write + fsync %.1f%%, checksum %.1f%%, manifest record %.2f%%\n",
+              total, frames, 100 * update / total, 100 * render / total, 100 * trace_cpu / tiles_cpu, 100 * (1 - trace_cpu / tiles_cpu),
+              100 * convert / total, 100 * write / total, 100 * checksum / total, 100 * record / total);
+}
+
 void records(const fs::path& dir, int n) {
   app::Manifest h;
   h.program = "flythrough_output_bench";
@@ -72,7 +102,7 @@ void records(const fs::path& dir, int n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int frames = 4, width = 1920, height = 1080, n_records = 10000;
+  int frames = 4, width = 1920, height = 1080, n_records = 10000, rounds = 2;
   fs::path dir = fs::temp_directory_path() / ("flythrough_output_bench_" + std::to_string(::getpid()));
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -80,9 +110,10 @@ int main(int argc, char** argv) {
     else if (a == "--width") width = std::max(16, std::atoi(argv[i + 1]));
     else if (a == "--height") height = std::max(16, std::atoi(argv[i + 1]));
     else if (a == "--records") n_records = std::max(20, std::atoi(argv[i + 1]));
+    else if (a == "--rounds") rounds = std::max(1, std::atoi(argv[i + 1]));
     else if (a == "--dir") dir = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: flythrough_output_bench [--frames N] [--width W] [--height H] [--records R] [--dir D]\n");
+      std::fprintf(stderr, "usage: flythrough_output_bench [--frames N] [--width W] [--height H] [--records R] [--rounds K] [--dir D]\n");
       return 2;
     }
   }
@@ -99,22 +130,30 @@ int main(int argc, char** argv) {
   const int first = 40;
   fr.render(first);  // warm-up: page faults and caches, not measured
 
-  const double render_only = seconds_of([&] { for (int f = first; f < first + frames; ++f) fr.render(f); });
-  const double serial = seconds_of([&] {
-    for (int f = first; f < first + frames; ++f) output(fr, header, dir / "serial", fr.render(f));
-  });
-  const double overlapped = seconds_of([&] {
-    app::OrderedWorker worker(2);
-    for (int f = first; f < first + frames; ++f) {
-      auto r = std::make_shared<app::RenderedFrame>(fr.render(f));
-      worker.submit([&, r] { output(fr, header, dir / "overlapped", *r); });
-    }
-    worker.finish();
-  });
-  std::printf("flythrough_output_bench: default shot, %d frames at %dx%d, direct 4 spp\n", frames, width, height);
+  renderer::set_exr_threads(static_cast<int>(std::thread::hardware_concurrency()));  // as `render` does
+  const std::function<void()> modes[3] = {
+      [&] { for (int f = first; f < first + frames; ++f) fr.render(f); },
+      [&] { for (int f = first; f < first + frames; ++f) output(fr, header, dir / "serial", fr.render(f)); },
+      [&] {
+        app::OrderedWorker worker(2);
+        for (int f = first; f < first + frames; ++f) {
+          auto r = std::make_shared<app::RenderedFrame>(fr.render(f));
+          worker.submit([&, r] { output(fr, header, dir / "overlapped", *r); });
+        }
+        worker.finish();
+      }};
+  // Interleaved rounds, best of each: drifts of the machine's speed hit all three alike.
+  double best[3] = {1e30, 1e30, 1e30};
+  for (int round = 0; round < rounds; ++round)
+    for (int m = 0; m < 3; ++m) best[m] = std::min(best[m], seconds_of(modes[m]));
+  const double render_only = best[0], serial = best[1], overlapped = best[2];
+  std::printf("flythrough_output_bench: default shot, %d frames at %dx%d, direct 4 spp, best of %d interleaved rounds\n", frames, width,
+              height, rounds);
   std::printf("  rendering only                  %7.2f s\n", render_only);
   std::printf("  output after each frame         %7.2f s  (+%.1f%%)\n", serial, 100.0 * (serial / render_only - 1.0));
   std::printf("  output overlapped (the default) %7.2f s  (+%.1f%%)\n", overlapped, 100.0 * (overlapped / render_only - 1.0));
+  fs::create_directories(dir / "breakdown");
+  breakdown(fr, header, dir / "breakdown", first, frames);
   records(dir / "records", n_records);
   fs::remove_all(dir);
   return 0;
