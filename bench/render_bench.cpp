@@ -100,6 +100,131 @@ void compare_bvh_quality(const char* label, const renderer::SceneDesc& desc, con
               gain > 0.0 ? std::to_string(static_cast<long>(std::ceil((build[0] - build[1]) / gain))).c_str() : "no");
 }
 
+// Rays of one class, grouped by tile: one call per ray against our batch call, best of
+// `repeats` each (every run starts from the same rays).
+struct RayTiming {
+  double single = 0.0, batched = 0.0;
+  std::size_t rays = 0;
+};
+
+template <typename R>
+RayTiming time_rays(const std::vector<std::vector<R>>& rays, int repeats, const std::function<void(R&)>& one,
+                    const std::function<void(std::vector<R>&)>& batch) {
+  std::vector<std::vector<R>> work = rays;
+  const auto reset = [&] { work = rays; };
+  RayTiming t;
+  for (const auto& v : rays) t.rays += v.size();
+  auto over_tiles = [&](const std::function<void(std::vector<R>&)>& fn) {
+    tbb::parallel_for(std::size_t{0}, work.size(), [&](std::size_t i) { fn(work[i]); });
+  };
+  t.single = best_seconds(repeats, [&] { over_tiles([&](std::vector<R>& v) { for (R& r : v) one(r); }); }, reset);
+  t.batched = best_seconds(repeats, [&] { over_tiles(batch); }, reset);
+  return t;
+}
+
+void print_rays(const char* what, const char* single, const char* batched, const RayTiming& t) {
+  const double n = static_cast<double>(t.rays);
+  std::printf("%-44s %10.1f %10s\n", (std::string(what) + ", " + single + " per ray").c_str(), n / t.single * 1e-6, "1.00");
+  std::printf("%-44s %10.1f %10.2f\n", (std::string(what) + ", " + batched + " per tile").c_str(), n / t.batched * 1e-6, t.single / t.batched);
+}
+
+// The camera rays of one sample per pixel through the pixel centres, grouped by 16x16 tile as
+// render_frame groups them.
+std::vector<std::vector<renderer::RayHit>> camera_tiles(const renderer::Camera& cam) {
+  const int width = cam.width(), height = cam.height();
+  const int tiles_x = (width + renderer::kTileSize - 1) / renderer::kTileSize;
+  const int tiles_y = (height + renderer::kTileSize - 1) / renderer::kTileSize;
+  std::vector<std::vector<renderer::RayHit>> tiles(static_cast<std::size_t>(tiles_x * tiles_y));
+  for (int t = 0; t < tiles_x * tiles_y; ++t) {
+    const int x0 = (t % tiles_x) * renderer::kTileSize, y0 = (t / tiles_x) * renderer::kTileSize;
+    for (int k = 0; k < renderer::kTileSize * renderer::kTileSize; ++k) {
+      const int x = x0 + renderer::tile_pixel_x(k), y = y0 + renderer::tile_pixel_y(k);
+      if (x >= width || y >= height) continue;
+      renderer::RayHit r;
+      r.ray.origin = cam.position();
+      r.ray.direction = cam.direction(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+      r.ray.tfar = std::numeric_limits<float>::infinity();
+      tiles[static_cast<std::size_t>(t)].push_back(r);
+    }
+  }
+  return tiles;
+}
+
+// A ray from every camera hit (just above it, on the side facing the camera), direction
+// dir(tile, index, facing normal).
+std::vector<std::vector<renderer::Ray>> from_hits(const std::vector<std::vector<renderer::RayHit>>& hits,
+                                                  const std::function<glm::vec3(std::size_t, std::size_t, const glm::vec3&)>& dir) {
+  std::vector<std::vector<renderer::Ray>> out(hits.size());
+  for (std::size_t t = 0; t < hits.size(); ++t) {
+    for (std::size_t k = 0; k < hits[t].size(); ++k) {
+      const renderer::RayHit& r = hits[t][k];
+      if (r.hit.geom_id == renderer::kNoHit) continue;
+      glm::vec3 ng = glm::normalize(r.hit.ng);
+      if (glm::dot(ng, r.ray.direction) > 0.0f) ng = -ng;
+      renderer::Ray s;
+      s.origin = r.ray.origin + r.ray.tfar * r.ray.direction + ng * 1e-3f;
+      s.direction = dir(t, k, ng);
+      s.tfar = std::numeric_limits<float>::infinity();
+      out[t].push_back(s);
+    }
+  }
+  return out;
+}
+
+// Camera, shadow, sky and bounce rays of the default shot's frame: one call per ray against
+// our batches; returns the camera rays' one-call-per-ray rate (Mrays/s) as the yardstick.
+double compare_ray_classes(const renderer::RayScene& scene, const renderer::Camera& cam, int repeats) {
+  using renderer::Ray;
+  using renderer::RayHit;
+  const auto tiles = camera_tiles(cam);
+  const RayTiming camera = time_rays<RayHit>(tiles, repeats, [&](RayHit& r) { scene.intersect1(r); },
+                                             [&](std::vector<RayHit>& v) { scene.intersect(v, true); });
+  auto hits = tiles;
+  for (auto& v : hits) scene.intersect(v, true);
+  // Shadow rays towards the sun; sky rays cosine-weighted about the facing normal (what
+  // `direct` traces); bounce rays the same directions as closest hits (what `path` traces).
+  const glm::vec3 sun = glm::normalize(scene.desc().sun.direction);
+  const auto shadow = from_hits(hits, [&](std::size_t, std::size_t, const glm::vec3&) { return sun; });
+  const auto sky = from_hits(hits, [](std::size_t t, std::size_t k, const glm::vec3& ng) {
+    const renderer::SamplePair u = renderer::sample_pair(1, static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(k), 0, 0);
+    return renderer::cosine_direction(ng, u.u0, u.u1);
+  });
+  std::vector<std::vector<RayHit>> bounce(sky.size());
+  for (std::size_t t = 0; t < sky.size(); ++t)
+    for (const Ray& r : sky[t]) bounce[t].push_back(RayHit{.ray = r, .hit = {}});
+  const auto occluded_one = [&](Ray& r) { scene.occluded1(r); };
+  print_rays("camera rays", "rtcIntersect1", "coherent rtcIntersect1M", camera);
+  print_rays("shadow rays", "rtcOccluded1", "coherent rtcOccluded1M",
+             time_rays<Ray>(shadow, repeats, occluded_one, [&](std::vector<Ray>& v) { scene.occluded(v, true); }));
+  print_rays("sky rays", "rtcOccluded1", "incoherent rtcOccluded1M",
+             time_rays<Ray>(sky, repeats, occluded_one, [&](std::vector<Ray>& v) { scene.occluded(v, false); }));
+  print_rays("bounce rays", "rtcIntersect1", "incoherent rtcIntersect1M",
+             time_rays<RayHit>(bounce, repeats, [&](RayHit& r) { scene.intersect1(r); }, [&](std::vector<RayHit>& v) { scene.intersect(v, false); }));
+  return static_cast<double>(camera.rays) / camera.single * 1e-6;
+}
+
+// Samples per second of each integrator on a real model, framed as `flythrough render MODEL`,
+// and its frame-time breakdown and BVH quality comparison.
+void model_rates(const std::filesystem::path& model, int width, int height, int repeats) {
+  const scenes::GltfScene g = scenes::load_gltf(model);
+  const scenes::Shot ms = scenes::model_shot(model, g.bounds_min, g.bounds_max);
+  const renderer::RayScene mscene(g.desc);
+  const animation::Pose mp = animation::CameraRig(ms.camera).pose(1.0);
+  const renderer::Camera mcam(mp.position, mp.orientation, mp.fov_y_rad, width, height);
+  std::printf("\n%s (%zu triangles), %dx%d, 4 spp:\n", model.filename().string().c_str(), g.desc.triangle_count(), width, height);
+  for (const auto& [name, integrator] : {std::pair{"preview", renderer::Integrator::kPreview}, std::pair{"direct", renderer::Integrator::kDirect},
+                                         std::pair{"path", renderer::Integrator::kPath}}) {
+    const double sec = best_seconds(std::max(1, repeats / 2), [&] {
+      renderer::render_frame(mscene, mcam, {.integrator = integrator, .spp = 4, .frame = 1});
+    });
+    std::printf("  %-8s %8.2f Msamples/s  (%.3f s per frame)\n", name, static_cast<double>(width) * height * 4.0 / sec * 1e-6, sec);
+  }
+  const renderer::Camera msmall(mp.position, mp.orientation, mp.fov_y_rad, 640, 360);
+  const renderer::RenderSettings path{.integrator = renderer::Integrator::kPath, .spp = 4, .frame = 1};
+  print_breakdown("model path 640x360 4 spp", mscene, msmall, path, repeats);
+  compare_bvh_quality("model, path 640x360", g.desc, msmall, path, repeats);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,143 +252,15 @@ int main(int argc, char** argv) {
   const animation::Pose pose = animation::CameraRig(shot.camera).pose(shot.frame_time(frame));
   const renderer::Camera cam(pose.position, pose.orientation, pose.fov_y_rad, width, height);
 
-  // The camera rays of one sample per pixel, grouped by 16x16 tile as render_frame groups them.
-  const int tiles_x = (width + renderer::kTileSize - 1) / renderer::kTileSize;
-  const int tiles_y = (height + renderer::kTileSize - 1) / renderer::kTileSize;
-  std::vector<std::vector<renderer::RayHit>> tiles(static_cast<std::size_t>(tiles_x * tiles_y));
-  for (int t = 0; t < tiles_x * tiles_y; ++t) {
-    const int x0 = (t % tiles_x) * renderer::kTileSize, y0 = (t / tiles_x) * renderer::kTileSize;
-    for (int k = 0; k < renderer::kTileSize * renderer::kTileSize; ++k) {
-      const int x = x0 + renderer::tile_pixel_x(k), y = y0 + renderer::tile_pixel_y(k);
-      if (x >= width || y >= height) continue;
-      {
-        renderer::RayHit r;
-        r.ray.origin = cam.position();
-        r.ray.direction = cam.direction(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
-        r.ray.tfar = std::numeric_limits<float>::infinity();
-        tiles[static_cast<std::size_t>(t)].push_back(r);
-      }
-    }
-  }
-  const double n_rays = static_cast<double>(width) * height;
-  auto fresh = tiles;
-  auto reset = [&] {
-    for (std::size_t t = 0; t < tiles.size(); ++t) std::copy(tiles[t].begin(), tiles[t].end(), fresh[t].begin());
-  };
-  auto over_tiles = [&](const std::function<void(std::vector<renderer::RayHit>&)>& fn) {
-    tbb::parallel_for(std::size_t{0}, fresh.size(), [&](std::size_t t) { fn(fresh[t]); });
-  };
-
-  const double single = best_seconds(
-      repeats,
-      [&] {
-        over_tiles([&](std::vector<renderer::RayHit>& rays) {
-          for (auto& r : rays) scene.intersect1(r);
-        });
-      },
-      reset);
-  const double batched = best_seconds(
-      repeats, [&] { over_tiles([&](std::vector<renderer::RayHit>& rays) { scene.intersect(rays, true); }); }, reset);
-
-  // Shadow rays from the batched hits towards the sun.
-  const glm::vec3 sun = glm::normalize(desc.sun.direction);
-  std::vector<std::vector<renderer::Ray>> shadow(fresh.size());
-  std::size_t n_shadow = 0;
-  for (std::size_t t = 0; t < fresh.size(); ++t) {
-    for (const auto& r : fresh[t]) {
-      if (r.hit.geom_id == renderer::kNoHit) continue;
-      renderer::Ray s;
-      const glm::vec3 p = r.ray.origin + r.ray.tfar * r.ray.direction;
-      glm::vec3 ng = glm::normalize(r.hit.ng);
-      if (glm::dot(ng, r.ray.direction) > 0.0f) ng = -ng;
-      s.origin = p + ng * 1e-3f;
-      s.direction = sun;
-      s.tfar = std::numeric_limits<float>::infinity();
-      shadow[t].push_back(s);
-    }
-    n_shadow += shadow[t].size();
-  }
-  auto shadow_work = shadow;
-  const auto reset_shadow = [&] { shadow_work = shadow; };
-  const double shadow_single = best_seconds(
-      repeats,
-      [&] {
-        tbb::parallel_for(std::size_t{0}, shadow_work.size(), [&](std::size_t t) {
-          for (auto& r : shadow_work[t]) scene.occluded1(r);
-        });
-      },
-      reset_shadow);
-  const double shadow_batched = best_seconds(
-      repeats,
-      [&] {
-        tbb::parallel_for(std::size_t{0}, shadow_work.size(), [&](std::size_t t) { scene.occluded(shadow_work[t], true); });
-      },
-      reset_shadow);
-
-  // Sky and bounce rays: from every camera hit, one cosine-weighted direction about the facing
-  // normal; sky rays as occlusion queries (what `direct` traces), bounce rays as closest hits
-  // (what `path` traces), both incoherent batches against one call per ray.
-  std::vector<std::vector<renderer::Ray>> sky(fresh.size());
-  std::vector<std::vector<renderer::RayHit>> bounce(fresh.size());
-  std::size_t n_sky = 0;
-  for (std::size_t t = 0; t < fresh.size(); ++t) {
-    for (std::size_t k = 0; k < fresh[t].size(); ++k) {
-      const renderer::RayHit& r = fresh[t][k];
-      if (r.hit.geom_id == renderer::kNoHit) continue;
-      glm::vec3 ng = glm::normalize(r.hit.ng);
-      if (glm::dot(ng, r.ray.direction) > 0.0f) ng = -ng;
-      renderer::Ray s;
-      s.origin = r.ray.origin + r.ray.tfar * r.ray.direction + ng * 1e-3f;
-      s.direction = renderer::cosine_direction(ng, renderer::sample_value(1, static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(k), 0, 0),
-                                               renderer::sample_value(1, static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(k), 0, 1));
-      s.tfar = std::numeric_limits<float>::infinity();
-      sky[t].push_back(s);
-      renderer::RayHit b;
-      b.ray = s;
-      bounce[t].push_back(b);
-    }
-    n_sky += sky[t].size();
-  }
-  auto sky_work = sky;
-  auto bounce_work = bounce;
-  const auto reset_sky = [&] { sky_work = sky; };
-  const auto reset_bounce = [&] { bounce_work = bounce; };
-  const double sky_single = best_seconds(
-      repeats, [&] { tbb::parallel_for(std::size_t{0}, sky_work.size(), [&](std::size_t t) { for (auto& r : sky_work[t]) scene.occluded1(r); }); },
-      reset_sky);
-  const double sky_batched = best_seconds(
-      repeats, [&] { tbb::parallel_for(std::size_t{0}, sky_work.size(), [&](std::size_t t) { scene.occluded(sky_work[t], false); }); },
-      reset_sky);
-  const double bounce_single = best_seconds(
-      repeats,
-      [&] { tbb::parallel_for(std::size_t{0}, bounce_work.size(), [&](std::size_t t) { for (auto& r : bounce_work[t]) scene.intersect1(r); }); },
-      reset_bounce);
-  const double bounce_batched = best_seconds(
-      repeats, [&] { tbb::parallel_for(std::size_t{0}, bounce_work.size(), [&](std::size_t t) { scene.intersect(bounce_work[t], false); }); },
-      reset_bounce);
-
+  std::printf("flythrough_bench: default shot frame %d, %dx%d, %zu triangles (BVH build %.0f ms)\n", frame, width, height,
+              desc.triangle_count(), build * 1e3);
+  std::printf("%-44s %10s %10s\n", "measurement", "Mrays/s", "ratio");
+  const double yardstick = compare_ray_classes(scene, cam, repeats);
   renderer::FrameStats stats;
   const renderer::RenderSettings settings{.spp = 4, .sky_samples = 4, .frame = static_cast<std::uint32_t>(frame)};
   const double full = best_seconds(std::max(1, repeats / 2), [&] { renderer::render_frame(scene, cam, settings, &stats); });
-
-  std::printf("flythrough_bench: default shot frame %d, %dx%d, %zu triangles (BVH build %.0f ms)\n", frame, width,
-              height, desc.triangle_count(), build * 1e3);
-  std::printf("%-44s %10s %10s\n", "measurement", "Mrays/s", "ratio");
-  std::printf("%-44s %10.1f %10s\n", "camera rays, rtcIntersect1 per ray", n_rays / single * 1e-6, "1.00");
-  std::printf("%-44s %10.1f %10.2f\n", "camera rays, coherent rtcIntersect1M per tile", n_rays / batched * 1e-6,
-              single / batched);
-  std::printf("%-44s %10.1f %10s\n", "shadow rays, rtcOccluded1 per ray", static_cast<double>(n_shadow) / shadow_single * 1e-6, "1.00");
-  std::printf("%-44s %10.1f %10.2f\n", "shadow rays, coherent rtcOccluded1M per tile",
-              static_cast<double>(n_shadow) / shadow_batched * 1e-6, shadow_single / shadow_batched);
-  std::printf("%-44s %10.1f %10s\n", "sky rays, rtcOccluded1 per ray", static_cast<double>(n_sky) / sky_single * 1e-6, "1.00");
-  std::printf("%-44s %10.1f %10.2f\n", "sky rays, incoherent rtcOccluded1M per tile", static_cast<double>(n_sky) / sky_batched * 1e-6,
-              sky_single / sky_batched);
-  std::printf("%-44s %10.1f %10s\n", "bounce rays, rtcIntersect1 per ray", static_cast<double>(n_sky) / bounce_single * 1e-6, "1.00");
-  std::printf("%-44s %10.1f %10.2f\n", "bounce rays, incoherent rtcIntersect1M per tile",
-              static_cast<double>(n_sky) / bounce_batched * 1e-6, bounce_single / bounce_batched);
-  std::printf("%-44s %10.1f %10.2f\n", "render_frame direct 4 spp x 4 sky, all rays",
-              static_cast<double>(stats.total()) / full * 1e-6,
-              (static_cast<double>(stats.total()) / full) / (n_rays / single));
+  std::printf("%-44s %10.1f %10.2f\n", "render_frame direct 4 spp x 4 sky, all rays", static_cast<double>(stats.total()) / full * 1e-6,
+              static_cast<double>(stats.total()) / full * 1e-6 / yardstick);
   std::printf("render_frame: %.3f s per frame (%.1f Mrays: camera %.2f, shadow %.2f, sky %.2f)\n", full,
               static_cast<double>(stats.total()) * 1e-6, static_cast<double>(stats.camera_rays) * 1e-6,
               static_cast<double>(stats.shadow_rays) * 1e-6, static_cast<double>(stats.sky_rays) * 1e-6);
@@ -273,30 +270,11 @@ int main(int argc, char** argv) {
   std::printf("\nwhere a frame's time goes (the rest of a tile's work is shading, sampling and the film):\n");
   const renderer::Camera small(pose.position, pose.orientation, pose.fov_y_rad, 640, 360);
   print_breakdown("city direct 640x360 4 spp", scene, small, settings, repeats);
-  print_breakdown("city direct 1280x720 4 spp", scene, cam, settings, repeats);
+  const std::string full_label = "city direct " + std::to_string(width) + "x" + std::to_string(height) + " 4 spp";
+  if (width != 640 || height != 360) print_breakdown(full_label.c_str(), scene, cam, settings, repeats);
   print_breakdown("city path 640x360 4 spp", scene, small,
                   {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = static_cast<std::uint32_t>(frame)}, repeats);
-
   compare_bvh_quality("city, direct 640x360", desc, small, settings, repeats);
-
-  // Samples per second of each integrator on a real model, framed as `flythrough render MODEL`.
-  if (!model.empty() && std::filesystem::exists(model)) {
-    const scenes::GltfScene g = scenes::load_gltf(model);
-    const scenes::Shot ms = scenes::model_shot(model, g.bounds_min, g.bounds_max);
-    const renderer::RayScene mscene(g.desc);
-    const animation::Pose mp = animation::CameraRig(ms.camera).pose(1.0);
-    const renderer::Camera mcam(mp.position, mp.orientation, mp.fov_y_rad, width, height);
-    std::printf("\n%s (%zu triangles), %dx%d, 4 spp:\n", model.filename().string().c_str(), g.desc.triangle_count(), width, height);
-    for (const auto& [name, integrator] : {std::pair{"preview", renderer::Integrator::kPreview}, std::pair{"direct", renderer::Integrator::kDirect},
-                                           std::pair{"path", renderer::Integrator::kPath}}) {
-      const double sec = best_seconds(std::max(1, repeats / 2), [&] {
-        renderer::render_frame(mscene, mcam, {.integrator = integrator, .spp = 4, .frame = 1});
-      });
-      std::printf("  %-8s %8.2f Msamples/s  (%.3f s per frame)\n", name, n_rays * 4.0 / sec * 1e-6, sec);
-    }
-    const renderer::Camera msmall(mp.position, mp.orientation, mp.fov_y_rad, 640, 360);
-    print_breakdown("model path 640x360 4 spp", mscene, msmall, {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = 1}, repeats);
-    compare_bvh_quality("model, path 640x360", g.desc, msmall, {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = 1}, repeats);
-  }
+  if (!model.empty() && std::filesystem::exists(model)) model_rates(model, width, height, repeats);
   return 0;
 }
