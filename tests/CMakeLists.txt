@@ -42,6 +42,6 @@ target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flyth
                                              FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_core_tests
-  SOURCES app/manifest_test.cpp
+  SOURCES app/manifest_test.cpp app/ordered_worker_test.cpp
   LIBS flythrough_app_core)
 target_compile_definitions(app_core_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
