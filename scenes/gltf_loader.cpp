@@ -23,6 +23,8 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <span>
+#include <utility>
 
 namespace scenes {
 namespace {
@@ -438,6 +440,82 @@ void decode_images(tinygltf::Model& model, EncodedImages& e) {
   });
 }
 
+// A glTF model's textures, built on first use, decoded as sRGB (colour) or linear (data), and
+// shared between materials. The first texture of an image takes its decoded bytes over (no
+// copy); a later one of the same image (other colour space or sampler) copies them from it.
+// What cannot be used is one warning in out.warnings, and the material's factor alone applies.
+class TextureCache {
+ public:
+  TextureCache(tinygltf::Model& model, const EncodedImages& encoded, GltfScene& out)
+      : model_(model), encoded_(encoded), out_(out), image_texture_(model.images.size(), -1) {
+    for (std::vector<int>& s : slot_) s.assign(model.textures.size(), -2);
+  }
+
+  // The index in out.desc.textures of textures[index] in that colour space; -1: none.
+  int get(int index, bool srgb) {
+    if (index < 0) return -1;
+    if (static_cast<std::size_t>(index) >= model_.textures.size()) {
+      out_.warnings.push_back("a material refers to textures[" + std::to_string(index) + "], which does not exist; using the material's factor alone");
+      return -1;
+    }
+    int& slot = slot_[srgb ? 1 : 0][static_cast<std::size_t>(index)];
+    if (slot == -2) slot = build(index, srgb);
+    return slot;
+  }
+
+ private:
+  int build(int index, bool srgb) {
+    const tinygltf::Texture& t = model_.textures[static_cast<std::size_t>(index)];
+    if (t.source < 0 || static_cast<std::size_t>(t.source) >= model_.images.size()) {
+      out_.warnings.push_back("textures[" + std::to_string(index) + "]: no image source; using the material's factor alone");
+      return -1;
+    }
+    tinygltf::Image& img = model_.images[static_cast<std::size_t>(t.source)];
+    int& first = image_texture_[static_cast<std::size_t>(t.source)];
+    if (first < 0 && (img.image.empty() || img.width < 1 || img.height < 1 || img.bits != 8 || img.component < 1 || img.component > 4)) {
+      const std::string& why = encoded_.errors[static_cast<std::size_t>(t.source)];
+      out_.warnings.push_back("images[" + std::to_string(t.source) + "] (" + (img.uri.empty() ? img.name : img.uri) + "): " +
+                              (why.empty() ? "missing" : "undecodable (" + why + ")") + "; using the material's factor alone");
+      return -1;
+    }
+    const auto [ws, wt] = wraps(t);
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer::Texture tex;
+    if (first >= 0) {
+      const std::span<const std::uint8_t> held = out_.desc.textures[static_cast<std::size_t>(first)].rgba8();
+      tex = renderer::Texture::from_rgba8(img.width, img.height, std::vector<std::uint8_t>(held.begin(), held.end()), srgb, ws, wt);
+    } else if (img.component == 4) {
+      tex = renderer::Texture::from_rgba8(img.width, img.height, std::move(img.image), srgb, ws, wt);
+    } else {
+      tex = renderer::Texture::from_8bit(img.width, img.height, img.component, img.image, srgb, ws, wt);
+      img.image = {};
+    }
+    out_.desc.textures.push_back(std::move(tex));
+    out_.times.textures_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int built = static_cast<int>(out_.desc.textures.size()) - 1;
+    if (first < 0) first = built;
+    return built;
+  }
+
+  // The texture's sampler wrap modes (s, t); repeat without a sampler.
+  std::pair<renderer::Wrap, renderer::Wrap> wraps(const tinygltf::Texture& t) const {
+    auto wrap = [](int mode) {
+      return mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? renderer::Wrap::kClamp
+             : mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? renderer::Wrap::kMirror
+                                                             : renderer::Wrap::kRepeat;
+    };
+    if (t.sampler < 0 || static_cast<std::size_t>(t.sampler) >= model_.samplers.size()) return {renderer::Wrap::kRepeat, renderer::Wrap::kRepeat};
+    const tinygltf::Sampler& s = model_.samplers[static_cast<std::size_t>(t.sampler)];
+    return {wrap(s.wrapS), wrap(s.wrapT)};
+  }
+
+  tinygltf::Model& model_;
+  const EncodedImages& encoded_;
+  GltfScene& out_;
+  std::vector<int> slot_[2];          // per texture and colour space (linear, sRGB): -2 not yet built
+  std::vector<int> image_texture_;    // per image: the first texture built from it, -1: none yet
+};
+
 // Poses a skinned mesh (object-space bind vertices in `m`) with joint matrices `matrices`.
 void pose_skinned(renderer::Mesh& m, const GltfMotion::Skin& skin, const std::vector<glm::dmat4>& matrices) {
   animation::SkinnedVertices v;
@@ -519,61 +597,8 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   decompress_gltf(model, patch ? *patch : LoadPatch{}, name, out.warnings);
   const Reader r(model, name);
 
-  // Textures are built on first use, decoded as sRGB (colour) or linear (data), and shared. The
-  // first texture of an image takes its decoded bytes over (no copy); a later one of the same
-  // image (other colour space or sampler) copies them from it.
-  std::vector<int> texture_slot[2] = {std::vector<int>(model.textures.size(), -2), std::vector<int>(model.textures.size(), -2)};
-  std::vector<int> image_texture(model.images.size(), -1);
-  auto texture = [&](int index, bool srgb) -> int {
-    if (index < 0) return -1;
-    if (static_cast<std::size_t>(index) >= model.textures.size()) {
-      out.warnings.push_back("a material refers to textures[" + std::to_string(index) + "], which does not exist; using the material's factor alone");
-      return -1;
-    }
-    int& slot = texture_slot[srgb ? 1 : 0][static_cast<std::size_t>(index)];
-    if (slot != -2) return slot;
-    slot = -1;
-    const tinygltf::Texture& t = model.textures[static_cast<std::size_t>(index)];
-    const std::string where = "textures[" + std::to_string(index) + "]";
-    if (t.source < 0 || static_cast<std::size_t>(t.source) >= model.images.size()) {
-      out.warnings.push_back(where + ": no image source; using the material's factor alone");
-      return slot;
-    }
-    tinygltf::Image& img = model.images[static_cast<std::size_t>(t.source)];
-    int& first = image_texture[static_cast<std::size_t>(t.source)];
-    if (first < 0 && (img.image.empty() || img.width < 1 || img.height < 1 || img.bits != 8 || img.component < 1 || img.component > 4)) {
-      const std::string& why = encoded.errors[static_cast<std::size_t>(t.source)];
-      out.warnings.push_back("images[" + std::to_string(t.source) + "] (" + (img.uri.empty() ? img.name : img.uri) + "): " +
-                             (why.empty() ? "missing" : "undecodable (" + why + ")") + "; using the material's factor alone");
-      return slot;
-    }
-    auto wrap = [](int mode) {
-      return mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? renderer::Wrap::kClamp
-             : mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? renderer::Wrap::kMirror
-                                                             : renderer::Wrap::kRepeat;
-    };
-    renderer::Wrap ws = renderer::Wrap::kRepeat, wt = renderer::Wrap::kRepeat;
-    if (t.sampler >= 0 && static_cast<std::size_t>(t.sampler) < model.samplers.size()) {
-      ws = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapS);
-      wt = wrap(model.samplers[static_cast<std::size_t>(t.sampler)].wrapT);
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    renderer::Texture tex;
-    if (first >= 0) {
-      const std::span<const std::uint8_t> held = out.desc.textures[static_cast<std::size_t>(first)].rgba8();
-      tex = renderer::Texture::from_rgba8(img.width, img.height, std::vector<std::uint8_t>(held.begin(), held.end()), srgb, ws, wt);
-    } else if (img.component == 4) {
-      tex = renderer::Texture::from_rgba8(img.width, img.height, std::move(img.image), srgb, ws, wt);
-    } else {
-      tex = renderer::Texture::from_8bit(img.width, img.height, img.component, img.image, srgb, ws, wt);
-      img.image = {};
-    }
-    out.desc.textures.push_back(std::move(tex));
-    out.times.textures_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    slot = static_cast<int>(out.desc.textures.size()) - 1;
-    if (first < 0) first = slot;
-    return slot;
-  };
+  TextureCache textures(model, encoded, out);
+  auto texture = [&](int index, bool srgb) { return textures.get(index, srgb); };
   // A texture reference: image, uv set and KHR_texture_transform (uv' = T(offset) R(rotation)
   // S(scale) uv; its texCoord overrides the reference's). R turns the uvs counter-clockwise in
   // glTF's v-down uv space, u' = cos u + sin v, v' = -sin u + cos v: what the sample model
