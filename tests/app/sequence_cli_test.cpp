@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -196,6 +197,42 @@ TEST_F(Sequence, InterruptLeavesOnlyCompleteFramesAndResumeMatchesAnUninterrupte
   EXPECT_EQ(whole.size(), 16u);
   EXPECT_EQ(checksums(dir_ / "term"), whole);
   EXPECT_EQ(manifest_checksums(slurp(dir_ / "term" / "manifest.json")), whole);
+}
+
+TEST_F(Sequence, TwoShotsStartedIntoOneDirectoryAtOnceLeaveOnlyTheWinnersFrames) {
+  // Both start together; each claims the directory (under its lock) before it builds or writes
+  // anything, so the second to claim is refused with nothing written, and the directory holds
+  // the winner's frames exactly as its manifest records them.
+  write_shot("a.json", 6, R"({"dir": "o", "resolution": [96, 54], "spp": 1, "integrator": "direct"})");
+  write_shot("b.json", 6, R"({"dir": "o", "resolution": [96, 54], "spp": 2, "integrator": "direct"})");  // as slow: a real race
+  auto spawn = [&](const std::string& shot) {
+    const std::string exe = FLYTHROUGH_EXE;
+    std::vector<std::string> args = {exe, "render", (dir_ / shot).string(), "-q", "--no-contact-sheet"};
+    std::vector<char*> argv;
+    for (std::string& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    ::posix_spawn_file_actions_init(&actions);
+    ::posix_spawn_file_actions_addchdir_np(&actions, dir_.c_str());
+    ::posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid = 0;
+    EXPECT_EQ(::posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ), 0);
+    ::posix_spawn_file_actions_destroy(&actions);
+    return pid;
+  };
+  for (int trial = 0; trial < 4; ++trial) {  // claims checked only at the first record lost 2 of 4 trials
+    fs::remove_all(dir_ / "o");
+    const pid_t a = spawn("a.json"), b = spawn("b.json");
+    int sa = 0, sb = 0;
+    ASSERT_EQ(::waitpid(a, &sa, 0), a);
+    ASSERT_EQ(::waitpid(b, &sb, 0), b);
+    ASSERT_TRUE(WIFEXITED(sa) && WIFEXITED(sb));
+    EXPECT_EQ(WEXITSTATUS(sa) + WEXITSTATUS(sb), 1) << "exactly one of them is refused (exit 1)";
+    const std::map<std::string, std::string> on_disk = checksums(dir_ / "o");
+    EXPECT_EQ(on_disk.size(), 6u);
+    EXPECT_EQ(manifest_checksums(slurp(dir_ / "o" / "manifest.json")), on_disk) << "trial " << trial;
+    EXPECT_EQ(sh("\"$F\" verify --files o/manifest.json").code, 0);
+  }
 }
 
 TEST_F(Sequence, ResumeRendersAgainFramesThatAreDamagedOrMissing) {
