@@ -270,7 +270,9 @@ std::optional<Manifest> claim_manifest(const fs::path& dir, const Manifest& head
 void record_frame(const fs::path& dir, const Manifest& header, const ManifestFrame& frame, bool overwrite) {
   const ManifestLock lock(dir);
   const fs::path journal = journal_of(dir / kManifestName);
-  if (journal_shot(journal) != header.shot_hash) claim_locked(dir, header, overwrite);  // first record, or another shot's
+  std::error_code ec;
+  // The first record, another shot's journal, or a manifest removed since the claim: claim first.
+  if (journal_shot(journal) != header.shot_hash || !fs::exists(dir / kManifestName, ec)) claim_locked(dir, header, overwrite);
   append_line(journal, json({{"frame", frame_json(frame)}}).dump() + "\n");
 }
 

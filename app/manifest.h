@@ -101,7 +101,8 @@ std::optional<Manifest> claim_manifest(const std::filesystem::path& dir, const M
 
 // Under the lock: records `frame` (replacing an entry with the same number) by appending it to
 // the journal. When the journal does not claim the directory for header's shot (the first
-// record, or another shot's frames), claims it first as claim_manifest does.
+// record, or another shot's frames) or manifest.json is gone, claims it first as
+// claim_manifest does.
 void record_frame(const std::filesystem::path& dir, const Manifest& header, const ManifestFrame& frame, bool overwrite);
 
 // Under the lock: folds the journal into manifest.json (written atomically) and starts a new

@@ -205,6 +205,12 @@ TEST(Manifest, ALineTornByACrashIsSkippedAndTheNextRecordSurvives) {
   std::ofstream(d / ".manifest.json.journal") << R"({"journal": "flythrough-manifest", "shot_hash": "zz"})" "\n"
                                               << R"({"frame": {"frame": 9, "file": "f.9.exr", "checksum": "c", "render_s": 1, "samples": 1, "rays": 1, "host": "x"}})" "\n";
   EXPECT_EQ(read_manifest(d)->frames.size(), 0u);  // manifest.json had only the claim
+  // manifest.json removed behind the journal's back: the next record claims again, so the
+  // frame is not left in a journal no reader applies.
+  fs::remove(d / "manifest.json");
+  record_frame(d, header("zz"), entry(4), false);
+  ASSERT_TRUE(read_manifest(d));
+  EXPECT_EQ(read_manifest(d)->frames.count(4), 1u);
   fs::remove_all(d);
 }
 
