@@ -463,6 +463,33 @@ class TextureCache {
     return slot;
   }
 
+  // A texture reference: image, uv set and KHR_texture_transform (uv' = T(offset) R(rotation)
+  // S(scale) uv; its texCoord overrides the reference's). R turns the uvs counter-clockwise in
+  // glTF's v-down uv space, u' = cos u + sin v, v' = -sin u + cos v: what the sample model
+  // TextureTransformTest, Blender and Babylon.js do (the extension's GLSL listing has the
+  // transpose; KhronosGroup/glTF issue 1563).
+  template <typename Info>
+  renderer::TextureRef ref(const Info& info, bool srgb) {
+    renderer::TextureRef ref;
+    ref.texture = get(info.index, srgb);
+    ref.uv = info.texCoord == 1 ? 1 : 0;
+    if (info.texCoord > 1) out_.warnings.push_back("a texture uses TEXCOORD_" + std::to_string(info.texCoord) + "; only sets 0 and 1 are read, using 0");
+    if (const auto tt = info.extensions.find("KHR_texture_transform"); tt != info.extensions.end() && tt->second.IsObject()) {
+      const tinygltf::Value& v = tt->second;
+      auto num = [](const tinygltf::Value& x, double d) { return x.IsNumber() ? x.GetNumberAsDouble() : d; };
+      const double rot = v.Has("rotation") ? num(v.Get("rotation"), 0.0) : 0.0;
+      glm::dvec2 off(0.0), sc(1.0);
+      if (v.Has("offset") && v.Get("offset").IsArray() && v.Get("offset").ArrayLen() == 2) off = {num(v.Get("offset").Get(0), 0), num(v.Get("offset").Get(1), 0)};
+      if (v.Has("scale") && v.Get("scale").IsArray() && v.Get("scale").ArrayLen() == 2) sc = {num(v.Get("scale").Get(0), 1), num(v.Get("scale").Get(1), 1)};
+      if (v.Has("texCoord") && v.Get("texCoord").IsInt()) ref.uv = v.Get("texCoord").GetNumberAsInt() == 1 ? 1 : 0;
+      const glm::dmat3 T(1, 0, 0, 0, 1, 0, off.x, off.y, 1);
+      const glm::dmat3 R(std::cos(rot), -std::sin(rot), 0, std::sin(rot), std::cos(rot), 0, 0, 0, 1);
+      const glm::dmat3 S(sc.x, 0, 0, 0, sc.y, 0, 0, 0, 1);
+      ref.transform = glm::mat3(T * R * S);
+    }
+    return ref;
+  }
+
  private:
   int build(int index, bool srgb) {
     const tinygltf::Texture& t = model_.textures[static_cast<std::size_t>(index)];
@@ -555,10 +582,14 @@ std::string lower_extension(const std::filesystem::path& file) {
   return ext;
 }
 
-GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options) {
+namespace {
+
+// Reads and checks the file, parses it with tinygltf, decodes its images (in parallel) and turns
+// compressed primitives and views into plain ones: after this, the model's numbers can be
+// trusted. Fills out's parse and decode times and its coverage warnings.
+void read_model(const std::filesystem::path& file, tinygltf::Model& model, EncodedImages& encoded, GltfScene& out) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::string name = file.string();
-  tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string err, warn;
   const std::string ext = lower_extension(file);
@@ -574,9 +605,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   const std::string base_dir = file.parent_path().string();
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   loader.SetStoreOriginalJSONForExtrasAndExtensions(true);  // compression extensions are re-read exactly
-  EncodedImages encoded;
   loader.SetImageLoader(&keep_encoded, &encoded);
-  GltfScene out;
   if (bytes.size() >= (std::size_t{1} << 32)) throw InputError(name, "", "larger than 4 GiB");
   const bool ok = glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned int>(bytes.size()), base_dir)
                       : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base_dir);
@@ -595,36 +624,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   out.warnings = coverage_warnings(model);
   // Draco primitives and meshopt views become plain accessors and views before anything is read.
   decompress_gltf(model, patch ? *patch : LoadPatch{}, name, out.warnings);
-  const Reader r(model, name);
+}
 
-  TextureCache textures(model, encoded, out);
-  auto texture = [&](int index, bool srgb) { return textures.get(index, srgb); };
-  // A texture reference: image, uv set and KHR_texture_transform (uv' = T(offset) R(rotation)
-  // S(scale) uv; its texCoord overrides the reference's). R turns the uvs counter-clockwise in
-  // glTF's v-down uv space, u' = cos u + sin v, v' = -sin u + cos v: what the sample model
-  // TextureTransformTest, Blender and Babylon.js do (the extension's GLSL listing has the
-  // transpose; KhronosGroup/glTF issue 1563).
-  auto texture_ref = [&](const auto& info, bool srgb) {
-    renderer::TextureRef ref;
-    ref.texture = texture(info.index, srgb);
-    ref.uv = info.texCoord == 1 ? 1 : 0;
-    if (info.texCoord > 1) out.warnings.push_back("a texture uses TEXCOORD_" + std::to_string(info.texCoord) + "; only sets 0 and 1 are read, using 0");
-    if (const auto tt = info.extensions.find("KHR_texture_transform"); tt != info.extensions.end() && tt->second.IsObject()) {
-      const tinygltf::Value& v = tt->second;
-      auto num = [](const tinygltf::Value& x, double d) { return x.IsNumber() ? x.GetNumberAsDouble() : d; };
-      const double rot = v.Has("rotation") ? num(v.Get("rotation"), 0.0) : 0.0;
-      glm::dvec2 off(0.0), sc(1.0);
-      if (v.Has("offset") && v.Get("offset").IsArray() && v.Get("offset").ArrayLen() == 2) off = {num(v.Get("offset").Get(0), 0), num(v.Get("offset").Get(1), 0)};
-      if (v.Has("scale") && v.Get("scale").IsArray() && v.Get("scale").ArrayLen() == 2) sc = {num(v.Get("scale").Get(0), 1), num(v.Get("scale").Get(1), 1)};
-      if (v.Has("texCoord") && v.Get("texCoord").IsInt()) ref.uv = v.Get("texCoord").GetNumberAsInt() == 1 ? 1 : 0;
-      const glm::dmat3 T(1, 0, 0, 0, 1, 0, off.x, off.y, 1);
-      const glm::dmat3 R(std::cos(rot), -std::sin(rot), 0, std::sin(rot), std::cos(rot), 0, 0, 0, 1);
-      const glm::dmat3 S(sc.x, 0, 0, 0, sc.y, 0, 0, 0, 1);
-      ref.transform = glm::mat3(T * R * S);
-    }
-    return ref;
-  };
-  // Materials: one per glTF material, plus the default at the end.
+// Materials: one per glTF material, then the default (its index returned) for primitives
+// without one.
+std::uint32_t read_materials(const tinygltf::Model& model, TextureCache& textures, GltfScene& out) {
   for (std::size_t mi = 0; mi < model.materials.size(); ++mi) {
     const tinygltf::Material& m = model.materials[mi];
     renderer::Material mat;
@@ -639,11 +643,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     mat.metallic = static_cast<float>(std::clamp(m.pbrMetallicRoughness.metallicFactor, 0.0, 1.0));
     mat.roughness = static_cast<float>(std::clamp(m.pbrMetallicRoughness.roughnessFactor, 0.0, 1.0));
     mat.specular = 1.0f;  // glTF's dielectric: F0 = 0.04
-    mat.base_color_map = texture_ref(m.pbrMetallicRoughness.baseColorTexture, true);
-    mat.metallic_roughness_map = texture_ref(m.pbrMetallicRoughness.metallicRoughnessTexture, false);
-    mat.normal_map = texture_ref(m.normalTexture, false);
+    mat.base_color_map = textures.ref(m.pbrMetallicRoughness.baseColorTexture, true);
+    mat.metallic_roughness_map = textures.ref(m.pbrMetallicRoughness.metallicRoughnessTexture, false);
+    mat.normal_map = textures.ref(m.normalTexture, false);
     mat.normal_scale = static_cast<float>(m.normalTexture.scale);
-    mat.occlusion_map = texture_ref(m.occlusionTexture, false);
+    mat.occlusion_map = textures.ref(m.occlusionTexture, false);
     mat.occlusion_strength = static_cast<float>(std::clamp(m.occlusionTexture.strength, 0.0, 1.0));
     double strength = 1.0;
     if (const auto es = m.extensions.find("KHR_materials_emissive_strength"); es != m.extensions.end() && es->second.Has("emissiveStrength")) {
@@ -653,14 +657,18 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       mat.emissive = glm::vec3(static_cast<float>(m.emissiveFactor[0] * strength), static_cast<float>(m.emissiveFactor[1] * strength),
                                static_cast<float>(m.emissiveFactor[2] * strength));
     }
-    mat.emissive_map = texture_ref(m.emissiveTexture, true);
-    read_pbr_extensions(m.extensions, mat, texture_ref);
+    mat.emissive_map = textures.ref(m.emissiveTexture, true);
+    read_pbr_extensions(m.extensions, mat, [&](const auto& info, bool srgb) { return textures.ref(info, srgb); });
     out.desc.materials.push_back(mat);
   }
   const auto default_material = static_cast<std::uint32_t>(out.desc.materials.size());
   out.desc.materials.push_back(renderer::Material{.base_color = glm::vec3(1.0f), .metallic = 1.0f, .roughness = 1.0f, .specular = 1.0f, .double_sided = false});
+  return default_material;
+}
 
-  // Which scene.
+// The root nodes of the scene options.scene names (by name or number), else of the default
+// scene; every node when the file has no scenes.
+std::vector<int> scene_roots(const tinygltf::Model& model, const GltfOptions& options, const std::string& name) {
   int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
   if (options.scene) {
     scene_index = -1;
@@ -676,10 +684,45 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   } else {
     for (std::size_t i = 0; i < model.nodes.size(); ++i) roots.push_back(static_cast<int>(i));  // no scenes: every node
   }
+  return roots;
+}
 
-  // Animations: the selected ones' channels, and which nodes they move (directly or through an
-  // ancestor) or morph.
-  GltfMotion& motion = out.motion;
+// World bounds (baked meshes as they are, prototypes through each of their instances), refusing
+// coordinates beyond 1e12 m; the file's lights switch the default sun off; each warning once.
+void finish_scene(GltfScene& out, const std::string& name) {
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  for (const renderer::Mesh& m : out.desc.meshes) {
+    if (m.prototype) continue;
+    for (const glm::vec3& p : m.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+  }
+  for (const renderer::Instance& inst : out.desc.instances) {
+    const glm::dmat4 t(inst.transform);
+    for (const glm::vec3& p : out.desc.meshes[inst.mesh].positions) {
+      const glm::dvec3 w(t * glm::dvec4(glm::dvec3(p), 1.0));
+      lo = glm::min(lo, w);
+      hi = glm::max(hi, w);
+    }
+  }
+  // Ray tracing in float needs sane coordinates: refuse scenes beyond +-1e12 m (a corrupt or
+  // absurdly scaled transform) instead of handing Embree infinities.
+  constexpr double kMaxCoordinate = 1e12;
+  const glm::dvec3 reach = glm::max(glm::abs(lo), glm::abs(hi));
+  if (lo.x <= hi.x && !(std::max({reach.x, reach.y, reach.z}) <= kMaxCoordinate)) {
+    throw InputError(name, "nodes", "the scene reaches world coordinates beyond 1e12 m (a scale or translation out of range?)");
+  }
+  // The file's own lights replace the default sun (the sky stays as ambient light).
+  if (!out.desc.lights.empty()) out.desc.sun.irradiance = glm::vec3(0.0f);
+  if (lo.x <= hi.x) {
+    out.bounds_min = lo;
+    out.bounds_max = hi;
+  }
+  // Each warning once per file, in first-seen order.
+  std::set<std::string> seen;
+  std::erase_if(out.warnings, [&](const std::string& w) { return !seen.insert(w).second; });
+}
+
+// Every node's rest transform, morph weights and parent (the first node listing it as a child).
+void read_rest_nodes(const tinygltf::Model& model, const GltfOptions& options, GltfMotion& motion) {
   motion.root = options.transform;
   motion.nodes.resize(model.nodes.size());
   for (std::size_t i = 0; i < model.nodes.size(); ++i) {
@@ -700,75 +743,97 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       }
     }
   }
-  std::vector<char> moves(model.nodes.size(), 0), morphs(model.nodes.size(), 0);
-  {
-    std::vector<std::size_t> selected;
-    const std::string pick = options.animation.value_or("all");
-    if (pick == "all") {
-      for (std::size_t a = 0; a < model.animations.size(); ++a) selected.push_back(a);
-    } else if (pick != "none") {
-      std::string names;
-      for (std::size_t a = 0; a < model.animations.size(); ++a) {
-        const std::string aname = model.animations[a].name.empty() ? "animations[" + std::to_string(a) + "]" : model.animations[a].name;
-        names += (names.empty() ? "" : ", ") + aname;
-        if (model.animations[a].name == pick || std::to_string(a) == pick) selected.push_back(a);
-      }
-      if (selected.empty()) throw InputError(name, "animations", "no animation named or numbered \"" + pick + "\"; the file has: " + (names.empty() ? "none" : names));
+}
+
+// The animations options.animation selects: "all" (the default), "none", or one by name or number.
+std::vector<std::size_t> selected_animations(const tinygltf::Model& model, const GltfOptions& options, const std::string& name) {
+  std::vector<std::size_t> selected;
+  const std::string pick = options.animation.value_or("all");
+  if (pick == "all") {
+    for (std::size_t a = 0; a < model.animations.size(); ++a) selected.push_back(a);
+  } else if (pick != "none") {
+    std::string names;
+    for (std::size_t a = 0; a < model.animations.size(); ++a) {
+      const std::string aname = model.animations[a].name.empty() ? "animations[" + std::to_string(a) + "]" : model.animations[a].name;
+      names += (names.empty() ? "" : ", ") + aname;
+      if (model.animations[a].name == pick || std::to_string(a) == pick) selected.push_back(a);
     }
-    bool any = false;
-    for (std::size_t a : selected) {
-      const tinygltf::Animation& anim = model.animations[a];
-      motion.animations.push_back(anim.name.empty() ? "animations[" + std::to_string(a) + "]" : anim.name);
-      for (std::size_t ci = 0; ci < anim.channels.size(); ++ci) {
-        const tinygltf::AnimationChannel& ch = anim.channels[ci];
-        const std::string cwhere = "animations[" + std::to_string(a) + "].channels[" + std::to_string(ci) + "]";
-        if (ch.target_node < 0) continue;  // no target node: ignored, as the specification allows
-        if (static_cast<std::size_t>(ch.target_node) >= model.nodes.size()) throw InputError(name, cwhere + ".target.node", "no such node");
-        if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= anim.samplers.size()) throw InputError(name, cwhere + ".sampler", "no such sampler");
-        const tinygltf::AnimationSampler& sm = anim.samplers[static_cast<std::size_t>(ch.sampler)];
-        const std::string swhere = "animations[" + std::to_string(a) + "].samplers[" + std::to_string(ch.sampler) + "]";
-        GltfMotion::Channel c;
-        c.node = ch.target_node;
-        int components = 3;
-        if (ch.target_path == "translation") c.path = GltfMotion::Path::kTranslation;
-        else if (ch.target_path == "rotation") c.path = GltfMotion::Path::kRotation, components = 4;
-        else if (ch.target_path == "scale") c.path = GltfMotion::Path::kScale;
-        else if (ch.target_path == "weights") {
-          c.path = GltfMotion::Path::kWeights;
-          const tinygltf::Node& tn = model.nodes[static_cast<std::size_t>(ch.target_node)];
-          if (tn.mesh < 0 || static_cast<std::size_t>(tn.mesh) >= model.meshes.size() || model.meshes[static_cast<std::size_t>(tn.mesh)].primitives.empty()) {
-            throw InputError(name, cwhere + ".target", "animates morph weights of a node without a mesh");
-          }
-          components = static_cast<int>(model.meshes[static_cast<std::size_t>(tn.mesh)].primitives[0].targets.size());
-          if (components < 1 || components > 64) throw InputError(name, cwhere + ".target", "expected a mesh with 1 to 64 morph targets");
-        } else {
-          out.warnings.push_back(cwhere + ": target path \"" + ch.target_path + "\" is not animated by this version");
-          continue;
-        }
-        const animation::KeyInterpolation interp = sm.interpolation == "STEP"          ? animation::KeyInterpolation::kStep
-                                                   : sm.interpolation == "CUBICSPLINE" ? animation::KeyInterpolation::kCubicSpline
-                                                                                       : animation::KeyInterpolation::kLinear;
-        const std::vector<float> tin = r.floats(sm.input, 1);
-        if (tin.empty()) throw InputError(name, swhere + ".input", "no key times");
-        for (std::size_t k = 1; k < tin.size(); ++k) {
-          if (!(tin[k] > tin[k - 1])) throw InputError(name, swhere + ".input", "key times must increase strictly (key " + std::to_string(k) + ")");
-        }
-        const std::vector<float> vout = r.floats(sm.output, c.path == GltfMotion::Path::kWeights ? 1 : components);
-        const std::size_t per_key = static_cast<std::size_t>(components) * (interp == animation::KeyInterpolation::kCubicSpline ? 3 : 1);
-        if (vout.size() != tin.size() * per_key) {
-          throw InputError(name, swhere + ".output", "expected " + std::to_string(tin.size() * per_key) + " values for " + std::to_string(tin.size()) + " keys, got " + std::to_string(vout.size()));
-        }
-        c.curve = animation::KeyframeCurve(interp, std::vector<double>(tin.begin(), tin.end()), std::vector<double>(vout.begin(), vout.end()),
-                                           components, c.path == GltfMotion::Path::kRotation);
-        motion.start = any ? std::min(motion.start, c.curve.start()) : c.curve.start();
-        motion.end = any ? std::max(motion.end, c.curve.end()) : c.curve.end();
-        any = true;
-        (c.path == GltfMotion::Path::kWeights ? morphs : moves)[static_cast<std::size_t>(c.node)] = 1;
-        motion.channels.push_back(std::move(c));
-      }
+    if (selected.empty()) throw InputError(name, "animations", "no animation named or numbered \"" + pick + "\"; the file has: " + (names.empty() ? "none" : names));
+  }
+  return selected;
+}
+
+// Channel ci of animation a, its keys checked; nullopt for a channel without a target node or
+// with a target path this version does not animate (a warning).
+std::optional<GltfMotion::Channel> read_channel(const tinygltf::Model& model, const Reader& r, std::size_t a, std::size_t ci, const std::string& name,
+                                                std::vector<std::string>& warnings) {
+  const tinygltf::Animation& anim = model.animations[a];
+  const tinygltf::AnimationChannel& ch = anim.channels[ci];
+  const std::string cwhere = "animations[" + std::to_string(a) + "].channels[" + std::to_string(ci) + "]";
+  if (ch.target_node < 0) return std::nullopt;  // no target node: ignored, as the specification allows
+  if (static_cast<std::size_t>(ch.target_node) >= model.nodes.size()) throw InputError(name, cwhere + ".target.node", "no such node");
+  if (ch.sampler < 0 || static_cast<std::size_t>(ch.sampler) >= anim.samplers.size()) throw InputError(name, cwhere + ".sampler", "no such sampler");
+  const tinygltf::AnimationSampler& sm = anim.samplers[static_cast<std::size_t>(ch.sampler)];
+  const std::string swhere = "animations[" + std::to_string(a) + "].samplers[" + std::to_string(ch.sampler) + "]";
+  GltfMotion::Channel c;
+  c.node = ch.target_node;
+  int components = 3;
+  if (ch.target_path == "translation") c.path = GltfMotion::Path::kTranslation;
+  else if (ch.target_path == "rotation") c.path = GltfMotion::Path::kRotation, components = 4;
+  else if (ch.target_path == "scale") c.path = GltfMotion::Path::kScale;
+  else if (ch.target_path == "weights") {
+    c.path = GltfMotion::Path::kWeights;
+    const tinygltf::Node& tn = model.nodes[static_cast<std::size_t>(ch.target_node)];
+    if (tn.mesh < 0 || static_cast<std::size_t>(tn.mesh) >= model.meshes.size() || model.meshes[static_cast<std::size_t>(tn.mesh)].primitives.empty()) {
+      throw InputError(name, cwhere + ".target", "animates morph weights of a node without a mesh");
+    }
+    components = static_cast<int>(model.meshes[static_cast<std::size_t>(tn.mesh)].primitives[0].targets.size());
+    if (components < 1 || components > 64) throw InputError(name, cwhere + ".target", "expected a mesh with 1 to 64 morph targets");
+  } else {
+    warnings.push_back(cwhere + ": target path \"" + ch.target_path + "\" is not animated by this version");
+    return std::nullopt;
+  }
+  const animation::KeyInterpolation interp = sm.interpolation == "STEP"          ? animation::KeyInterpolation::kStep
+                                             : sm.interpolation == "CUBICSPLINE" ? animation::KeyInterpolation::kCubicSpline
+                                                                                 : animation::KeyInterpolation::kLinear;
+  const std::vector<float> tin = r.floats(sm.input, 1);
+  if (tin.empty()) throw InputError(name, swhere + ".input", "no key times");
+  for (std::size_t k = 1; k < tin.size(); ++k) {
+    if (!(tin[k] > tin[k - 1])) throw InputError(name, swhere + ".input", "key times must increase strictly (key " + std::to_string(k) + ")");
+  }
+  const std::vector<float> vout = r.floats(sm.output, c.path == GltfMotion::Path::kWeights ? 1 : components);
+  const std::size_t per_key = static_cast<std::size_t>(components) * (interp == animation::KeyInterpolation::kCubicSpline ? 3 : 1);
+  if (vout.size() != tin.size() * per_key) {
+    throw InputError(name, swhere + ".output", "expected " + std::to_string(tin.size() * per_key) + " values for " + std::to_string(tin.size()) + " keys, got " + std::to_string(vout.size()));
+  }
+  c.curve = animation::KeyframeCurve(interp, std::vector<double>(tin.begin(), tin.end()), std::vector<double>(vout.begin(), vout.end()),
+                                     components, c.path == GltfMotion::Path::kRotation);
+  return c;
+}
+
+// The selected animations' channels into out.motion (names, time span), marking the nodes they
+// move and morph.
+void read_animations(const tinygltf::Model& model, const Reader& r, const GltfOptions& options, const std::string& name, GltfScene& out,
+                     std::vector<char>& moves, std::vector<char>& morphs) {
+  GltfMotion& motion = out.motion;
+  bool any = false;
+  for (std::size_t a : selected_animations(model, options, name)) {
+    const tinygltf::Animation& anim = model.animations[a];
+    motion.animations.push_back(anim.name.empty() ? "animations[" + std::to_string(a) + "]" : anim.name);
+    for (std::size_t ci = 0; ci < anim.channels.size(); ++ci) {
+      std::optional<GltfMotion::Channel> c = read_channel(model, r, a, ci, name, out.warnings);
+      if (!c) continue;
+      motion.start = any ? std::min(motion.start, c->curve.start()) : c->curve.start();
+      motion.end = any ? std::max(motion.end, c->curve.end()) : c->curve.end();
+      any = true;
+      (c->path == GltfMotion::Path::kWeights ? morphs : moves)[static_cast<std::size_t>(c->node)] = 1;
+      motion.channels.push_back(std::move(*c));
     }
   }
-  // A node moves when it or an ancestor is animated.
+}
+
+// A node moves when it or an ancestor is animated (moves[j]).
+std::vector<char> moving_nodes(const tinygltf::Model& model, const GltfMotion& motion, const std::vector<char>& moves) {
   std::vector<char> dynamic(model.nodes.size(), 0);
   for (std::size_t i = 0; i < model.nodes.size(); ++i) {
     std::size_t guard = 0;
@@ -779,9 +844,34 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       }
     }
   }
+  return dynamic;
+}
+
+}  // namespace
+
+GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::string name = file.string();
+  GltfScene out;
+  tinygltf::Model model;
+  EncodedImages encoded;
+  read_model(file, model, encoded, out);
+  const Reader r(model, name);
+
+  TextureCache textures(model, encoded, out);
+  const auto default_material = read_materials(model, textures, out);
+
+  const std::vector<int> roots = scene_roots(model, options, name);
+
+  // Animations: the selected ones' channels, and which nodes they move (directly or through an
+  // ancestor) or morph.
+  GltfMotion& motion = out.motion;
+  read_rest_nodes(model, options, motion);
+  std::vector<char> moves(model.nodes.size(), 0), morphs(model.nodes.size(), 0);
+  read_animations(model, r, options, name, out, moves, morphs);
+  const std::vector<char> dynamic = moving_nodes(model, motion, moves);
 
   std::vector<glm::dmat4> rest_world;  // every node at rest, computed when a skin needs it
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   // Depth-first walk with an explicit stack (cycles are rejected).
   struct Item {
     int node;
@@ -1075,35 +1165,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     }
     if (instanced && !node_morphs) prototype_built[static_cast<std::size_t>(node.mesh)] = true;
   }
-  // World bounds: baked meshes as they are, prototypes through each of their instances.
-  for (const renderer::Mesh& m : out.desc.meshes) {
-    if (m.prototype) continue;
-    for (const glm::vec3& p : m.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
-  }
-  for (const renderer::Instance& inst : out.desc.instances) {
-    const glm::dmat4 t(inst.transform);
-    for (const glm::vec3& p : out.desc.meshes[inst.mesh].positions) {
-      const glm::dvec3 w(t * glm::dvec4(glm::dvec3(p), 1.0));
-      lo = glm::min(lo, w);
-      hi = glm::max(hi, w);
-    }
-  }
-  // Ray tracing in float needs sane coordinates: refuse scenes beyond +-1e12 m (a corrupt or
-  // absurdly scaled transform) instead of handing Embree infinities.
-  constexpr double kMaxCoordinate = 1e12;
-  const glm::dvec3 reach = glm::max(glm::abs(lo), glm::abs(hi));
-  if (lo.x <= hi.x && !(std::max({reach.x, reach.y, reach.z}) <= kMaxCoordinate)) {
-    throw InputError(name, "nodes", "the scene reaches world coordinates beyond 1e12 m (a scale or translation out of range?)");
-  }
-  // The file's own lights replace the default sun (the sky stays as ambient light).
-  if (!out.desc.lights.empty()) out.desc.sun.irradiance = glm::vec3(0.0f);
-  if (lo.x <= hi.x) {
-    out.bounds_min = lo;
-    out.bounds_max = hi;
-  }
-  // Each warning once per file, in first-seen order.
-  std::set<std::string> seen;
-  std::erase_if(out.warnings, [&](const std::string& w) { return !seen.insert(w).second; });
+  finish_scene(out, name);
   out.times.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return out;
 }
