@@ -847,6 +847,252 @@ std::vector<char> moving_nodes(const tinygltf::Model& model, const GltfMotion& m
   return dynamic;
 }
 
+// How many nodes of the scene (below `roots`) use each mesh unmorphed and unskinned; bad node
+// references and too-deep hierarchies are skipped here (the walk reports them).
+std::vector<int> mesh_use_counts(const tinygltf::Model& model, const std::vector<int>& roots) {
+  std::vector<int> use_count(model.meshes.size(), 0);
+  std::vector<std::pair<int, int>> todo;  // (node, depth)
+  for (int root : roots) todo.push_back({root, 0});
+  while (!todo.empty()) {
+    const auto [ni, depth] = todo.back();
+    todo.pop_back();
+    if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || depth > 1000) continue;  // reported below
+    const tinygltf::Node& n = model.nodes[static_cast<std::size_t>(ni)];
+    if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < use_count.size() && n.weights.empty() && n.skin < 0) ++use_count[static_cast<std::size_t>(n.mesh)];
+    for (int c : n.children) todo.push_back({c, depth + 1});
+  }
+  return use_count;
+}
+
+// The node's camera, if any, at the node's world transform (a moving node's camera is followed
+// per frame through out.motion).
+void add_camera(const tinygltf::Model& model, const tinygltf::Node& node, int ni, const glm::dmat4& world, bool node_dynamic, GltfScene& out) {
+  if (node.camera >= 0 && static_cast<std::size_t>(node.camera) < model.cameras.size()) {
+    const tinygltf::Camera& cam = model.cameras[static_cast<std::size_t>(node.camera)];
+    GltfCamera c;
+    c.name = !node.name.empty() ? node.name : !cam.name.empty() ? cam.name : "nodes[" + std::to_string(ni) + "]";
+    c.position = glm::dvec3(world[3]);
+    const glm::dmat3 rot(glm::normalize(glm::dvec3(world[0])), glm::normalize(glm::dvec3(world[1])), glm::normalize(glm::dvec3(world[2])));
+    c.orientation = glm::normalize(glm::quat_cast(rot));
+    c.perspective = cam.type != "orthographic";
+    c.yfov_rad = cam.perspective.yfov > 0 ? cam.perspective.yfov : 0.8;
+    c.ymag = cam.orthographic.ymag > 0 ? cam.orthographic.ymag : 1.0;
+    if (node_dynamic) out.motion.cameras.push_back({static_cast<std::uint32_t>(out.cameras.size()), ni});
+    out.cameras.push_back(c);
+  }
+}
+
+// The node's KHR_lights_punctual light, if any, at the node's world transform.
+void add_light(const tinygltf::Model& model, const tinygltf::Node& node, int ni, const glm::dmat4& world, bool node_dynamic, const std::string& name,
+               GltfScene& out) {
+  if (const auto le = node.extensions.find("KHR_lights_punctual"); le != node.extensions.end() && le->second.Has("light")) {
+    const int li = le->second.Get("light").GetNumberAsInt();
+    if (li < 0 || static_cast<std::size_t>(li) >= model.lights.size()) {
+      throw InputError(name, "nodes[" + std::to_string(ni) + "].extensions.KHR_lights_punctual.light", "refers to a missing light");
+    }
+    const tinygltf::Light& src = model.lights[static_cast<std::size_t>(li)];
+    renderer::Light l;
+    l.type = src.type == "directional" ? renderer::Light::Type::kDirectional
+             : src.type == "spot"      ? renderer::Light::Type::kSpot
+                                       : renderer::Light::Type::kPoint;
+    glm::vec3 colour(1.0f);
+    if (src.color.size() == 3) colour = glm::vec3(static_cast<float>(src.color[0]), static_cast<float>(src.color[1]), static_cast<float>(src.color[2]));
+    l.intensity = colour * static_cast<float>(std::max(src.intensity, 0.0));
+    l.range = static_cast<float>(std::max(src.range, 0.0));
+    l.position = glm::vec3(world[3]);
+    l.direction = glm::vec3(glm::normalize(glm::dvec3(world * glm::dvec4(0.0, 0.0, -1.0, 0.0))));
+    l.inner_cone = static_cast<float>(src.spot.innerConeAngle);
+    l.outer_cone = static_cast<float>(src.spot.outerConeAngle);
+    if (node_dynamic) out.motion.lights.push_back({static_cast<std::uint32_t>(out.desc.lights.size()), ni});
+    out.desc.lights.push_back(l);
+  }
+}
+
+// What add_strands needs besides the node.
+struct StrandContext {
+  std::uint32_t default_material = 0;
+  bool node_dynamic = false;
+  const GltfOptions& options;
+};
+
+// The points and lines primitives of the node's mesh (in range), baked in world space at rest.
+void add_strands(const Reader& r, const tinygltf::Model& model, const tinygltf::Node& node, int ni, const glm::dmat4& world, const StrandContext& at,
+                 const std::string& name, GltfScene& out) {
+  const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
+  for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+    const int mode = mesh.primitives[pi].mode;
+    if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_LINE_STRIP) continue;
+    const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
+    if (mesh.primitives[pi].extensions.count("KHR_draco_mesh_compression")) {
+      out.warnings.push_back(pwhere + ": Draco-compressed points and lines are not decoded; skipped");
+      continue;
+    }
+    renderer::Mesh m = strand_mesh(r, mesh.primitives[pi], mode, world, pwhere, name);
+    m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
+    m.node = node.name.empty() ? "nodes[" + std::to_string(ni) + "]" : node.name;
+    m.width_px = m.kind == renderer::Mesh::Kind::kPoints ? at.options.point_size_px : at.options.line_width_px;
+    const int mat = mesh.primitives[pi].material;
+    m.material = mat >= 0 && static_cast<std::size_t>(mat) < model.materials.size() ? static_cast<std::uint32_t>(mat) : at.default_material;
+    if (at.node_dynamic || node.skin >= 0) {
+      out.warnings.push_back(pwhere + ": points and lines are drawn at the node's rest pose (animation and skins apply to triangles)");
+    }
+    if (!m.positions.empty()) out.desc.meshes.push_back(std::move(m));
+  }
+}
+
+// A triangle primitive's vertex attributes as the accessors give them (counts checked against
+// POSITION's): positions and normals (3 floats each), tangents (4), two uv sets (2), COLOR_0.
+struct VertexData {
+  std::vector<float> pos, nrm, tan, uv[2];
+  std::vector<glm::vec4> colors;
+};
+
+VertexData read_vertices(const Reader& r, const tinygltf::Primitive& prim, const std::string& pwhere, const std::string& name) {
+  const auto pos_it = prim.attributes.find("POSITION");
+  if (pos_it == prim.attributes.end()) throw InputError(name, pwhere + ".attributes", "missing POSITION");
+  VertexData v;
+  v.pos = r.floats(pos_it->second, 3);
+  std::vector<float>& pos = v.pos;
+  const std::size_t nv = pos.size() / 3;
+  if (const auto n_it = prim.attributes.find("NORMAL"); n_it != prim.attributes.end()) {
+    if (r.count(n_it->second) != nv) throw InputError(name, pwhere + ".attributes.NORMAL", "count differs from POSITION's");
+    v.nrm = r.floats(n_it->second, 3);
+  }
+  if (const auto t_it = prim.attributes.find("TANGENT"); t_it != prim.attributes.end()) {
+    if (r.count(t_it->second) != nv) throw InputError(name, pwhere + ".attributes.TANGENT", "count differs from POSITION's");
+    v.tan = r.floats(t_it->second, 4);
+  }
+  for (int set = 0; set < 2; ++set) {
+    const auto t_it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
+    if (t_it == prim.attributes.end()) continue;
+    if (r.count(t_it->second) != nv) throw InputError(name, pwhere + ".attributes.TEXCOORD_" + std::to_string(set), "count differs from POSITION's");
+    v.uv[set] = r.floats(t_it->second, 2);
+  }
+  if (const auto c_it = prim.attributes.find("COLOR_0"); c_it != prim.attributes.end()) v.colors = read_colors(r, c_it->second, nv, pwhere, name);
+  return v;
+}
+
+// The primitive's morph targets with its base (before default weights): prototypes in object
+// space (xf the identity), baked meshes in world space through xf.
+GltfMotion::Morph read_morph(const Reader& r, const tinygltf::Primitive& prim, const std::vector<float>& pos, const std::vector<float>& nrm,
+                             const glm::dmat4& xf, const std::string& pwhere, const std::string& name) {
+  GltfMotion::Morph morph;
+  const std::size_t nv = pos.size() / 3;
+  const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(xf));
+// Prototypes: object space, the accessor values as they are; baked meshes: world space.
+const glm::dmat3 lin(xf);
+morph.base_positions.resize(nv);
+for (std::size_t k = 0; k < nv; ++k) morph.base_positions[k] = glm::vec3(xf * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0));
+if (!nrm.empty()) {
+  morph.base_normals.resize(nv);
+  for (std::size_t k = 0; k < nv; ++k) morph.base_normals[k] = glm::vec3(normal_matrix * glm::dvec3(nrm[3 * k], nrm[3 * k + 1], nrm[3 * k + 2]));
+}
+morph.position_deltas.resize(prim.targets.size());
+morph.normal_deltas.resize(prim.targets.size());
+for (std::size_t ti = 0; ti < prim.targets.size(); ++ti) {
+  for (const char* attr : {"POSITION", "NORMAL"}) {
+    const auto t_it = prim.targets[ti].find(attr);
+    if (t_it == prim.targets[ti].end()) continue;
+    const std::vector<float> d = r.floats(t_it->second, 3);
+    if (d.size() != 3 * nv) throw InputError(name, pwhere + ".targets[" + std::to_string(ti) + "]." + attr, "count differs from the base's");
+    const bool is_pos = std::string(attr) == "POSITION";
+    std::vector<glm::vec3>& dst = is_pos ? morph.position_deltas[ti] : morph.normal_deltas[ti];
+    dst.resize(nv);
+    for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec3((is_pos ? lin : normal_matrix) * glm::dvec3(d[3 * k], d[3 * k + 1], d[3 * k + 2]));
+  }
+}
+  return morph;
+}
+
+// The morph targets' default weights baked into positions and normals.
+void apply_weights(const Reader& r, const tinygltf::Primitive& prim, const std::vector<double>& weights, std::vector<float>& pos,
+                   std::vector<float>& nrm, const std::string& pwhere, const std::string& name) {
+  for (std::size_t ti = 0; ti < prim.targets.size() && ti < weights.size(); ++ti) {
+    const double w = weights[ti];
+    if (w == 0.0) continue;
+    for (const char* attr : {"POSITION", "NORMAL"}) {
+      const auto t_it = prim.targets[ti].find(attr);
+      if (t_it == prim.targets[ti].end()) continue;
+      std::vector<float>& dst = std::string(attr) == "POSITION" ? pos : nrm;
+      if (dst.empty()) continue;
+      const std::vector<float> d = r.floats(t_it->second, 3);
+      if (d.size() != dst.size()) throw InputError(name, pwhere + ".targets[" + std::to_string(ti) + "]." + attr, "count differs from the base's");
+      for (std::size_t k = 0; k < d.size(); ++k) dst[k] += static_cast<float>(w) * d[k];
+    }
+  }
+}
+
+// The primitive's vertex indices (0, 1, ... without an index accessor), each checked against nv.
+std::vector<std::uint32_t> primitive_indices(const Reader& r, const tinygltf::Primitive& prim, std::size_t nv, const std::string& name) {
+  std::vector<std::uint32_t> idx;
+  if (prim.indices >= 0) {
+    idx = r.indices(prim.indices);
+  } else {
+    idx.resize(nv);
+    for (std::size_t k = 0; k < nv; ++k) idx[k] = static_cast<std::uint32_t>(k);
+  }
+  for (std::uint32_t v : idx) {
+    if (v >= nv) throw InputError(name, "accessors[" + std::to_string(prim.indices) + "]", "index " + std::to_string(v) + " past the vertex count " + std::to_string(nv));
+  }
+  return idx;
+}
+
+// Triangles of a TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN index list (every other strip
+// triangle turned back), wound the other way when the transform mirrors (flip).
+void add_triangles(renderer::Mesh& m, int mode, const std::vector<std::uint32_t>& idx, bool flip) {
+  auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    m.triangles.push_back(flip ? glm::uvec3(a, c, b) : glm::uvec3(a, b, c));
+  };
+  if (mode == TINYGLTF_MODE_TRIANGLES) {
+    for (std::size_t k = 0; k + 2 < idx.size(); k += 3) tri(idx[k], idx[k + 1], idx[k + 2]);
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    for (std::size_t k = 0; k + 2 < idx.size(); ++k) {
+      if (k % 2 == 0) tri(idx[k], idx[k + 1], idx[k + 2]);
+      else tri(idx[k + 1], idx[k], idx[k + 2]);
+    }
+  } else {
+    for (std::size_t k = 1; k + 1 < idx.size(); ++k) tri(idx[0], idx[k], idx[k + 1]);
+  }
+}
+
+// Positions, colours, uvs, unit normals and tangents of v into m, through xf (normals by its
+// inverse transpose; a mirroring transform, flip, turns the tangents' handedness).
+void bake_vertices(VertexData& v, const glm::dmat4& xf, bool flip, renderer::Mesh& m) {
+  const std::size_t nv = v.pos.size() / 3;
+  const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(xf));
+  m.positions.resize(nv);
+  for (std::size_t k = 0; k < nv; ++k) {
+    const glm::dvec4 p = xf * glm::dvec4(v.pos[3 * k], v.pos[3 * k + 1], v.pos[3 * k + 2], 1.0);
+    m.positions[k] = glm::vec3(p);
+  }
+  m.colors = std::move(v.colors);
+  for (int set = 0; set < 2; ++set) {
+    if (v.uv[set].empty()) continue;
+    std::vector<glm::vec2>& dst = set == 0 ? m.uv0 : m.uv1;
+    dst.resize(nv);
+    for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec2(v.uv[set][2 * k], v.uv[set][2 * k + 1]);
+  }
+  if (!v.nrm.empty()) {
+    m.normals.resize(nv);
+    for (std::size_t k = 0; k < nv; ++k) {
+      const glm::dvec3 n = normal_matrix * glm::dvec3(v.nrm[3 * k], v.nrm[3 * k + 1], v.nrm[3 * k + 2]);
+      const double l = glm::length(n);
+      m.normals[k] = l > 0.0 ? glm::vec3(n / l) : glm::vec3(0.0f);
+    }
+  }
+  if (!v.tan.empty() && !v.nrm.empty()) {
+    // Tangents are directions on the surface: the linear part of the transform; a mirroring
+    // transform flips the handedness (as it flips the winding).
+    m.tangents.resize(nv);
+    for (std::size_t k = 0; k < nv; ++k) {
+      const glm::dvec3 t = glm::dmat3(xf) * glm::dvec3(v.tan[4 * k], v.tan[4 * k + 1], v.tan[4 * k + 2]);
+      const double l = glm::length(t);
+      const float w = (v.tan[4 * k + 3] < 0.0f ? -1.0f : 1.0f) * (flip ? -1.0f : 1.0f);
+      m.tangents[k] = glm::vec4(l > 0.0 ? glm::vec3(t / l) : glm::vec3(1.0f, 0.0f, 0.0f), w);
+    }
+  }
+}
+
 }  // namespace
 
 GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options) {
@@ -879,19 +1125,7 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     int depth;
   };
   // How often each mesh is used by the scene's nodes (meshes used more than once are instanced).
-  std::vector<int> use_count(model.meshes.size(), 0);
-  {
-    std::vector<std::pair<int, int>> todo;  // (node, depth)
-    for (int root : roots) todo.push_back({root, 0});
-    while (!todo.empty()) {
-      const auto [ni, depth] = todo.back();
-      todo.pop_back();
-      if (ni < 0 || static_cast<std::size_t>(ni) >= model.nodes.size() || depth > 1000) continue;  // reported below
-      const tinygltf::Node& n = model.nodes[static_cast<std::size_t>(ni)];
-      if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < use_count.size() && n.weights.empty() && n.skin < 0) ++use_count[static_cast<std::size_t>(n.mesh)];
-      for (int c : n.children) todo.push_back({c, depth + 1});
-    }
-  }
+  const std::vector<int> use_count = mesh_use_counts(model, roots);
   std::vector<std::vector<std::uint32_t>> prototypes(model.meshes.size());  // mesh -> prototype mesh indices
   std::vector<bool> prototype_built(model.meshes.size(), false);
 
@@ -907,63 +1141,14 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     const glm::dmat4 world = item.parent * local_matrix(node);
     for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back({*it, world, item.depth + 1});
 
-    if (node.camera >= 0 && static_cast<std::size_t>(node.camera) < model.cameras.size()) {
-      const tinygltf::Camera& cam = model.cameras[static_cast<std::size_t>(node.camera)];
-      GltfCamera c;
-      c.name = !node.name.empty() ? node.name : !cam.name.empty() ? cam.name : nwhere;
-      c.position = glm::dvec3(world[3]);
-      const glm::dmat3 rot(glm::normalize(glm::dvec3(world[0])), glm::normalize(glm::dvec3(world[1])), glm::normalize(glm::dvec3(world[2])));
-      c.orientation = glm::normalize(glm::quat_cast(rot));
-      c.perspective = cam.type != "orthographic";
-      c.yfov_rad = cam.perspective.yfov > 0 ? cam.perspective.yfov : 0.8;
-      c.ymag = cam.orthographic.ymag > 0 ? cam.orthographic.ymag : 1.0;
-      if (dynamic[static_cast<std::size_t>(item.node)]) motion.cameras.push_back({static_cast<std::uint32_t>(out.cameras.size()), item.node});
-      out.cameras.push_back(c);
-    }
-    if (const auto le = node.extensions.find("KHR_lights_punctual"); le != node.extensions.end() && le->second.Has("light")) {
-      const int li = le->second.Get("light").GetNumberAsInt();
-      if (li < 0 || static_cast<std::size_t>(li) >= model.lights.size()) {
-        throw InputError(name, nwhere + ".extensions.KHR_lights_punctual.light", "refers to a missing light");
-      }
-      const tinygltf::Light& src = model.lights[static_cast<std::size_t>(li)];
-      renderer::Light l;
-      l.type = src.type == "directional" ? renderer::Light::Type::kDirectional
-               : src.type == "spot"      ? renderer::Light::Type::kSpot
-                                         : renderer::Light::Type::kPoint;
-      glm::vec3 colour(1.0f);
-      if (src.color.size() == 3) colour = glm::vec3(static_cast<float>(src.color[0]), static_cast<float>(src.color[1]), static_cast<float>(src.color[2]));
-      l.intensity = colour * static_cast<float>(std::max(src.intensity, 0.0));
-      l.range = static_cast<float>(std::max(src.range, 0.0));
-      l.position = glm::vec3(world[3]);
-      l.direction = glm::vec3(glm::normalize(glm::dvec3(world * glm::dvec4(0.0, 0.0, -1.0, 0.0))));
-      l.inner_cone = static_cast<float>(src.spot.innerConeAngle);
-      l.outer_cone = static_cast<float>(src.spot.outerConeAngle);
-      if (dynamic[static_cast<std::size_t>(item.node)]) motion.lights.push_back({static_cast<std::uint32_t>(out.desc.lights.size()), item.node});
-      out.desc.lights.push_back(l);
-    }
+    const bool node_dynamic = dynamic[static_cast<std::size_t>(item.node)] != 0;
+    add_camera(model, node, item.node, world, node_dynamic, out);
+    add_light(model, node, item.node, world, node_dynamic, name, out);
     if (node.mesh < 0) continue;
     if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) throw InputError(name, nwhere + ".mesh", "refers to a missing mesh");
     const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
     // Points and lines: baked in world space for every node that draws them (at rest).
-    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      const int mode = mesh.primitives[pi].mode;
-      if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_LINE_STRIP) continue;
-      const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
-      if (mesh.primitives[pi].extensions.count("KHR_draco_mesh_compression")) {
-        out.warnings.push_back(pwhere + ": Draco-compressed points and lines are not decoded; skipped");
-        continue;
-      }
-      renderer::Mesh m = strand_mesh(r, mesh.primitives[pi], mode, world, pwhere, name);
-      m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
-      m.node = node.name.empty() ? nwhere : node.name;
-      m.width_px = m.kind == renderer::Mesh::Kind::kPoints ? options.point_size_px : options.line_width_px;
-      const int mat = mesh.primitives[pi].material;
-      m.material = mat >= 0 && static_cast<std::size_t>(mat) < model.materials.size() ? static_cast<std::uint32_t>(mat) : default_material;
-      if (dynamic[static_cast<std::size_t>(item.node)] || node.skin >= 0) {
-        out.warnings.push_back(pwhere + ": points and lines are drawn at the node's rest pose (animation and skins apply to triangles)");
-      }
-      if (!m.positions.empty()) out.desc.meshes.push_back(std::move(m));
-    }
+    add_strands(r, model, node, item.node, world, {default_material, node_dynamic, options}, name, out);
     const std::vector<double>& weights = !node.weights.empty() ? node.weights : mesh.weights;
     // A mesh used by several nodes becomes prototypes in object space (one per primitive),
     // placed by Embree instances; a mesh used once is baked into world space.
@@ -993,7 +1178,6 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       continue;
     }
     const glm::dmat4 xf = instanced || skinned ? glm::dmat4(1.0) : world;
-    const glm::dmat3 normal_matrix = glm::inverseTranspose(glm::dmat3(xf));
     const bool flip = glm::determinant(glm::dmat3(xf)) < 0.0;
     for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
       const tinygltf::Primitive& prim = mesh.primitives[pi];
@@ -1003,132 +1187,29 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
         if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_LINE_STRIP) ++out.skipped_primitives;  // points and lines: above
         continue;
       }
-      const auto pos_it = prim.attributes.find("POSITION");
-      if (pos_it == prim.attributes.end()) throw InputError(name, pwhere + ".attributes", "missing POSITION");
-      std::vector<float> pos = r.floats(pos_it->second, 3);
+      VertexData vd = read_vertices(r, prim, pwhere, name);
+      std::vector<float>& pos = vd.pos;
+      std::vector<float>& nrm = vd.nrm;
       const std::size_t nv = pos.size() / 3;
-      std::vector<float> nrm;
-      if (const auto n_it = prim.attributes.find("NORMAL"); n_it != prim.attributes.end()) {
-        if (r.count(n_it->second) != nv) throw InputError(name, pwhere + ".attributes.NORMAL", "count differs from POSITION's");
-        nrm = r.floats(n_it->second, 3);
-      }
-      std::vector<float> tan;
-      if (const auto t_it = prim.attributes.find("TANGENT"); t_it != prim.attributes.end()) {
-        if (r.count(t_it->second) != nv) throw InputError(name, pwhere + ".attributes.TANGENT", "count differs from POSITION's");
-        tan = r.floats(t_it->second, 4);
-      }
-      std::vector<float> uv[2];
-      for (int set = 0; set < 2; ++set) {
-        const auto t_it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
-        if (t_it == prim.attributes.end()) continue;
-        if (r.count(t_it->second) != nv) throw InputError(name, pwhere + ".attributes.TEXCOORD_" + std::to_string(set), "count differs from POSITION's");
-        uv[set] = r.floats(t_it->second, 2);
-      }
-      std::vector<glm::vec4> colors;
-      if (const auto c_it = prim.attributes.find("COLOR_0"); c_it != prim.attributes.end()) colors = read_colors(r, c_it->second, nv, pwhere, name);
       // Morph targets: the default weights are baked into the rest state; animated nodes also
       // keep base and deltas (evaluated per frame).
       GltfMotion::Morph morph;
       const bool keep_morph = node_morphs || (!instanced && !skinned && !prim.targets.empty());
       if (keep_morph) {
+        morph = read_morph(r, prim, pos, nrm, xf, pwhere, name);
         morph.node = item.node;
         morph.animated = node_morphs;
-        // Prototypes: object space, the accessor values as they are; baked meshes: world space.
-        const glm::dmat3 lin(xf);
-        morph.base_positions.resize(nv);
-        for (std::size_t k = 0; k < nv; ++k) morph.base_positions[k] = glm::vec3(xf * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0));
-        if (!nrm.empty()) {
-          morph.base_normals.resize(nv);
-          for (std::size_t k = 0; k < nv; ++k) morph.base_normals[k] = glm::vec3(normal_matrix * glm::dvec3(nrm[3 * k], nrm[3 * k + 1], nrm[3 * k + 2]));
-        }
-        morph.position_deltas.resize(prim.targets.size());
-        morph.normal_deltas.resize(prim.targets.size());
-        for (std::size_t ti = 0; ti < prim.targets.size(); ++ti) {
-          for (const char* attr : {"POSITION", "NORMAL"}) {
-            const auto t_it = prim.targets[ti].find(attr);
-            if (t_it == prim.targets[ti].end()) continue;
-            const std::vector<float> d = r.floats(t_it->second, 3);
-            if (d.size() != 3 * nv) throw InputError(name, pwhere + ".targets[" + std::to_string(ti) + "]." + attr, "count differs from the base's");
-            const bool is_pos = std::string(attr) == "POSITION";
-            std::vector<glm::vec3>& dst = is_pos ? morph.position_deltas[ti] : morph.normal_deltas[ti];
-            dst.resize(nv);
-            for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec3((is_pos ? lin : normal_matrix) * glm::dvec3(d[3 * k], d[3 * k + 1], d[3 * k + 2]));
-          }
-        }
       }
-      for (std::size_t ti = 0; ti < prim.targets.size() && ti < weights.size(); ++ti) {
-        const double w = weights[ti];
-        if (w == 0.0) continue;
-        for (const char* attr : {"POSITION", "NORMAL"}) {
-          const auto t_it = prim.targets[ti].find(attr);
-          if (t_it == prim.targets[ti].end()) continue;
-          std::vector<float>& dst = std::string(attr) == "POSITION" ? pos : nrm;
-          if (dst.empty()) continue;
-          const std::vector<float> d = r.floats(t_it->second, 3);
-          if (d.size() != dst.size()) throw InputError(name, pwhere + ".targets[" + std::to_string(ti) + "]." + attr, "count differs from the base's");
-          for (std::size_t k = 0; k < d.size(); ++k) dst[k] += static_cast<float>(w) * d[k];
-        }
-      }
-      std::vector<std::uint32_t> idx;
-      if (prim.indices >= 0) {
-        idx = r.indices(prim.indices);
-      } else {
-        idx.resize(nv);
-        for (std::size_t k = 0; k < nv; ++k) idx[k] = static_cast<std::uint32_t>(k);
-      }
-      for (std::uint32_t v : idx) {
-        if (v >= nv) throw InputError(name, "accessors[" + std::to_string(prim.indices) + "]", "index " + std::to_string(v) + " past the vertex count " + std::to_string(nv));
-      }
+      apply_weights(r, prim, weights, pos, nrm, pwhere, name);
+      const std::vector<std::uint32_t> idx = primitive_indices(r, prim, nv, name);
       renderer::Mesh m;
       m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
       m.node = node.name.empty() ? nwhere : node.name;
       m.material = prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size()
                        ? static_cast<std::uint32_t>(prim.material)
                        : default_material;
-      m.positions.resize(nv);
-      for (std::size_t k = 0; k < nv; ++k) {
-        const glm::dvec4 p = xf * glm::dvec4(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2], 1.0);
-        m.positions[k] = glm::vec3(p);
-      }
-      m.colors = std::move(colors);
-      for (int set = 0; set < 2; ++set) {
-        if (uv[set].empty()) continue;
-        std::vector<glm::vec2>& dst = set == 0 ? m.uv0 : m.uv1;
-        dst.resize(nv);
-        for (std::size_t k = 0; k < nv; ++k) dst[k] = glm::vec2(uv[set][2 * k], uv[set][2 * k + 1]);
-      }
-      if (!nrm.empty()) {
-        m.normals.resize(nv);
-        for (std::size_t k = 0; k < nv; ++k) {
-          const glm::dvec3 n = normal_matrix * glm::dvec3(nrm[3 * k], nrm[3 * k + 1], nrm[3 * k + 2]);
-          const double l = glm::length(n);
-          m.normals[k] = l > 0.0 ? glm::vec3(n / l) : glm::vec3(0.0f);
-        }
-      }
-      if (!tan.empty() && !nrm.empty()) {
-        // Tangents are directions on the surface: the linear part of the transform; a mirroring
-        // transform flips the handedness (as it flips the winding).
-        m.tangents.resize(nv);
-        for (std::size_t k = 0; k < nv; ++k) {
-          const glm::dvec3 t = glm::dmat3(xf) * glm::dvec3(tan[4 * k], tan[4 * k + 1], tan[4 * k + 2]);
-          const double l = glm::length(t);
-          const float w = (tan[4 * k + 3] < 0.0f ? -1.0f : 1.0f) * (flip ? -1.0f : 1.0f);
-          m.tangents[k] = glm::vec4(l > 0.0 ? glm::vec3(t / l) : glm::vec3(1.0f, 0.0f, 0.0f), w);
-        }
-      }
-      auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-        m.triangles.push_back(flip ? glm::uvec3(a, c, b) : glm::uvec3(a, b, c));
-      };
-      if (mode == TINYGLTF_MODE_TRIANGLES) {
-        for (std::size_t k = 0; k + 2 < idx.size(); k += 3) tri(idx[k], idx[k + 1], idx[k + 2]);
-      } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-        for (std::size_t k = 0; k + 2 < idx.size(); ++k) {
-          if (k % 2 == 0) tri(idx[k], idx[k + 1], idx[k + 2]);
-          else tri(idx[k + 1], idx[k], idx[k + 2]);
-        }
-      } else {
-        for (std::size_t k = 1; k + 1 < idx.size(); ++k) tri(idx[0], idx[k], idx[k + 1]);
-      }
+      bake_vertices(vd, xf, flip, m);
+      add_triangles(m, mode, idx, flip);
       // Normal maps without TANGENT: per-vertex tangents from the normal map's uvs (mesh_ops.h).
       const renderer::TextureRef& nmap = out.desc.materials[m.material].normal_map;
       if (m.tangents.empty() && nmap.texture >= 0) renderer::generate_tangents(m, nmap);
