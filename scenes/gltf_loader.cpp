@@ -1093,6 +1093,111 @@ void bake_vertices(VertexData& v, const glm::dmat4& xf, bool flip, renderer::Mes
   }
 }
 
+// What every triangle primitive of one node shares.
+struct NodeMeshContext {
+  const Reader& r;
+  const tinygltf::Model& model;
+  const std::string& name;
+  const tinygltf::Node& node;
+  int ni;                              // the node's index
+  const std::vector<double>& weights;  // default morph weights (node's, else mesh's)
+  glm::dmat4 world, xf;                // the node's world transform; what vertices are baked with
+  bool flip, instanced, node_moves, node_morphs;
+  const SkinSpec* skin;                // skinned: the node's skin (else null)
+  bool skin_animated;
+  const std::vector<glm::dmat4>& rest_world;
+  std::uint32_t default_material;
+};
+
+// A moving or morphing node's newest instance follows the node per frame.
+void bind_instance(GltfScene& out, bool follows, int ni) {
+  if (follows) out.motion.instances.push_back({static_cast<std::uint32_t>(out.desc.instances.size() - 1), ni});
+}
+
+// Primitive pi of the node's mesh, if it is triangles: its mesh (baked, skinned or a
+// prototype with its instance), morphs and skin into out; a prototype also into `prototypes`
+// (the mesh's, for later nodes that instance it) unless the node morphs.
+void add_triangle_primitive(const NodeMeshContext& c, std::size_t pi, GltfScene& out, std::vector<std::uint32_t>& prototypes) {
+  const Reader& r = c.r;
+  const tinygltf::Model& model = c.model;
+  const std::string& name = c.name;
+  const tinygltf::Node& node = c.node;
+  const int ni = c.ni;
+  const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
+  const std::string nwhere = "nodes[" + std::to_string(ni) + "]";
+  const std::vector<double>& weights = c.weights;
+  const glm::dmat4& world = c.world;
+  const glm::dmat4& xf = c.xf;
+  const bool flip = c.flip, instanced = c.instanced, node_morphs = c.node_morphs, skinned = c.skin != nullptr;
+  const SkinSpec* skin_spec = c.skin;
+  const bool skin_animated = c.skin_animated;
+  const std::vector<glm::dmat4>& rest_world = c.rest_world;
+  const std::uint32_t default_material = c.default_material;
+  const tinygltf::Primitive& prim = mesh.primitives[pi];
+  const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
+  const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+  if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+    if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_LINE_STRIP) ++out.skipped_primitives;  // points and lines: above
+    return;
+  }
+  VertexData vd = read_vertices(r, prim, pwhere, name);
+  std::vector<float>& pos = vd.pos;
+  std::vector<float>& nrm = vd.nrm;
+  const std::size_t nv = pos.size() / 3;
+  // Morph targets: the default weights are baked into the rest state; animated nodes also
+  // keep base and deltas (evaluated per frame).
+  GltfMotion::Morph morph;
+  const bool keep_morph = node_morphs || (!instanced && !skinned && !prim.targets.empty());
+  if (keep_morph) {
+    morph = read_morph(r, prim, pos, nrm, xf, pwhere, name);
+    morph.node = ni;
+    morph.animated = node_morphs;
+  }
+  apply_weights(r, prim, weights, pos, nrm, pwhere, name);
+  const std::vector<std::uint32_t> idx = primitive_indices(r, prim, nv, name);
+  renderer::Mesh m;
+  m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
+  m.node = node.name.empty() ? nwhere : node.name;
+  m.material = prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size()
+                   ? static_cast<std::uint32_t>(prim.material)
+                   : default_material;
+  bake_vertices(vd, xf, flip, m);
+  add_triangles(m, mode, idx, flip);
+  // Normal maps without TANGENT: per-vertex tangents from the normal map's uvs (mesh_ops.h).
+  const renderer::TextureRef& nmap = out.desc.materials[m.material].normal_map;
+  if (m.tangents.empty() && nmap.texture >= 0) renderer::generate_tangents(m, nmap);
+  m.prototype = instanced;
+  if (skinned) {
+    GltfMotion::Skin skin;
+    skin.mesh = static_cast<std::uint32_t>(out.desc.meshes.size());
+    skin.node = ni;
+    skin.joints = skin_spec->joints;
+    skin.inverse_bind = skin_spec->inverse_bind;
+    skin.influences = std::make_shared<const animation::SkinWeights>(read_influences(r, prim, nv, skin.joints.size(), pwhere, name));
+    skin.base_positions = m.positions;
+    skin.base_normals = m.normals;
+    skin.base_tangents = m.tangents;
+    if (keep_morph) {  // animated weights: morph (from the base without default weights), then skin
+      skin.base_positions = std::move(morph.base_positions);
+      if (!morph.base_normals.empty()) skin.base_normals = std::move(morph.base_normals);
+      skin.position_deltas = std::move(morph.position_deltas);
+      skin.normal_deltas = std::move(morph.normal_deltas);
+    }
+    skin.animated = skin_animated;
+    pose_skinned(m, skin, skin.matrices(rest_world));
+    out.motion.skins.push_back(std::move(skin));
+  } else if (keep_morph) {
+    morph.mesh = static_cast<std::uint32_t>(out.desc.meshes.size());
+    out.motion.morphs.push_back(std::move(morph));
+  }
+  if (instanced) {
+    if (!node_morphs) prototypes.push_back(static_cast<std::uint32_t>(out.desc.meshes.size()));
+    out.desc.instances.push_back({static_cast<std::uint32_t>(out.desc.meshes.size()), glm::mat4(world)});
+    bind_instance(out, c.node_moves || node_morphs, ni);
+  }
+  out.desc.meshes.push_back(std::move(m));
+}
+
 }  // namespace
 
 GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& options) {
@@ -1154,12 +1259,11 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
     // placed by Embree instances; a mesh used once is baked into world space.
     // Nodes that move or morph over time are instances too (transform updates only), with a
     // prototype of their own when their weights are animated.
-    const bool node_moves = dynamic[static_cast<std::size_t>(item.node)] != 0;
     const bool node_morphs = morphs[static_cast<std::size_t>(item.node)] != 0;
     // A skinned mesh is baked in world space, posed by its joints (the node's transform is
     // ignored, as glTF says): never an instance.
     const bool skinned = node.skin >= 0;
-    const bool instanced = !skinned && ((use_count[static_cast<std::size_t>(node.mesh)] > 1 && node.weights.empty()) || node_moves || node_morphs);
+    const bool instanced = !skinned && ((use_count[static_cast<std::size_t>(node.mesh)] > 1 && node.weights.empty()) || node_dynamic || node_morphs);
     std::optional<SkinSpec> skin_spec;
     bool skin_animated = node_morphs;
     if (skinned) {
@@ -1167,82 +1271,18 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
       for (int j : skin_spec->joints) skin_animated |= dynamic[static_cast<std::size_t>(j)] != 0;
       if (rest_world.empty()) rest_world = motion.rest_transforms();
     }
-    auto bind_instance = [&] {
-      if (node_moves || node_morphs) motion.instances.push_back({static_cast<std::uint32_t>(out.desc.instances.size() - 1), item.node});
-    };
     if (instanced && !node_morphs && prototype_built[static_cast<std::size_t>(node.mesh)]) {
       for (std::uint32_t proto : prototypes[static_cast<std::size_t>(node.mesh)]) {
         out.desc.instances.push_back({proto, glm::mat4(world)});
-        bind_instance();
+        bind_instance(out, node_dynamic || node_morphs, item.node);
       }
       continue;
     }
     const glm::dmat4 xf = instanced || skinned ? glm::dmat4(1.0) : world;
-    const bool flip = glm::determinant(glm::dmat3(xf)) < 0.0;
+    const NodeMeshContext at{r, model, name, node, item.node, weights, world, xf, glm::determinant(glm::dmat3(xf)) < 0.0, instanced, node_dynamic, node_morphs,
+                             skin_spec ? &*skin_spec : nullptr, skin_animated, rest_world, default_material};
     for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      const tinygltf::Primitive& prim = mesh.primitives[pi];
-      const std::string pwhere = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(pi) + "]";
-      const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-        if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_LINE_STRIP) ++out.skipped_primitives;  // points and lines: above
-        continue;
-      }
-      VertexData vd = read_vertices(r, prim, pwhere, name);
-      std::vector<float>& pos = vd.pos;
-      std::vector<float>& nrm = vd.nrm;
-      const std::size_t nv = pos.size() / 3;
-      // Morph targets: the default weights are baked into the rest state; animated nodes also
-      // keep base and deltas (evaluated per frame).
-      GltfMotion::Morph morph;
-      const bool keep_morph = node_morphs || (!instanced && !skinned && !prim.targets.empty());
-      if (keep_morph) {
-        morph = read_morph(r, prim, pos, nrm, xf, pwhere, name);
-        morph.node = item.node;
-        morph.animated = node_morphs;
-      }
-      apply_weights(r, prim, weights, pos, nrm, pwhere, name);
-      const std::vector<std::uint32_t> idx = primitive_indices(r, prim, nv, name);
-      renderer::Mesh m;
-      m.name = (mesh.name.empty() ? "mesh" + std::to_string(node.mesh) : mesh.name) + "/" + std::to_string(pi);
-      m.node = node.name.empty() ? nwhere : node.name;
-      m.material = prim.material >= 0 && static_cast<std::size_t>(prim.material) < model.materials.size()
-                       ? static_cast<std::uint32_t>(prim.material)
-                       : default_material;
-      bake_vertices(vd, xf, flip, m);
-      add_triangles(m, mode, idx, flip);
-      // Normal maps without TANGENT: per-vertex tangents from the normal map's uvs (mesh_ops.h).
-      const renderer::TextureRef& nmap = out.desc.materials[m.material].normal_map;
-      if (m.tangents.empty() && nmap.texture >= 0) renderer::generate_tangents(m, nmap);
-      m.prototype = instanced;
-      if (skinned) {
-        GltfMotion::Skin skin;
-        skin.mesh = static_cast<std::uint32_t>(out.desc.meshes.size());
-        skin.node = item.node;
-        skin.joints = skin_spec->joints;
-        skin.inverse_bind = skin_spec->inverse_bind;
-        skin.influences = std::make_shared<const animation::SkinWeights>(read_influences(r, prim, nv, skin.joints.size(), pwhere, name));
-        skin.base_positions = m.positions;
-        skin.base_normals = m.normals;
-        skin.base_tangents = m.tangents;
-        if (keep_morph) {  // animated weights: morph (from the base without default weights), then skin
-          skin.base_positions = std::move(morph.base_positions);
-          if (!morph.base_normals.empty()) skin.base_normals = std::move(morph.base_normals);
-          skin.position_deltas = std::move(morph.position_deltas);
-          skin.normal_deltas = std::move(morph.normal_deltas);
-        }
-        skin.animated = skin_animated;
-        pose_skinned(m, skin, skin.matrices(rest_world));
-        motion.skins.push_back(std::move(skin));
-      } else if (keep_morph) {
-        morph.mesh = static_cast<std::uint32_t>(out.desc.meshes.size());
-        motion.morphs.push_back(std::move(morph));
-      }
-      if (instanced) {
-        if (!node_morphs) prototypes[static_cast<std::size_t>(node.mesh)].push_back(static_cast<std::uint32_t>(out.desc.meshes.size()));
-        out.desc.instances.push_back({static_cast<std::uint32_t>(out.desc.meshes.size()), glm::mat4(world)});
-        bind_instance();
-      }
-      out.desc.meshes.push_back(std::move(m));
+      add_triangle_primitive(at, pi, out, prototypes[static_cast<std::size_t>(node.mesh)]);
     }
     if (instanced && !node_morphs) prototype_built[static_cast<std::size_t>(node.mesh)] = true;
   }
