@@ -202,6 +202,28 @@ void accumulate(const DirectFrame& ctx, const Scratch& s, TileFilm& film) {
   }
 }
 
+// Sample si's camera rays of the tile's pixels (jittered in the pixel, through camera_ray), each
+// pixel's own at full weight, and the sample's shading and light-ray lists emptied.
+void start_sample(const Camera& camera, const RenderSettings& settings, std::uint32_t si, Scratch& s) {
+  const TileFilm& film = s.film;
+  const std::size_t n = film.pixels.size();
+  s.camera.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto upx = static_cast<std::uint32_t>(film.pixels[k].x), upy = static_cast<std::uint32_t>(film.pixels[k].y);
+    const auto [jx, jy] = sample_pair(settings.frame, upx, upy, si, kDimPixel);
+    s.camera[k] = RayHit{};
+    s.camera[k].ray = camera_ray(camera, settings, upx, upy, si, static_cast<float>(film.pixels[k].x) + jx, static_cast<float>(film.pixels[k].y) + jy);
+  }
+  s.shade.clear();
+  s.shadow.clear();
+  s.sky.clear();
+  s.light.clear();
+  s.light_value.clear();
+  s.camera_pixel.resize(n);
+  for (std::size_t k = 0; k < n; ++k) s.camera_pixel[k] = static_cast<int>(k);
+  s.camera_weight.assign(n, glm::vec3(1.0f));
+}
+
 }  // namespace
 
 Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
@@ -226,32 +248,15 @@ Image render_frame(const RayScene& scene, const Camera& camera, const RenderSett
   for_each_tile(width, height, settings.tile_size, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
     TileFilm& film = s.film;
     film.begin(x0, y0, settings.tile_size, width, height);
-    const int n = static_cast<int>(film.pixels.size());
 
     for (int sample = 0; sample < spp; ++sample) {
       const auto si = static_cast<std::uint32_t>(sample);
       // 1. Camera rays: one coherent batch for the tile.
-      s.camera.resize(static_cast<std::size_t>(n));
-      for (int k = 0; k < n; ++k) {
-        const int px = film.pixels[static_cast<std::size_t>(k)].x, py = film.pixels[static_cast<std::size_t>(k)].y;
-        const auto upx = static_cast<std::uint32_t>(px), upy = static_cast<std::uint32_t>(py);
-        const auto [jx, jy] = sample_pair(settings.frame, upx, upy, si, kDimPixel);
-        RayHit& r = s.camera[static_cast<std::size_t>(k)];
-        r = RayHit{};
-        r.ray = camera_ray(camera, settings, upx, upy, si, static_cast<float>(px) + jx, static_cast<float>(py) + jy);
-      }
+      start_sample(camera, settings, si, s);
       trace(scene, s.camera, /*coherent=*/true, kCameraRays, count);
 
       // 2. Shade hits; build shadow and sky rays. Misses see the background. Transmissive
       // hits also send the camera ray on behind them (see_through), layer by layer.
-      s.shade.clear();
-      s.shadow.clear();
-      s.sky.clear();
-      s.light.clear();
-      s.light_value.clear();
-      s.camera_pixel.resize(static_cast<std::size_t>(n));
-      for (int k = 0; k < n; ++k) s.camera_pixel[static_cast<std::size_t>(k)] = k;
-      s.camera_weight.assign(static_cast<std::size_t>(n), glm::vec3(1.0f));
       for (int layer = 0; !s.camera.empty(); ++layer) {
       if (layer > 0) {
         trace(scene, s.camera, /*coherent=*/false, kCameraRays, count);
