@@ -1,5 +1,6 @@
 // flythrough: ray-traced camera fly-through renderer. See README.md for usage.
 #include "app/commands.h"
+#include "app/process_memory.h"
 #include "renderer/error.h"
 #include "scenes/error.h"
 
@@ -10,6 +11,7 @@
 #include <exception>
 
 int main(int argc, char** argv) {
+  app::keep_freed_memory();
   CLI::App cli{"flythrough " FLYTHROUGH_VERSION ": ray-traced camera fly-throughs of 3D scenes, written as OpenEXR "
                "frame sequences.\nExit codes: 0 success, 1 rendering or file-system error, 2 bad command line or "
                "input file.",

@@ -7,8 +7,8 @@
 //    rendering only; rendering with each frame's output (exr_pixels, atomic fsync'ed EXR,
 //    checksum of the converted pixels, manifest journal record) done right after it; and with
 //    the output on an OrderedWorker while the next frame renders, as `flythrough render` does.
-//    The three alternate for K rounds (default 2), the best of each counts. Prints wall times and
-//    the output's share of the rendering-only time; then one pass with every stage timed alone
+//    The three alternate for K rounds (default 5; N default 3); prints the median over the
+//    rounds of each round's wall-time and process-CPU-time ratio to rendering only; then one pass with every stage timed alone
 //    (scene update, render with its time inside Embree, convert, encode + write, checksum,
 //    manifest record) as shares.
 // 2. R frame records (default 10,000) appended to one manifest: the time of the first 10 and
@@ -17,12 +17,15 @@
 // D (default: a new directory under TMPDIR) receives the files; removed afterwards.
 #include "app/manifest.h"
 #include "app/ordered_worker.h"
+#include "app/process_memory.h"
 #include "app/render_job.h"
 #include "renderer/exr_writer.h"
 #include "renderer/frame_checksum.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -31,10 +34,39 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace {
 
 namespace fs = std::filesystem;
+
+struct Cost {
+  double wall = 0, cpu = 0;  // seconds; cpu: the whole process's user + system time
+};
+
+double process_cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
+Cost cost_of(const std::function<void()>& fn) {
+  const double cpu0 = process_cpu_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  fn();
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), process_cpu_seconds() - cpu0};
+}
+
+// "+4.1% [+2.0%, +6.3%]": the median ratio minus 1 and the range, as percentages.
+std::string added(std::vector<double> ratios) {
+  std::sort(ratios.begin(), ratios.end());
+  const std::size_t n = ratios.size();
+  const double median = n % 2 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
+  char text[96];
+  std::snprintf(text, sizeof text, "%+5.1f%% [%+.1f%%, %+.1f%%]", 100 * (median - 1), 100 * (ratios.front() - 1), 100 * (ratios.back() - 1));
+  return text;
+}
 
 double seconds_of(const std::function<void()>& fn) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -102,7 +134,8 @@ void records(const fs::path& dir, int n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int frames = 4, width = 1920, height = 1080, n_records = 10000, rounds = 2;
+  app::keep_freed_memory();  // as the flythrough command does
+  int frames = 3, width = 1920, height = 1080, n_records = 10000, rounds = 5;
   fs::path dir = fs::temp_directory_path() / ("flythrough_output_bench_" + std::to_string(::getpid()));
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -142,16 +175,25 @@ int main(int argc, char** argv) {
         }
         worker.finish();
       }};
-  // Interleaved rounds, best of each: drifts of the machine's speed hit all three alike.
-  double best[3] = {1e30, 1e30, 1e30};
-  for (int round = 0; round < rounds; ++round)
-    for (int m = 0; m < 3; ++m) best[m] = std::min(best[m], seconds_of(modes[m]));
-  const double render_only = best[0], serial = best[1], overlapped = best[2];
-  std::printf("flythrough_output_bench: default shot, %d frames at %dx%d, direct 4 spp, best of %d interleaved rounds\n", frames, width,
+  // Interleaved rounds, A B C A B C ...: each round's ratios compare runs made one after the
+  // other, so drifts of the machine's speed cancel; the median ratio over the rounds counts.
+  std::vector<double> serial_wall, overlapped_wall, serial_cpu, overlapped_cpu;
+  double render_wall = 1e30;
+  for (int round = 0; round < rounds; ++round) {
+    Cost c[3];
+    for (int m = 0; m < 3; ++m) c[m] = cost_of(modes[m]);
+    render_wall = std::min(render_wall, c[0].wall);
+    serial_wall.push_back(c[1].wall / c[0].wall);
+    overlapped_wall.push_back(c[2].wall / c[0].wall);
+    serial_cpu.push_back(c[1].cpu / c[0].cpu);
+    overlapped_cpu.push_back(c[2].cpu / c[0].cpu);
+  }
+  std::printf("flythrough_output_bench: default shot, %d frames at %dx%d, direct 4 spp, %d interleaved rounds\n", frames, width,
               height, rounds);
-  std::printf("  rendering only                  %7.2f s\n", render_only);
-  std::printf("  output after each frame         %7.2f s  (+%.1f%%)\n", serial, 100.0 * (serial / render_only - 1.0));
-  std::printf("  output overlapped (the default) %7.2f s  (+%.1f%%)\n", overlapped, 100.0 * (overlapped / render_only - 1.0));
+  std::printf("  rendering only                   %7.2f s (fastest round)\n", render_wall);
+  std::printf("  output after each frame          wall %s   CPU %s\n", added(serial_wall).c_str(), added(serial_cpu).c_str());
+  std::printf("  output overlapped (the default)  wall %s   CPU %s\n", added(overlapped_wall).c_str(), added(overlapped_cpu).c_str());
+  std::printf("  (added to rendering only: median over the rounds [min, max])\n");
   fs::create_directories(dir / "breakdown");
   breakdown(fr, header, dir / "breakdown", first, frames);
   records(dir / "records", n_records);

@@ -110,8 +110,7 @@ void write_exr(const std::filesystem::path& path, const FramePixels& pixels, con
   static_assert(std::endian::native == std::endian::little, "HALF slices read the low 16 bits of each 32-bit value");
   if (pixels.width <= 0 || pixels.height <= 0) throw Error(path.string() + ": cannot write an empty image");
   Imf::Header header(pixels.width, pixels.height);
-  header.compression() = Imf::ZIP_COMPRESSION;
-  header.zipCompressionLevel() = 4;
+  header.compression() = Imf::PIZ_COMPRESSION;  // lossless; why PIZ: exr_writer.h
   RowMatrix w2c, w2n;
   exr_world_to_camera(meta.world_to_camera, w2c);
   exr_world_to_ndc(meta.world_to_ndc, w2n);

@@ -79,7 +79,7 @@ TEST_F(Cli, RenderWritesExactlyTheExpectedFramesWithMetadata) {
     ASSERT_EQ(spec.nchannels, 4);
     EXPECT_EQ(spec.channelnames, (std::vector<std::string>{"R", "G", "B", "A"}));
     EXPECT_EQ(spec.format, OIIO::TypeDesc::HALF);
-    EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
+    EXPECT_EQ(spec.get_string_attribute("compression"), "piz");
     EXPECT_NE(spec.find_attribute("worldToCamera"), nullptr);
     EXPECT_NE(spec.find_attribute("worldToNDC"), nullptr);
     EXPECT_NE(spec.find_attribute("framesPerSecond"), nullptr);

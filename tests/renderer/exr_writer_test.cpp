@@ -45,7 +45,7 @@ TEST(ExrWriter, WritesRgbaHalfZipWithStandardAttributes) {
   ASSERT_EQ(spec.nchannels, 4);
   EXPECT_EQ(spec.channelnames[3], "A");
   EXPECT_EQ(spec.format, OIIO::TypeDesc::HALF);
-  EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
+  EXPECT_EQ(spec.get_string_attribute("compression"), "piz");
   const OIIO::ParamValue* w2c = spec.find_attribute("worldToCamera");
   ASSERT_NE(w2c, nullptr);
   ASSERT_EQ(w2c->type(), OIIO::TypeMatrix44);
