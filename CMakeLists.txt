@@ -44,7 +44,10 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 for frame checksums
 find_package(draco CONFIG REQUIRED)          # KHR_draco_mesh_compression (libdraco-dev)
 find_package(meshoptimizer CONFIG REQUIRED)  # EXT_meshopt_compression (libmeshoptimizer-dev)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)  # deterministic elementary functions (libsleef-dev)
 
+add_subdirectory(portable)
 add_subdirectory(animation)
 add_subdirectory(renderer)
 add_subdirectory(scenes)

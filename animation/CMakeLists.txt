@@ -1,4 +1,5 @@
-# flythrough_animation: pure maths on GLM types (paths, arc length, timing, rotation, framing).
+# flythrough_animation: pure maths on GLM types (paths, arc length, timing, rotation, framing),
+# with portable/math.h for elementary functions that give the same bits on every CPU.
 # No I/O, no Embree, no exceptions in evaluation.
 add_library(flythrough_animation
   curve.cpp
@@ -18,4 +19,4 @@ add_library(flythrough_animation
 add_library(flythrough::animation ALIAS flythrough_animation)
 target_include_directories(flythrough_animation PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(flythrough_animation PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)
-target_link_libraries(flythrough_animation PUBLIC glm::glm PRIVATE flythrough_warnings)
+target_link_libraries(flythrough_animation PUBLIC glm::glm flythrough::portable_math PRIVATE flythrough_warnings)

@@ -1,6 +1,7 @@
 #include "animation/camera_rig.h"
 
 #include "animation/rotation.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 
@@ -11,7 +12,7 @@ namespace animation {
 namespace {
 
 // sin of the half-angle of the degenerate cone around the up hint (2 degrees).
-const double kConeSin = std::sin(2.0 * 3.14159265358979323846 / 180.0);
+const double kConeSin = portable::sin(2.0 * 3.14159265358979323846 / 180.0);
 
 double sin_between(const glm::dvec3& a, const glm::dvec3& b) {
   const double la = glm::length(a), lb = glm::length(b);
@@ -224,7 +225,7 @@ Pose CameraRig::pose(double t) const {
     p.distance = sample_distance_[k] + w * (sample_distance_[k1] - sample_distance_[k]);
     glm::dquat b = m.orientations[k1];
     if (glm::dot(m.orientations[k], b) < 0.0) b = -b;
-    p.orientation = safe_normalize(glm::slerp(m.orientations[k], b, w));
+    p.orientation = safe_normalize(slerp(m.orientations[k], b, w));
     p.fov_y_rad = std::clamp(fov_.value(t), 1e-6, 3.14159);
     p.ortho_height = spec_.ortho_height;
     lens(p);
@@ -253,7 +254,7 @@ void CameraRig::lens(Pose& p) const {
   if (l.aperture == LensSpec::Aperture::kRadius) {
     p.aperture_radius = std::max(a, 0.0);
   } else {
-    const double focal = l.sensor_height_m / (2.0 * std::tan(0.5 * p.fov_y_rad));
+    const double focal = l.sensor_height_m / (2.0 * portable::tan(0.5 * p.fov_y_rad));
     p.aperture_radius = a > 0.0 ? focal / (2.0 * a) : 0.0;
   }
   double focus = 0.0;

@@ -1,4 +1,5 @@
 #include "animation/curve.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 
@@ -165,7 +166,7 @@ Curve Curve::catmull_rom(std::span<const glm::dvec3> input, double alpha, bool c
     if (i >= n) return 2.0 * p[static_cast<size_t>(n - 1)] - p[static_cast<size_t>(n - 2)];
     return p[static_cast<size_t>(i)];
   };
-  auto knot_step = [&](const glm::dvec3& a, const glm::dvec3& b) { return std::pow(glm::length(b - a), alpha); };
+  auto knot_step = [&](const glm::dvec3& a, const glm::dvec3& b) { return portable::pow(glm::length(b - a), alpha); };
 
   std::vector<BezierSegment> segs;
   const int count = closed ? n : n - 1;

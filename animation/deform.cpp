@@ -1,4 +1,5 @@
 #include "animation/deform.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 
@@ -136,7 +137,7 @@ FfdLattice FfdLattice::identity(const Box& box, std::array<int, 3> degree) {
 glm::dvec3 FfdLattice::evaluate(const glm::dvec3& x) const {
   // (s, t, r) in [0, 1]^3 inside the box; 0.5 on a flat axis.
   const glm::dvec3 s = 0.5 * (to_normalised(box, x) + 1.0);
-  auto basis = [&](int n, int i, double v) { return binomial(n, i) * std::pow(v, i) * std::pow(1.0 - v, n - i); };
+  auto basis = [&](int n, int i, double v) { return binomial(n, i) * portable::pow(v, i) * portable::pow(1.0 - v, n - i); };
   glm::dvec3 sum(0.0);
   for (int i = 0; i <= degree[0]; ++i) {
     for (int j = 0; j <= degree[1]; ++j) {
@@ -193,8 +194,8 @@ Deformation::Deformation(const DeformSpec& spec, const Box& box, double t) : typ
           alpha_ = phi_max_;
         }
       }
-      cos_alpha_ = std::cos(alpha_);
-      sin_alpha_ = std::sin(alpha_);
+      cos_alpha_ = portable::cos(alpha_);
+      sin_alpha_ = portable::sin(alpha_);
       break;
     }
     case DeformType::kFfd: {
@@ -287,7 +288,7 @@ inline glm::dvec3 Deformation::eval_as(const glm::dvec3& x, glm::dmat3* jac) con
   if constexpr (kType == DeformType::kTwist) {
       const double w = (x[a] - centre_[a]) * inv_half_[a];
       const double phi = 0.5 * alpha_ * (w + 1.0);
-      const double c = std::cos(phi), s = std::sin(phi);
+      const double c = portable::cos(phi), s = portable::sin(phi);
       const double dp = x[p] - centre_[p], dq = x[q] - centre_[q];
       y[p] = centre_[p] + c * dp - s * dq;
       y[q] = centre_[q] + s * dp + c * dq;
@@ -337,7 +338,7 @@ inline glm::dvec3 Deformation::eval_as(const glm::dvec3& x, glm::dmat3* jac) con
       const double ab = std::clamp(x[a], amin_, amax_);
       const double s = ab - a_fixed_;
       const double th = kappa_ * s;
-      const double cs = std::cos(th), sn = std::sin(th);
+      const double cs = portable::cos(th), sn = portable::sin(th);
       // X = sin(th) / kappa, Y = (1 - cos th) / kappa, without cancellation near th = 0.
       double bx = s, by = 0.0;
       if (kappa_ != 0.0) {

@@ -1,6 +1,7 @@
 #include "animation/frames.h"
 
 #include "animation/arc_length.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 
@@ -14,7 +15,7 @@ glm::dvec3 project_out(const glm::dvec3& v, const glm::dvec3& t) { return v - gl
 
 // Rotates v about unit axis k by angle (Rodrigues).
 glm::dvec3 rotate(const glm::dvec3& v, const glm::dvec3& k, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
+  const double c = portable::cos(angle), s = portable::sin(angle);
   return v * c + glm::cross(k, v) * s + k * glm::dot(k, v) * (1.0 - c);
 }
 
@@ -88,7 +89,7 @@ FrenetFrames::FrenetFrames(Curve curve, const glm::dvec3& fallback_up) : curve_(
       // inflection) its sign would otherwise flip with rounding from one query to the next.
       const glm::dvec3 t = curve_.tangent(0.5 * (r.a + r.b));
       const glm::dvec3 na = perpendicular_to(t, r.na, fallback_up_), nb = perpendicular_to(t, r.nb, fallback_up_);
-      r.phi = std::atan2(glm::dot(t, glm::cross(na, nb)), glm::dot(na, nb));
+      r.phi = portable::atan2(glm::dot(t, glm::cross(na, nb)), glm::dot(na, nb));
     }
     regions_.push_back(r);
     for (int k = j; k < e; ++k) interval_region_[static_cast<std::size_t>(k)] = static_cast<int>(regions_.size()) - 1;
@@ -124,7 +125,7 @@ glm::dvec3 FrenetFrames::normal(double u) const {
     r.has_b = exact_normal(r.b, r.nb);
     const double w = (u - r.a) / (r.b - r.a);
     const glm::dvec3 na = perpendicular_to(t, r.na, fallback_up_), nb = perpendicular_to(t, r.nb, fallback_up_);
-    const double phi = std::atan2(glm::dot(t, glm::cross(na, nb)), glm::dot(na, nb));
+    const double phi = portable::atan2(glm::dot(t, glm::cross(na, nb)), glm::dot(na, nb));
     return perpendicular_to(t, rotate(na, t, w * phi), fallback_up_);
   }
   const Region& r = regions_[static_cast<std::size_t>(ri)];

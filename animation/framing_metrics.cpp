@@ -1,4 +1,5 @@
 #include "animation/framing_metrics.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 
@@ -14,7 +15,7 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double angle_between(const glm::dvec3& a, const glm::dvec3& b) {
-  return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+  return portable::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }
 
 // Axis x angle (radians) of the short-arc rotation taking orientation a to b: b = r a.
@@ -24,7 +25,7 @@ glm::dvec3 rotation_vector(const glm::dquat& a, const glm::dquat& b) {
   const glm::dvec3 v(r.x, r.y, r.z);
   const double s = glm::length(v);
   if (!(s > 0.0)) return glm::dvec3(0.0);
-  return v * (2.0 * std::atan2(s, r.w) / s);
+  return v * (2.0 * portable::atan2(s, r.w) / s);
 }
 
 // Mean and max of the finite entries of `v` (0, 0 when there are none).
@@ -66,16 +67,16 @@ std::vector<FramingSample> sample_framing(const CameraRig& rig, double t0, doubl
 double target_offset_px(const Pose& pose, const glm::dvec3& target, int image_height) {
   const glm::dvec3 c = glm::conjugate(pose.orientation) * (target - pose.position);
   if (!(c.z < 0.0)) return std::numeric_limits<double>::infinity();
-  const double tan_half = std::tan(0.5 * pose.fov_y_rad);
+  const double tan_half = portable::tan(0.5 * pose.fov_y_rad);
   return std::hypot(c.x, c.y) / -c.z / tan_half * 0.5 * image_height;
 }
 
 double roll_against(const Pose& pose, const glm::dvec3& world_up) {
   const glm::dvec3 f = pose.forward(), u = pose.up();
   const glm::dvec3 wp = world_up - glm::dot(world_up, f) * f;
-  if (!(glm::length(wp) > std::sin(1.0 / kDeg))) return kNaN;  // within 1 degree of vertical
+  if (!(glm::length(wp) > portable::sin(1.0 / kDeg))) return kNaN;  // within 1 degree of vertical
   const glm::dvec3 w = glm::normalize(wp);
-  return std::atan2(glm::dot(u, glm::cross(f, w)), glm::dot(u, w));
+  return portable::atan2(glm::dot(u, glm::cross(f, w)), glm::dot(u, w));
 }
 
 FramingAnalysis analyse_framing(std::span<const FramingSample> samples, const FramingSettings& settings) {

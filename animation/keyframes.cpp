@@ -1,4 +1,5 @@
 #include "animation/keyframes.h"
+#include "portable/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -44,11 +45,11 @@ void KeyframeCurve::sample(double t, std::span<double> out) const {
         double d = 0.0;
         for (std::size_t c = 0; c < 4; ++c) d += a[c] * b[c];
         const double sign = d < 0.0 ? -1.0 : 1.0;
-        const double angle = std::acos(std::min(std::abs(d), 1.0));
+        const double angle = portable::acos(std::min(std::abs(d), 1.0));
         double wa = 1.0 - s, wb = sign * s;
         if (angle > 1e-6) {
-          wa = std::sin(angle * (1.0 - s)) / std::sin(angle);
-          wb = sign * std::sin(angle * s) / std::sin(angle);
+          wa = portable::sin(angle * (1.0 - s)) / portable::sin(angle);
+          wb = sign * portable::sin(angle * s) / portable::sin(angle);
         }
         for (std::size_t c = 0; c < 4; ++c) out[c] = wa * a[c] + wb * b[c];
         return normalise();

@@ -1,4 +1,5 @@
 #include "animation/rotation.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_access.hpp>
@@ -14,7 +15,7 @@ namespace {
 // sin(x a) / sin(a), exact (to rounding) also for tiny a.
 double sin_ratio(double x, double a) {
   if (a < 1e-4) return x * (1.0 + (1.0 - x * x) * a * a / 6.0);
-  return std::sin(x * a) / std::sin(a);
+  return portable::sin(x * a) / portable::sin(a);
 }
 
 double dot4(const glm::dquat& a, const glm::dquat& b) { return a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z; }
@@ -79,14 +80,14 @@ glm::dquat look_rotation(const glm::dvec3& forward_in, const glm::dvec3& up_in) 
 glm::dquat quat_from_axis_angle(const glm::dvec3& axis, double angle) {
   const double l = glm::length(axis);
   if (!(l > 0.0) || !std::isfinite(l) || !std::isfinite(angle)) return glm::dquat(1.0, 0.0, 0.0, 0.0);
-  const glm::dvec3 v = axis / l * std::sin(0.5 * angle);
-  return glm::dquat(std::cos(0.5 * angle), v.x, v.y, v.z);
+  const glm::dvec3 v = axis / l * portable::sin(0.5 * angle);
+  return glm::dquat(portable::cos(0.5 * angle), v.x, v.y, v.z);
 }
 
 double quat_angle(const glm::dquat& q_in) {
   const glm::dquat q = safe_normalize(q_in);
   const double s = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
-  return 2.0 * std::atan2(s, std::abs(q.w));
+  return 2.0 * portable::atan2(s, std::abs(q.w));
 }
 
 glm::dvec3 quat_axis(const glm::dquat& q_in) {
@@ -136,11 +137,11 @@ glm::dvec3 euler_from_quat(EulerOrder order, const glm::dquat& q) {
   if (std::abs(sb) > 1.0 - 1e-12) {
     b = std::copysign(std::numbers::pi / 2, sb);
     c = 0.0;
-    a = std::atan2(m(2, 1), m(1, 1));
+    a = portable::atan2(m(2, 1), m(1, 1));
   } else {
-    b = std::asin(sb);
-    a = std::atan2(-m(1, 2), m(2, 2));
-    c = std::atan2(-m(0, 1), m(0, 0));
+    b = portable::asin(sb);
+    a = portable::atan2(-m(1, 2), m(2, 2));
+    c = portable::atan2(-m(0, 1), m(0, 0));
   }
   return sign * glm::dvec3(a, b, c);
 }
@@ -149,7 +150,7 @@ glm::dquat quat_log(const glm::dquat& q_in) {
   const glm::dquat q = safe_normalize(q_in);
   const glm::dvec3 v(q.x, q.y, q.z);
   const double s = glm::length(v);
-  const double theta = std::atan2(s, q.w);
+  const double theta = portable::atan2(s, q.w);
   const double k = s > 1e-300 ? theta / s : 1.0;  // theta / sin(theta) -> 1
   return glm::dquat(0.0, k * v.x, k * v.y, k * v.z);
 }
@@ -157,15 +158,15 @@ glm::dquat quat_log(const glm::dquat& q_in) {
 glm::dquat quat_exp(const glm::dquat& w) {
   const glm::dvec3 v(w.x, w.y, w.z);
   const double theta = glm::length(v);
-  const double k = theta > 1e-8 ? std::sin(theta) / theta : 1.0 - theta * theta / 6.0;
-  return safe_normalize(glm::dquat(std::cos(theta), k * v.x, k * v.y, k * v.z));
+  const double k = theta > 1e-8 ? portable::sin(theta) / theta : 1.0 - theta * theta / 6.0;
+  return safe_normalize(glm::dquat(portable::cos(theta), k * v.x, k * v.y, k * v.z));
 }
 
 glm::dquat slerp(const glm::dquat& a_in, const glm::dquat& b_in, double t) {
   const glm::dquat a = safe_normalize(a_in), b = safe_normalize(b_in);
   // Angle between a and b on the unit sphere of R^4, accurate at every angle.
   const double d = std::sqrt(dot4(a - b, a - b)), s = std::sqrt(dot4(a + b, a + b));
-  const double angle = 2.0 * std::atan2(d, s);
+  const double angle = 2.0 * portable::atan2(d, s);
   if (!(angle < std::numbers::pi - 1e-9)) {
     // Antipodal (the same rotation, opposite sign): any great arc; take one through a
     // perpendicular quaternion.

@@ -1,4 +1,5 @@
 #include "animation/timing.h"
+#include "portable/math.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +13,11 @@ constexpr double kPi = std::numbers::pi;
 
 // Ramp speed shape r(x) on [0, 1] with r(1) = 1, its derivative and its integral R(x).
 double ramp_integral(Ease e, double x) {
-  if (e == Ease::kSine) return (1.0 - std::cos(0.5 * kPi * x)) * 2.0 / kPi;
+  if (e == Ease::kSine) return (1.0 - portable::cos(0.5 * kPi * x)) * 2.0 / kPi;
   return 0.5 * x * x;
 }
-double ramp_speed(Ease e, double x) { return e == Ease::kSine ? std::sin(0.5 * kPi * x) : x; }
-double ramp_slope(Ease e, double x) { return e == Ease::kSine ? 0.5 * kPi * std::cos(0.5 * kPi * x) : 1.0; }
+double ramp_speed(Ease e, double x) { return e == Ease::kSine ? portable::sin(0.5 * kPi * x) : x; }
+double ramp_slope(Ease e, double x) { return e == Ease::kSine ? 0.5 * kPi * portable::cos(0.5 * kPi * x) : 1.0; }
 
 double finite_or(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
@@ -31,7 +32,7 @@ double ease(Ease e, double x) {
   x = std::clamp(x, 0.0, 1.0);
   switch (e) {
     case Ease::kLinear: return x;
-    case Ease::kSine: return (std::sin(x * kPi - 0.5 * kPi) + 1.0) * 0.5;
+    case Ease::kSine: return (portable::sin(x * kPi - 0.5 * kPi) + 1.0) * 0.5;
     case Ease::kParabolic: return x < 0.5 ? 2.0 * x * x : 1.0 - 2.0 * (1.0 - x) * (1.0 - x);
   }
   return x;
@@ -150,7 +151,7 @@ double Timing::ease_rate(double t) const {
     const double x = t / T;
     switch (spec_.ease) {
       case Ease::kLinear: return 1.0 / T;
-      case Ease::kSine: return 0.5 * kPi * std::cos(x * kPi - 0.5 * kPi) / T;
+      case Ease::kSine: return 0.5 * kPi * portable::cos(x * kPi - 0.5 * kPi) / T;
       case Ease::kParabolic: return (x < 0.5 ? 4.0 * x : 4.0 * (1.0 - x)) / T;
     }
   }
@@ -167,7 +168,7 @@ double Timing::ease_accel(double t) const {
     const double x = t / T;
     switch (spec_.ease) {
       case Ease::kLinear: return 0.0;
-      case Ease::kSine: return -0.5 * kPi * kPi * std::sin(x * kPi - 0.5 * kPi) / (T * T);
+      case Ease::kSine: return -0.5 * kPi * kPi * portable::sin(x * kPi - 0.5 * kPi) / (T * T);
       case Ease::kParabolic: return (x < 0.5 ? 4.0 : -4.0) / (T * T);
     }
   }

@@ -2,6 +2,7 @@
 // Each returns the process exit code (see kExit*); errors are printed by main().
 #pragma once
 
+#include "app/device_config.h"
 #include "app/sequence.h"
 
 #include <filesystem>
@@ -38,6 +39,7 @@ struct RenderOptions {
   bool overwrite = false;                        // replace another shot's frames (default: refuse)
   std::optional<std::filesystem::path> log_json; // per-frame JSON lines; "-" is stdout
   int tile_size = 16;                            // renderer tile edge (multiple of 4); pixels do not depend on it
+  DeviceOptions device{};                        // --portable (or output.portable), --embree-config
 };
 
 // Parses "WxH" (each 1..16384); nullopt when malformed.
@@ -60,6 +62,7 @@ struct CompareOptions {
   int spp = 4;                                   // of the contact sheet cells
   int threads = 0;                               // 0: all hardware threads
   bool quiet = false;
+  DeviceOptions device{};                        // --portable (or output.portable), --embree-config
 };
 
 // `flythrough checksum`: one line "FILE  CHECKSUM" per EXR file (directories: their *.exr files,
@@ -79,6 +82,9 @@ struct VerifyOptions {
   std::optional<std::filesystem::path> diff_dir; // default: MANIFEST_DIR/verify-diff
   int threads = 0;
   bool quiet = false;
+  // Renders in the manifest's mode (render.portable); --portable also verifies a native manifest
+  // in portable mode (its checksums then differ wherever native and portable pixels do).
+  DeviceOptions device{};
 };
 
 // flythrough morph: image morphing of A into B by a 2D FFD (see README, "Image morphing").

@@ -136,6 +136,7 @@ void print_table(const std::vector<VariantResult>& results) {
 }  // namespace
 
 int run_compare(const CompareOptions& opt) {
+  embree_device_config(0, opt.device);  // a bad --embree-config is an input error before anything loads
   const bool model = opt.shot && scenes::is_gltf_file(*opt.shot);
   std::optional<renderer::SceneDesc> loaded;
   scenes::SceneAnimator animator;
@@ -221,7 +222,8 @@ int run_compare(const CompareOptions& opt) {
                   sheet_frames[static_cast<std::size_t>(c)]);
     grid.set_column_label(c, label);
   }
-  renderer::RayScene scene(desc, opt.threads > 0 ? "threads=" + std::to_string(opt.threads) : "");
+  const DeviceOptions device{.portable = opt.device.portable || shot.output.portable, .embree_config = opt.device.embree_config};
+  renderer::RayScene scene(desc, embree_device_config(opt.threads, device));
   const renderer::Integrator integrator = opt.integrator == "path"     ? renderer::Integrator::kPath
                                           : opt.integrator == "direct" ? renderer::Integrator::kDirect
                                                                        : renderer::Integrator::kPreview;

@@ -10,6 +10,19 @@
 #include <cstdio>
 #include <exception>
 
+namespace {
+
+// --portable and --embree-config, alike for render, verify and compare (app/device_config.h).
+void add_device_options(CLI::App* command, app::DeviceOptions& d) {
+  command->add_flag("--portable", d.portable,
+                    "Portable checksums: Embree's kernels pinned to SSE2, so frames are the same bits on every x86-64 CPU "
+                    "(also output.portable in the shot)");
+  command->add_option("--embree-config", d.embree_config,
+                      "Appended to the Embree device configuration, e.g. max_isa=avx2 to render as an AVX2 CPU would (tuning and testing)");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   app::keep_freed_memory();
   CLI::App cli{"flythrough " FLYTHROUGH_VERSION ": ray-traced camera fly-throughs of 3D scenes, written as OpenEXR "
@@ -62,6 +75,7 @@ int main(int argc, char** argv) {
                const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
                return ec == std::errc() && end == v.data() + v.size() && x % 4 == 0 ? std::string() : std::string("must be a multiple of 4");
              }, "MULTIPLE OF 4"));
+  add_device_options(r, render.device);
 
   app::ChecksumOptions checksum;
   CLI::App* c = cli.add_subcommand("checksum", "Print the canonical checksum of EXR frames: one line \"FILE  CHECKSUM\" each.");
@@ -77,6 +91,7 @@ int main(int argc, char** argv) {
   v->add_option("--diff-dir", diff_dir, "Where difference images go (default: MANIFEST_DIR/verify-diff)");
   v->add_option("--threads", verify.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
   v->add_flag("--quiet,-q", verify.quiet, "No summary on stderr");
+  add_device_options(v, verify.device);
 
   app::PosesOptions poses;
   std::string poses_shot;
@@ -106,6 +121,7 @@ int main(int argc, char** argv) {
   cmp->add_option("--threads", compare.threads, "Worker threads; 0 (default) uses every hardware thread")
       ->check(CLI::Range(0, 4096));
   cmp->add_flag("--quiet,-q", compare.quiet, "No progress on stderr");
+  add_device_options(cmp, compare.device);
 
   app::MorphOptions morph;
   std::string morph_a, morph_b, morph_lattice, morph_out;

@@ -46,7 +46,7 @@ T get(const json& j, const char* key, const std::string& file, const std::string
 
 json frame_json(const ManifestFrame& e) {
   return {{"frame", e.frame}, {"file", e.file},   {"checksum", e.checksum}, {"render_s", e.render_s},
-          {"samples", e.samples}, {"rays", e.rays}, {"host", e.host}};
+          {"samples", e.samples}, {"rays", e.rays}, {"host", e.host}, {"isa", e.isa}, {"cpu", e.cpu}};
 }
 
 ManifestFrame parse_frame(const json& e, const std::string& name, const std::string& where) {
@@ -62,6 +62,8 @@ ManifestFrame parse_frame(const json& e, const std::string& name, const std::str
   f.samples = get<std::uint64_t>(e, "samples", name, where);
   f.rays = get<std::uint64_t>(e, "rays", name, where);
   f.host = get<std::string>(e, "host", name, where);
+  if (e.contains("isa")) f.isa = get<std::string>(e, "isa", name, where);  // older manifests have neither
+  if (e.contains("cpu")) f.cpu = get<std::string>(e, "cpu", name, where);
   return f;
 }
 
@@ -72,7 +74,7 @@ std::string manifest_json(const Manifest& m) {
   for (const auto& [f, e] : m.frames) frames.push_back(frame_json(e));
   const RenderRecipe& r = m.recipe;
   json render = {{"shot", r.shot ? json(*r.shot) : json(nullptr)}, {"name", r.name}, {"resolution", {r.width, r.height}},
-                 {"spp", r.spp}, {"integrator", r.integrator}, {"fps", r.fps}, {"aovs", r.aovs}};
+                 {"spp", r.spp}, {"integrator", r.integrator}, {"fps", r.fps}, {"aovs", r.aovs}, {"portable", r.portable}};
   const json doc = {{"format", kFormat},       {"version", 1},    {"program", m.program},
                     {"checksum", kChecksumMethod}, {"shot_hash", m.shot_hash}, {"render", render},
                     {"planned", json(std::vector<int>(m.planned.begin(), m.planned.end()))}, {"frames", frames}};
@@ -120,6 +122,7 @@ std::optional<Manifest> read_manifest_json(const fs::path& file) {
   r.integrator = get<std::string>(render, "integrator", name, "/render");
   r.fps = get<double>(render, "fps", name, "/render");
   r.aovs = get<std::vector<std::string>>(render, "aovs", name, "/render");
+  if (render.contains("portable")) r.portable = get<bool>(render, "portable", name, "/render");
   if (j.contains("planned")) {
     for (int f : get<std::vector<int>>(j, "planned", name, "")) m.planned.insert(f);
   }

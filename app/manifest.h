@@ -18,10 +18,10 @@
 //   {"format": "flythrough-manifest", "version": 1, "program": "flythrough X.Y.Z",
 //    "checksum": "flythrough-frame-checksum/1 sha256", "shot_hash": HEX,
 //    "render": {"shot": PATH | null, "name": PATTERN, "resolution": [W, H], "spp": N,
-//               "integrator": NAME, "fps": X, "aovs": [NAME, ...]},
+//               "integrator": NAME, "fps": X, "aovs": [NAME, ...], "portable": BOOL},
 //    "planned": [F, ...],
 //    "frames": [{"frame": F, "file": NAME, "checksum": HEX, "render_s": S, "samples": N,
-//                "rays": N, "host": NAME}, ...]}
+//                "rays": N, "host": NAME, "isa": ISA, "cpu": MODEL}, ...]}
 // "planned" is every frame some render of this shot set out to produce (each shard records the
 // whole range and step it is a part of; merged as a union), so `verify` can name frames that
 // were planned but never recorded (optional when read: older manifests have none).
@@ -46,6 +46,7 @@ struct RenderRecipe {
   std::string integrator;
   double fps = 0.0;
   std::vector<std::string> aovs;
+  bool portable = false;  // rendered in portable mode (app/device_config.h); absent in older manifests: false
 };
 
 struct ManifestFrame {
@@ -56,6 +57,8 @@ struct ManifestFrame {
   std::uint64_t samples = 0;  // camera samples
   std::uint64_t rays = 0;     // every ray traced
   std::string host;
+  std::string isa{};  // Embree kernel ISA that rendered it (sse2 ... avx512); "" in older manifests
+  std::string cpu{};  // the CPU model that rendered it; "" in older manifests
 };
 
 struct Manifest {

@@ -9,6 +9,7 @@
 #include "scenes/error.h"
 #include "scenes/morph_lattice.h"
 #include "scenes/shot.h"
+#include "portable/math.h"
 
 #include <OpenImageIO/imageio.h>
 #include <tbb/global_control.h>
@@ -182,7 +183,7 @@ int run_morph(const MorphOptions& opt) {
   int worst_frame = -1, worst = 0;
   for (int f = 0; f < opt.frames; ++f) {
     const double u = static_cast<double>(f) / (opt.frames - 1);
-    const double t = opt.ease == "sine" ? (f == opt.frames - 1 ? 1.0 : 0.5 - 0.5 * std::cos(std::numbers::pi * u)) : u;
+    const double t = opt.ease == "sine" ? (f == opt.frames - 1 ? 1.0 : 0.5 - 0.5 * portable::cos(std::numbers::pi * u)) : u;
     const animation::Ffd2d lattice = morph.lattice_at(t);
     tbb::parallel_for(0, a.height, [&](int y) {
       rows[static_cast<std::size_t>(y)] =

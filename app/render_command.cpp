@@ -104,6 +104,7 @@ struct Recorder {
   const fs::path& dir;
   const Manifest& header;
   std::string host;
+  std::string isa, cpu;  // Embree kernel ISA and CPU model (app/device_config.h), recorded per frame
   bool overwrite = false;
   const FrameRenderer& frame_renderer;
   FrameLog& log;
@@ -209,7 +210,7 @@ void Recorder::output(const RenderedFrame& r, const std::string& name, const fs:
   const std::string checksum = renderer::frame_checksum(pixels);
   record_frame(dir, header,
                {.frame = r.frame, .file = name, .checksum = checksum, .render_s = r.render_s, .samples = r.samples,
-                .rays = r.stats.total(), .host = host},
+                .rays = r.stats.total(), .host = host, .isa = isa, .cpu = cpu},
                overwrite);
   const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   nlohmann::json entry = {{"frame", r.frame},        {"file", name},     {"status", "rendered"}, {"time_s", r.render_s + write_s},
@@ -242,6 +243,7 @@ RenderRecipe recipe_of(const RenderJob& job, const fs::path& manifest_dir) {
   r.integrator = out.integrator;
   r.fps = out.fps;
   r.aovs = out.aovs;
+  r.portable = out.portable;
   return r;
 }
 
@@ -292,7 +294,7 @@ int run_render(const RenderOptions& opt) {
   const std::set<int> on_sheet = sheet_on ? sheet_frames(plan) : std::set<int>{};
   renderer::ContactSheet sheet(kSheetColumns, kSheetCellWidth);
   Progress progress(static_cast<int>(plan.size()), opt.quiet);
-  const Recorder recorder{out.dir, header, host_name(), opt.overwrite, renderer, log, job.animator.animated()};
+  const Recorder recorder{out.dir, header, host_name(), embree_isa(job.device), cpu_model(), opt.overwrite, renderer, log, job.animator.animated()};
   Tally tally;
   {
     // Frame N is encoded, written, checksummed and recorded on the worker while N + 1 renders.

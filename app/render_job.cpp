@@ -22,6 +22,7 @@ renderer::Integrator integrator_of(const std::string& name) {
 }  // namespace
 
 RenderJob prepare_job(const RenderOptions& opt) {
+  embree_device_config(0, opt.device);  // a bad --embree-config is an input error before anything loads
   RenderJob job;
   job.source = opt.shot;
   scenes::Shot& shot = job.shot;
@@ -58,6 +59,8 @@ RenderJob prepare_job(const RenderOptions& opt) {
     }
     shot.output.integrator = *opt.integrator;
   }
+  shot.output.portable = shot.output.portable || opt.device.portable;
+  job.device = {.portable = shot.output.portable, .embree_config = opt.device.embree_config};
   // After the fps override: an animated glTF camera is sampled at the frame times.
   if (!(opt.shot && scenes::is_gltf_file(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
   job.desc.motion_steps = shot.geometry_steps();
@@ -66,7 +69,7 @@ RenderJob prepare_job(const RenderOptions& opt) {
 }
 
 FrameRenderer::FrameRenderer(RenderJob& job, int threads, int tile_size)
-    : job_(job), scene_(std::move(job.desc), threads > 0 ? "threads=" + std::to_string(threads) : ""), rig_(job.shot.camera) {
+    : job_(job), scene_(std::move(job.desc), embree_device_config(threads, job.device)), rig_(job.shot.camera) {
   const scenes::OutputSpec& out = job.shot.output;
   settings_.integrator = integrator_of(out.integrator);
   settings_.spp = out.spp;

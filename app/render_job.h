@@ -34,11 +34,12 @@ struct RenderJob {
   renderer::SceneDesc desc;                     // rest state (animated parts marked dynamic)
   scenes::SceneAnimator animator;               // what moves (glTF animations)
   std::string hash;                             // app::shot_hash of source and shot
+  DeviceOptions device{};                       // effective: portable from the options or output.portable
 };
 
 // Loads options.shot (a shot file, a .gltf/.glb model, or the default shot), prints loader
 // warnings on stderr and applies the overrides in options (out_dir, frames, resolution, spp,
-// fps, aovs, integrator).
+// fps, aovs, integrator, portable, Embree configuration).
 RenderJob prepare_job(const RenderOptions& options);
 
 struct RenderedFrame {

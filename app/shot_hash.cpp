@@ -92,6 +92,9 @@ std::string shot_hash(const std::optional<fs::path>& file, const scenes::Shot& s
     doc["output"]["shutter"] = {o.shutter_open, o.shutter_close};
     doc["output"]["motion_steps"] = o.motion_steps;
   }
+  if (o.portable) {
+    doc["output"]["portable"] = true;  // other pixels than native mode (only where set: older hashes stay)
+  }
   doc["inputs"] = std::move(inputs);
   return renderer::sha256_hex(doc.dump());
 }

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <set>
 
 namespace app {
 namespace {
@@ -49,6 +50,25 @@ std::string describe(const renderer::FrameDifference& d) {
   return s;
 }
 
+// Native-mode checksums differ between Embree kernel ISAs: when rendered frames mismatch and
+// were recorded under another ISA than this machine uses, that is the likely cause.
+void explain_isa_mismatch(const VerifyOptions& opt, const RenderRecipe& recipe, const std::set<std::string>& isas) {
+  const DeviceOptions here{.portable = recipe.portable || opt.device.portable, .embree_config = opt.device.embree_config};
+  const std::string isa = embree_isa(here);
+  std::string others;
+  for (const std::string& i : isas) {
+    if (i.empty() || i == isa) continue;
+    if (!others.empty()) others += ", ";
+    others += i;
+  }
+  if (recipe.portable || others.empty()) return;
+  std::fprintf(stderr,
+               "flythrough: note: %s: the mismatching frames were rendered in native mode with Embree's %s kernels, this machine "
+               "uses %s; native checksums differ between kernel ISAs, so this is the likely cause. Render with --portable for "
+               "checksums that match on every x86-64 CPU.\n",
+               opt.manifest.string().c_str(), others.c_str(), isa.c_str());
+}
+
 }  // namespace
 
 int run_verify(const VerifyOptions& opt) {
@@ -76,6 +96,7 @@ int run_verify(const VerifyOptions& opt) {
       ro.fps = recipe.fps;
       ro.integrator = recipe.integrator;
       ro.aovs = recipe.aovs;
+      ro.device = {.portable = recipe.portable || opt.device.portable, .embree_config = opt.device.embree_config};
       job = std::make_unique<RenderJob>(prepare_job(ro));
       job->shot.output.name = recipe.name;
       if (job->hash != manifest->shot_hash) {
@@ -93,7 +114,9 @@ int run_verify(const VerifyOptions& opt) {
     return p;
   };
 
+  embree_device_config(0, opt.device);  // a bad --embree-config is an input error before any frame
   int ok = 0, bad = 0;
+  std::set<std::string> mismatched_isas;  // native-mode frames that differ, by the ISA that rendered them
   for (const auto& [f, entry] : manifest->frames) {
     const fs::path file = dir / entry.file;
     std::optional<renderer::FramePixels> on_disk;
@@ -134,6 +157,7 @@ int run_verify(const VerifyOptions& opt) {
       continue;
     }
     ++bad;
+    if (fresh) mismatched_isas.insert(entry.isa);
     std::string line = file.string() + "  MISMATCH  " + problem;
     if (on_disk && fresh) {
       const renderer::FrameDifference d = renderer::compare_frames(*on_disk, *fresh);
@@ -163,6 +187,7 @@ int run_verify(const VerifyOptions& opt) {
     ++bad;
   }
   std::fflush(stdout);
+  explain_isa_mismatch(opt, recipe, mismatched_isas);
   if (!opt.quiet) {
     std::fprintf(stderr, "flythrough: verify %s: %d frame%s OK, %d not OK (%s)\n", opt.manifest.string().c_str(), ok,
                  ok == 1 ? "" : "s", bad, opt.files ? "files against the manifest" : "rendered again");

@@ -1,6 +1,6 @@
 # flythrough_bench: render throughput against raw Embree ray casting, measured in one run.
 add_executable(flythrough_bench render_bench.cpp)
-target_link_libraries(flythrough_bench PRIVATE flythrough::renderer flythrough::scenes flythrough::animation
+target_link_libraries(flythrough_bench PRIVATE flythrough_app_core flythrough::renderer flythrough::scenes flythrough::animation
   TBB::tbb flythrough_warnings)
 target_compile_definitions(flythrough_bench PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -12,6 +12,7 @@
 //      from ../shared/gltf), framed as `flythrough render MODEL` frames it
 // and prints Mrays/s and the ratios, all from this one run on this machine.
 #include "animation/camera_rig.h"
+#include "app/device_config.h"
 #include "renderer/integrator.h"
 #include "renderer/ray_scene.h"
 #include "renderer/sampler.h"
@@ -98,6 +99,24 @@ void compare_bvh_quality(const char* label, const renderer::SceneDesc& desc, con
               "(HIGH %+.1f%%): HIGH pays after %s frames\n",
               label, build[0] * 1e3, build[1] * 1e3, build[0] / build[1], trace[0], trace[1], 100.0 * (trace[0] / trace[1] - 1.0),
               gain > 0.0 ? std::to_string(static_cast<long>(std::ceil((build[0] - build[1]) / gain))).c_str() : "no");
+}
+
+// Portable mode (Embree's kernels pinned as app/device_config.h does) against native kernels on
+// the same scene: frame times in interleaved rounds, the median of each round's ratio.
+void compare_portable(const char* label, const renderer::SceneDesc& desc, const renderer::Camera& cam, const renderer::RenderSettings& s,
+                      int repeats) {
+  const renderer::RayScene native(desc, app::embree_device_config(0, {}));
+  const renderer::RayScene portable(desc, app::embree_device_config(0, {.portable = true, .embree_config = ""}));
+  std::vector<double> ratios;
+  for (int i = 0; i < std::max(repeats, 3); ++i) {
+    const double n = best_seconds(1, [&] { renderer::render_frame(native, cam, s); });
+    const double p = best_seconds(1, [&] { renderer::render_frame(portable, cam, s); });
+    ratios.push_back(p / n);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  std::printf("portable mode (Embree %s kernels) against native (%s), %s: frame time %.2fx (median of %zu rounds, %.2f-%.2f)\n",
+              app::embree_isa({.portable = true, .embree_config = ""}).c_str(), app::embree_isa({}).c_str(), label, ratios[ratios.size() / 2],
+              ratios.size(), ratios.front(), ratios.back());
 }
 
 // Rays of one class, grouped by tile: one call per ray against our batch call, best of
@@ -275,6 +294,9 @@ int main(int argc, char** argv) {
   print_breakdown("city path 640x360 4 spp", scene, small,
                   {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = static_cast<std::uint32_t>(frame)}, repeats);
   compare_bvh_quality("city, direct 640x360", desc, small, settings, repeats);
+  compare_portable("city direct 640x360", desc, small, settings, repeats);
+  compare_portable("city path 640x360", desc, small, {.integrator = renderer::Integrator::kPath, .spp = 4, .frame = static_cast<std::uint32_t>(frame)},
+                   repeats);
   if (!model.empty() && std::filesystem::exists(model)) model_rates(model, width, height, repeats);
   return 0;
 }

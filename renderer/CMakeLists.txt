@@ -20,5 +20,5 @@ add_library(flythrough::renderer ALIAS flythrough_renderer)
 target_include_directories(flythrough_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(flythrough_renderer PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(flythrough_renderer
-  PUBLIC glm::glm
+  PUBLIC glm::glm flythrough::portable_math
   PRIVATE embree OpenEXR::OpenEXR OpenSSL::Crypto Imath::Imath OpenImageIO::OpenImageIO TBB::tbb flythrough_warnings)

@@ -1,6 +1,7 @@
 #include "renderer/camera.h"
 
 #include "renderer/portable_math.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -14,7 +15,7 @@ Camera::Camera(const glm::dvec3& position, const glm::dquat& orientation, double
     : position_(position), orientation_(glm::normalize(orientation)), width_(std::max(width, 1)),
       height_(std::max(height, 1)) {
   fov_y_rad = std::clamp(fov_y_rad, 1e-6, 3.14159);
-  tan_half_y_ = std::tan(0.5 * fov_y_rad);
+  tan_half_y_ = portable::tan(0.5 * fov_y_rad);
   aspect_ = static_cast<double>(width_) / static_cast<double>(height_);
   const glm::dvec3 right = orientation_ * glm::dvec3(1, 0, 0);
   const glm::dvec3 up = orientation_ * glm::dvec3(0, 1, 0);

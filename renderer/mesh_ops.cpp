@@ -1,4 +1,5 @@
 #include "renderer/mesh_ops.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 
@@ -13,7 +14,7 @@ glm::vec3 corner_angles(const glm::vec3& a, const glm::vec3& b, const glm::vec3&
   auto angle = [](const glm::vec3& u, const glm::vec3& v) {
     const float lu = glm::length(u), lv = glm::length(v);
     if (!(lu > 0.0f) || !(lv > 0.0f)) return 0.0f;
-    return std::acos(std::clamp(glm::dot(u, v) / (lu * lv), -1.0f, 1.0f));
+    return portable::acos(std::clamp(glm::dot(u, v) / (lu * lv), -1.0f, 1.0f));
   };
   return {angle(b - a, c - a), angle(c - b, a - b), angle(a - c, b - c)};
 }

@@ -5,6 +5,7 @@
 #include "renderer/sampler.h"
 #include "renderer/shading.h"
 #include "renderer/sky.h"
+#include "portable/math.h"
 
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
@@ -87,7 +88,7 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
     if (glm::dot(sp.ng, wi) <= 0.0f) {
       if (refracts) {
         ray.origin = sp.origin_back;
-        if (sigma != glm::vec3(0.0f)) value *= glm::exp(-sigma * tfar);
+        if (sigma != glm::vec3(0.0f)) value *= portable::exp(-sigma * tfar);
       } else if (sp.origin_shadow == sp.origin) {
         return;
       }
@@ -252,7 +253,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           const RayHit& r = s.rays[i];
           const glm::vec3 dir = r.ray.direction;
           const auto pk = static_cast<std::size_t>(p.pixel);
-          if (p.sigma != glm::vec3(0.0f)) p.throughput *= glm::exp(-p.sigma * r.ray.tfar);  // Beer-Lambert inside a volume
+          if (p.sigma != glm::vec3(0.0f)) p.throughput *= portable::exp(-p.sigma * r.ray.tfar);  // Beer-Lambert inside a volume
           if (r.hit.geom_id == kNoHit) {
             film.sum[pk] += p.radiance + escaped(desc, p, dir);
             continue;

@@ -3,6 +3,7 @@
 #include "renderer/atomic_file.h"
 #include "renderer/contact_sheet.h"
 #include "renderer/error.h"
+#include "portable/math.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -44,7 +45,7 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   std::vector<double> out;
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi)) return out;
   const double raw = (hi - lo) / std::max(target, 2);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double mag = portable::pow(10.0, std::floor(std::log10(raw)));
   double step = 10.0 * mag;
   for (double m : {1.0, 2.0, 5.0}) {
     if (m * mag >= raw) {

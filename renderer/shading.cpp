@@ -4,6 +4,7 @@
 #include "renderer/integrator.h"
 #include "renderer/portable_math.h"
 #include "renderer/sampler.h"
+#include "portable/math.h"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -144,7 +145,7 @@ bool light_incidence(const Light& light, const glm::vec3& origin, glm::vec3& wi,
     e *= window / (dist * dist);
     if (light.type == Light::Type::kSpot) {
       const float c = glm::dot(-wi, glm::normalize(light.direction));
-      const float ci = std::cos(light.inner_cone), co = std::cos(light.outer_cone);
+      const float ci = portable::cos(light.inner_cone), co = portable::cos(light.outer_cone);
       const float x = ci > co ? std::clamp((c - co) / (ci - co), 0.0f, 1.0f) : (c >= co ? 1.0f : 0.0f);
       e *= x * x * (3.0f - 2.0f * x);
     }
@@ -235,7 +236,7 @@ void combine_stats(tbb::combinable<FrameStats>& counts, FrameStats* stats) {
 FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera) {
   FrameConstants c;
   c.sun_dir = glm::normalize(desc.sun.direction);
-  c.sun_cos_max = std::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
+  c.sun_cos_max = portable::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
   c.sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
   c.forward = camera.forward();
   c.pixel_angle = camera.pixel_angle();
@@ -449,7 +450,7 @@ class TriangleHit {
     if (duv2) *duv2 = d2;
     const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x) * size.x * size.y;
     const float density = world_area_ > 0.0f ? std::sqrt(texel_area / world_area_) : 0.0f;
-    const float level = std::log2(std::max(width_ * std::max(tap_widen_, 1.0f) * density, 1e-8f));
+    const float level = portable::log2(std::max(width_ * std::max(tap_widen_, 1.0f) * density, 1e-8f));
     if (taps_ == 1) return tex.sample(uv, level);
     const glm::vec2 major = major_st_.x * d1 + major_st_.y * d2;  // the major axis in uv
     glm::vec4 sum(0.0f);
@@ -653,7 +654,7 @@ float sheen_eval(const glm::vec3& n, float alpha, const glm::vec3& wo, const glm
   const glm::vec3 h = glm::normalize(wi + wo);
   const float nh = std::clamp(glm::dot(n, h), 0.0f, 1.0f), sin2 = std::max(1.0f - nh * nh, 0.0f);
   const float inv = 1.0f / alpha;
-  const float d = (2.0f + inv) * std::pow(sin2, 0.5f * inv) / (2.0f * kPi);
+  const float d = (2.0f + inv) * portable::pow(sin2, 0.5f * inv) / (2.0f * kPi);
   return d / (4.0f * (ci + co - ci * co)) * ci;
 }
 constexpr float kSheenAlphaMin = 0.07f;
@@ -676,7 +677,7 @@ float sheen_albedo(float cos_o, float alpha) {
             // Cosine-weighted directions: pdf cos / pi, so E = mean(f cos / pdf) = mean(pi f).
             const float u1 = (static_cast<float>(i) + 0.5f) / kTheta, u2 = (static_cast<float>(j) + 0.5f) / kPhi;
             const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
-            const glm::vec3 wi(r * std::cos(phi), r * std::sin(phi), std::sqrt(1.0f - u1));
+            const glm::vec3 wi(r * portable::cos(phi), r * portable::sin(phi), std::sqrt(1.0f - u1));
             sum += kPi * sheen_eval(n, alpha_a, wo, wi) / std::max(wi.z, 1e-6f);
           }
         t[static_cast<std::size_t>(a * kCos + c)] = static_cast<float>(sum / (kTheta * kPhi));
@@ -710,7 +711,7 @@ float dielectric_fresnel(float cos_i, float eta) {
 
 glm::vec3 absorption(const Material& m) {
   if (!(m.attenuation_distance > 0.0f)) return glm::vec3(0.0f);
-  return -glm::log(glm::max(m.attenuation_color, glm::vec3(1e-6f))) / m.attenuation_distance;
+  return -portable::log(glm::max(m.attenuation_color, glm::vec3(1e-6f))) / m.attenuation_distance;
 }
 
 glm::vec3 pass_through_weight(const SurfacePoint& sp, const glm::vec3& dir) {

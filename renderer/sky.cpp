@@ -1,4 +1,5 @@
 #include "renderer/sky.h"
+#include "portable/math.h"
 
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
@@ -13,8 +14,8 @@ namespace renderer {
 glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
   if (sky.type == Sky::Type::kConstant) return sky.constant;
   if (sky.type == Sky::Type::kEnvironment && sky.environment) {
-    const float u = 0.5f + std::atan2(dir.x, -dir.z) / (2.0f * std::numbers::pi_v<float>);
-    const float v = std::acos(std::clamp(dir.y, -1.0f, 1.0f)) / std::numbers::pi_v<float>;
+    const float u = 0.5f + portable::atan2(dir.x, -dir.z) / (2.0f * std::numbers::pi_v<float>);
+    const float v = portable::acos(std::clamp(dir.y, -1.0f, 1.0f)) / std::numbers::pi_v<float>;
     return glm::vec3(sky.environment->sample({u, v}, 0.0f)) * sky.intensity;
   }
   const float e = dir.y;
@@ -37,8 +38,8 @@ glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
 glm::vec3 background_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
   glm::vec3 l = sky_radiance(sky, sun, dir);
   const float r = std::max(sun.angular_radius_rad, 1e-4f);
-  if (glm::dot(glm::normalize(sun.direction), dir) >= std::cos(r)) {
-    const float solid_angle = 2.0f * std::numbers::pi_v<float> * (1.0f - std::cos(r));
+  if (glm::dot(glm::normalize(sun.direction), dir) >= portable::cos(r)) {
+    const float solid_angle = 2.0f * std::numbers::pi_v<float> * (1.0f - portable::cos(r));
     l += sun.irradiance / solid_angle;
   }
   return l;

@@ -1,6 +1,7 @@
 #include "renderer/texture.h"
 
 #include "renderer/error.h"
+#include "portable/math.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -14,7 +15,7 @@
 namespace renderer {
 namespace {
 
-float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : portable::pow((c + 0.055f) / 1.055f, 2.4f); }
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include "renderer/sampler.h"
 #include "scenes/error.h"
 #include "scenes/mesh_builder.h"
+#include "portable/math.h"
 
 #include <array>
 #include <cmath>
@@ -126,7 +127,7 @@ class CityBuilder {
     renderer::Mesh columns = named_mesh("columns", stone);
     for (int i = 0; i < 16; ++i) {
       const float phi = 2.0f * kPi * static_cast<float>(i) / 16.0f;
-      const glm::vec3 base(10.0f * std::cos(phi), kKerb, 10.0f * std::sin(phi));
+      const glm::vec3 base(10.0f * portable::cos(phi), kKerb, 10.0f * portable::sin(phi));
       add_cylinder(columns, base, 0.45f, 9.0f, 48);
       add_box(columns, base + glm::vec3(-0.7f, 9.0f, -0.7f), base + glm::vec3(0.7f, 9.5f, 0.7f));
     }

@@ -5,6 +5,7 @@
 #include "scenes/gltf_coverage.h"
 #include "scenes/gltf_compression.h"
 #include "scenes/gltf_preflight.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
@@ -483,7 +484,7 @@ class TextureCache {
       if (v.Has("scale") && v.Get("scale").IsArray() && v.Get("scale").ArrayLen() == 2) sc = {num(v.Get("scale").Get(0), 1), num(v.Get("scale").Get(1), 1)};
       if (v.Has("texCoord") && v.Get("texCoord").IsInt()) ref.uv = v.Get("texCoord").GetNumberAsInt() == 1 ? 1 : 0;
       const glm::dmat3 T(1, 0, 0, 0, 1, 0, off.x, off.y, 1);
-      const glm::dmat3 R(std::cos(rot), -std::sin(rot), 0, std::sin(rot), std::cos(rot), 0, 0, 0, 1);
+      const glm::dmat3 R(portable::cos(rot), -portable::sin(rot), 0, portable::sin(rot), portable::cos(rot), 0, 0, 0, 1);
       const glm::dmat3 S(sc.x, 0, 0, 0, sc.y, 0, 0, 0, 1);
       ref.transform = glm::mat3(T * R * S);
     }

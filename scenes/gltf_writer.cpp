@@ -6,6 +6,7 @@
 #include "renderer/atomic_file.h"
 #include "renderer/error.h"
 #include "scenes/error.h"
+#include "portable/math.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -133,7 +134,7 @@ class BufferBuilder {
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 std::uint8_t to_byte(double v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
-double linear_to_srgb(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055; }
+double linear_to_srgb(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * portable::pow(c, 1.0 / 2.4) - 0.055; }
 
 // The texture's full-resolution texels as an 8-bit PNG file in memory.
 std::vector<unsigned char> encode_png(const renderer::Texture& t, bool srgb) {
@@ -337,8 +338,8 @@ void write_gltf(const std::filesystem::path& file, const renderer::SceneDesc& sc
     if (m != glm::mat3(1.0f)) {
       const glm::dvec2 c0(m[0][0], m[0][1]), c1(m[1][0], m[1][1]);
       const double sx = glm::length(c0);
-      const double rot = sx > 0.0 ? std::atan2(-c0.y, c0.x) : 0.0;
-      const double sy = glm::dot(c1, glm::dvec2(std::sin(rot), std::cos(rot)));
+      const double rot = sx > 0.0 ? portable::atan2(-c0.y, c0.x) : 0.0;
+      const double sy = glm::dot(c1, glm::dvec2(portable::sin(rot), portable::cos(rot)));
       tinygltf::Value::Object tt;
       tt["offset"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(static_cast<double>(m[2][0])), tinygltf::Value(static_cast<double>(m[2][1]))});
       tt["rotation"] = tinygltf::Value(rot);

@@ -1,4 +1,5 @@
 #include "scenes/mesh_builder.h"
+#include "portable/math.h"
 
 #include <glm/geometric.hpp>
 
@@ -49,7 +50,7 @@ void add_sphere(renderer::Mesh& m, const glm::vec3& centre, float radius, int se
     const float theta = kPi * static_cast<float>(r) / static_cast<float>(rings);
     for (int s = 0; s <= segments; ++s) {
       const float phi = 2.0f * kPi * static_cast<float>(s) / static_cast<float>(segments);
-      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+      const glm::vec3 n(portable::sin(theta) * portable::cos(phi), portable::cos(theta), -portable::sin(theta) * portable::sin(phi));
       add_vertex(m, centre + radius * n, n);
     }
   }
@@ -104,7 +105,7 @@ void add_cylinder(renderer::Mesh& m, const glm::vec3& base, float radius, float 
   const auto first = static_cast<std::uint32_t>(m.positions.size());
   for (int s = 0; s <= segments; ++s) {
     const float phi = 2.0f * kPi * static_cast<float>(s) / static_cast<float>(segments);
-    const glm::vec3 n(std::cos(phi), 0.0f, -std::sin(phi));
+    const glm::vec3 n(portable::cos(phi), 0.0f, -portable::sin(phi));
     add_vertex(m, base + radius * n, n);
     add_vertex(m, base + radius * n + glm::vec3(0, height, 0), n);
   }
@@ -118,7 +119,7 @@ void add_cylinder(renderer::Mesh& m, const glm::vec3& base, float radius, float 
   const auto ring = static_cast<std::uint32_t>(m.positions.size());
   for (int s = 0; s <= segments; ++s) {
     const float phi = 2.0f * kPi * static_cast<float>(s) / static_cast<float>(segments);
-    add_vertex(m, top + radius * glm::vec3(std::cos(phi), 0.0f, -std::sin(phi)), {0, 1, 0});
+    add_vertex(m, top + radius * glm::vec3(portable::cos(phi), 0.0f, -portable::sin(phi)), {0, 1, 0});
   }
   for (int s = 0; s < segments; ++s) {
     const std::uint32_t a = ring + static_cast<std::uint32_t>(s);

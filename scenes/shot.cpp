@@ -7,6 +7,7 @@
 #include "animation/rotation.h"
 #include "renderer/error.h"
 #include "scenes/json_reader.h"
+#include "portable/math.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -408,7 +409,7 @@ void parse_lens(const JsonObject& o, animation::RigSpec& r, bool has_fov) {
   if (o.has("focal_length_mm")) {
     if (has_fov) o.fail("focal_length_mm", "give 'camera.fov_y' or 'camera.lens.focal_length_mm', not both");
     std::vector<glm::dvec2> keys = value_or_keys(o, "focal_length_mm", "millimetres", within("a focal length in millimetres", 0.1, 1e5, false));
-    for (glm::dvec2& k : keys) k.y = 2.0 * std::atan(0.5 * l.sensor_height_m / (k.y * 1e-3));
+    for (glm::dvec2& k : keys) k.y = 2.0 * portable::atan(0.5 * l.sensor_height_m / (k.y * 1e-3));
     if (keys.size() == 1) r.fov_y_rad = keys[0].y;
     else r.fov_keys = keys;
   }
@@ -521,6 +522,7 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
     o.fail("frames", "expected [first, last] with 0 <= first <= last <= 9999999");
   }
   parse_shutter(o, out);
+  out.portable = o.boolean("portable", out.portable);
   if (o.has("aovs")) {
     const nlohmann::json& a = o.raw("aovs");
     if (!a.is_array()) o.fail("aovs", "expected an array of AOV names (depth, normal, albedo, id)");
@@ -647,6 +649,19 @@ std::string frame_file_name(const std::string& pattern, int frame) {
 
 namespace {
 
+// A right-handed rotation by `angle` radians about the x (0), y (1) or z (2) axis, as
+// glm::rotate gives for that axis, with portable sine and cosine.
+glm::dmat4 axis_rotation(int axis, double angle) {
+  const double c = portable::cos(angle), s = portable::sin(angle);
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;  // the plane it turns: a towards b
+  glm::dmat4 m(1.0);
+  m[a][a] = c;
+  m[a][b] = s;
+  m[b][a] = -s;
+  m[b][b] = c;
+  return m;
+}
+
 void apply_sky(const SkySpec& k, renderer::SceneDesc& desc) {
   renderer::Sky& sky = desc.sky;
   sky.type = k.type;
@@ -677,8 +692,7 @@ renderer::SceneDesc load_geometry(const SceneRef& ref, std::vector<GltfCamera>* 
     opt.line_width_px = static_cast<float>(ref.line_width_px);
     opt.animation = f.animation.value_or(ref.animation);
     const glm::dvec3 r = glm::radians(f.rotate_deg);
-    opt.transform = glm::translate(glm::dmat4(1.0), f.translate) * glm::rotate(glm::dmat4(1.0), r.z, glm::dvec3(0, 0, 1)) *
-                    glm::rotate(glm::dmat4(1.0), r.y, glm::dvec3(0, 1, 0)) * glm::rotate(glm::dmat4(1.0), r.x, glm::dvec3(1, 0, 0)) *
+    opt.transform = glm::translate(glm::dmat4(1.0), f.translate) * axis_rotation(2, r.z) * axis_rotation(1, r.y) * axis_rotation(0, r.x) *
                     glm::scale(glm::dmat4(1.0), glm::dvec3(f.scale));
     if (f.builtin) {
       // A built-in scene placed like a file: positions by the transform, normals by its inverse transpose.
@@ -803,15 +817,15 @@ Shot model_shot(const std::filesystem::path& model, const glm::dvec3& lo, const 
   const double radius = std::max(0.5 * glm::length(hi - lo), 1e-6);
   const double fov = 40.0 * kDegToRad;
   // Fit the bounding sphere in the smaller (vertical) field of view, with a margin.
-  const double distance = 1.15 * radius / std::sin(0.5 * fov);
+  const double distance = 1.15 * radius / portable::sin(0.5 * fov);
   const double elevation = 20.0 * kDegToRad;
   animation::RigSpec& c = s.camera;
   c.path.type = animation::PathType::kCatmullRom;
   c.path.closed = true;
   for (int k = 0; k < 12; ++k) {
     const double a = 2.0 * std::numbers::pi * k / 12.0;
-    c.path.points.push_back(centre + distance * glm::dvec3(std::cos(elevation) * std::sin(a), std::sin(elevation),
-                                                           std::cos(elevation) * std::cos(a)));
+    c.path.points.push_back(centre + distance * glm::dvec3(portable::cos(elevation) * portable::sin(a), portable::sin(elevation),
+                                                           portable::cos(elevation) * portable::cos(a)));
   }
   c.timing = animation::TimingSpec::eased(6.0, animation::Ease::kLinear);
   c.look.mode = animation::LookSpec::Mode::kFocus;

@@ -119,6 +119,9 @@ struct OutputSpec {
   // frame's time (e.g. -0.25, 0.25: a 180-degree shutter); equal (0, 0 by default): off.
   double shutter_open = 0.0, shutter_close = 0.0;
   int motion_steps = 3;  // Embree time steps of moving geometry across the shutter, [2, 129]
+  // Portable checksums (app/device_config.h): Embree's kernels pinned to SSE2, so frames are the
+  // same bits on every x86-64 CPU. Also --portable.
+  bool portable = false;
 };
 
 // Parses an AOV list ("depth,normal" on the command line); false and a message when a name is

@@ -8,7 +8,7 @@ packages=(
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
   libtinygltf-dev libstb-dev nlohmann-json3-dev libglm-dev libtbb-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libssl-dev
-  libdraco-dev libmeshoptimizer-dev
+  libdraco-dev libmeshoptimizer-dev libsleef-dev
 )
 
 missing=()

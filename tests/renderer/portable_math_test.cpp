@@ -1,9 +1,17 @@
 #include "renderer/portable_math.h"
+#include "portable/math.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <regex>
+#include <string>
+#include <vector>
 
 namespace renderer {
 namespace {
@@ -39,3 +47,63 @@ TEST(PortableMath, SinCosOfTurnsMatchesDoublePrecisionEverywhere) {
 
 }  // namespace
 }  // namespace renderer
+
+// portable/math.h: SLEEF's deterministic functions, within their 1 ulp of the double result
+// (float) and close to <cmath>'s (double) over the ranges the renderer and animation use.
+TEST(PortableMath, ElementaryFunctionsAreAccurate) {
+  for (int i = -2000; i <= 2000; ++i) {
+    const double x = i * 0.00314159;
+    EXPECT_NEAR(portable::sin(x), std::sin(x), 2e-16 * 4);
+    EXPECT_NEAR(portable::cos(x), std::cos(x), 2e-16 * 4);
+    EXPECT_NEAR(portable::atan2(x, 0.7), std::atan2(x, 0.7), 1e-15);
+    const double u = i / 2000.0;  // [-1, 1]
+    EXPECT_NEAR(portable::acos(u), std::acos(u), 1e-15);
+    EXPECT_NEAR(portable::asin(u), std::asin(u), 1e-15);
+    const double p = 1e-3 + (i + 2000) * 0.01;
+    EXPECT_NEAR(portable::pow(p, 2.4) / std::pow(p, 2.4), 1.0, 1e-15);
+    EXPECT_NEAR(portable::log2(p) - std::log2(p), 0.0, 1e-14);
+    const float f = static_cast<float>(x), fp = static_cast<float>(p);
+    EXPECT_NEAR(portable::cos(f), std::cos(static_cast<double>(f)), 1.2e-7);
+    EXPECT_NEAR(portable::pow(fp, 0.5f) / std::pow(static_cast<double>(fp), 0.5), 1.0, 1.2e-7);
+    EXPECT_NEAR(portable::log2(fp), std::log2(static_cast<double>(fp)), 3e-7 * std::max(1.0, std::abs(std::log2(static_cast<double>(fp)))));
+    EXPECT_NEAR(portable::exp(-fp * 0.01f), std::exp(-static_cast<double>(fp) * 0.01), 1.2e-7);
+  }
+}
+
+// Everything that decides pixels (animation/, renderer/, scenes/, app/) calls portable/math.h
+// for the functions glibc dispatches by CPU, never <cmath>'s or glm's wrappers of them.
+TEST(PortableMath, PixelPathSourcesCallNoCpuDispatchedLibmFunction) {
+  const std::regex dispatched(
+      R"((std::|glm::|\b)(sin|cos|tan|asin|acos|atan|atan2|exp|log|log2|pow|exp2|expm1|sincos|sinf|cosf|tanf|expf|logf|log2f|powf|exp2f|sincosf|atan2f|acosf|asinf|atanf)\s*\()"
+      "|glm::(slerp|rotate|angleAxis|eulerAngles|angle|axis|perspective|pitch|yaw|roll)\\s*\\(");
+  std::vector<std::string> found;
+  for (const char* module : {"animation", "renderer", "scenes", "app"}) {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(std::filesystem::path(FLYTHROUGH_SOURCE_DIR) / module)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".cpp" && ext != ".h") continue;
+      std::ifstream in(e.path());
+      std::string line;
+      for (int n = 1; std::getline(in, line); ++n) {
+        const std::string code = line.substr(0, line.find("//"));  // comments may name them
+        std::smatch m;
+        if (std::regex_search(code, m, dispatched)) {
+          // Members and other names that merely end like one (s.pow(, my_sin() are not calls of libm.
+          const std::size_t at = static_cast<std::size_t>(m.position(0));
+          const char before = at > 0 ? code[at - 1] : ' ';
+          if (m[1].str().empty() && (std::isalnum(static_cast<unsigned char>(before)) || before == '_' || before == '.' || before == ':' || before == '>')) continue;
+          // "FrameLog log(...)" declares a variable: the word before is a type, not `return`.
+          const std::string head = code.substr(0, at);
+          const std::size_t end = head.find_last_not_of(' ');
+          const bool after_word = end != std::string::npos && (std::isalnum(static_cast<unsigned char>(head[end])) || head[end] == '_' || head[end] == '>');
+          if (m[1].str().empty() && after_word && !head.ends_with("return ")) continue;
+          found.push_back(e.path().lexically_relative(FLYTHROUGH_SOURCE_DIR).string() + ":" + std::to_string(n) + ": " + line);
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(found.empty()) << "CPU-dispatched libm calls in the pixel path (use portable/math.h):\n" << [&] {
+    std::string s;
+    for (const std::string& f : found) s += f + "\n";
+    return s;
+  }();
+}
