@@ -38,8 +38,11 @@ glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
 glm::vec3 background_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
   glm::vec3 l = sky_radiance(sky, sun, dir);
   const float r = std::max(sun.angular_radius_rad, 1e-4f);
-  if (glm::dot(glm::normalize(sun.direction), dir) >= portable::cos(r)) {
-    const float solid_angle = 2.0f * std::numbers::pi_v<float> * (1.0f - portable::cos(r));
+  // Every escaped ray asks for the same radius: its cosine is kept per thread.
+  thread_local float last_r = -1.0f, cos_r = 1.0f;
+  if (r != last_r) last_r = r, cos_r = portable::cos(r);
+  if (glm::dot(glm::normalize(sun.direction), dir) >= cos_r) {
+    const float solid_angle = 2.0f * std::numbers::pi_v<float> * (1.0f - cos_r);
     l += sun.irradiance / solid_angle;
   }
   return l;
