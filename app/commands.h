@@ -71,13 +71,26 @@ struct ChecksumOptions {
   std::vector<std::filesystem::path> paths;
 };
 
-// `flythrough verify`: frames of a manifest against a fresh render (default) or, with files, the
-// files against the manifest; prints "FILE  OK" / "FILE  MISMATCH ..." / "FILE  MISSING" per
-// frame, writes a difference image for every mismatch with both images at hand. Exit 1 on any
-// mismatch or missing frame, 2 for an unreadable manifest.
+// Per-frame tolerances of `verify` (unset: not checked); a frame within all that are set passes.
+struct Tolerance {
+  std::optional<double> max_abs_diff;            // largest |difference| of any value
+  std::optional<double> min_psnr_db;             // PSNR over RGBA, peak 1
+  std::optional<double> max_differing_fraction;  // of the (pixel, channel) values, in [0, 1]
+  bool any() const { return max_abs_diff || min_psnr_db || max_differing_fraction; }
+};
+
+// `flythrough verify`: frames of a manifest against a fresh render (default), the files beside
+// it (files), or the frames in another directory (against: e.g. a CI render checked against a
+// golden manifest); prints "FILE  OK" / "FILE  WITHIN ..." / "FILE  MISMATCH ..." / "FILE
+// MISSING" per frame, writes a difference image for every mismatch with both images at hand.
+// Exit 1 on any mismatch or missing frame, 2 for bad input (an unreadable manifest).
 struct VerifyOptions {
   std::filesystem::path manifest;
   bool files = false;                            // compare the files only (render only mismatches)
+  std::optional<std::filesystem::path> against;  // the frames to check are DIR/<file> (no render)
+  Tolerance tolerance{};                         // exact checksums when none is set
+  std::optional<std::filesystem::path> junit;    // JUnit XML report, one test case per frame
+  std::optional<std::filesystem::path> log_json; // one JSON line per frame; "-" is stdout
   std::optional<std::filesystem::path> shot;     // instead of the manifest's render.shot
   std::optional<std::filesystem::path> diff_dir; // default: MANIFEST_DIR/verify-diff
   int threads = 0;

@@ -90,7 +90,17 @@ int main(int argc, char** argv) {
   v->add_option("--shot", verify_shot, "Shot file to render instead of the manifest's render.shot")->check(CLI::ExistingFile);
   v->add_option("--diff-dir", diff_dir, "Where difference images go (default: MANIFEST_DIR/verify-diff)");
   v->add_option("--threads", verify.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
-  v->add_flag("--quiet,-q", verify.quiet, "No summary on stderr");
+  v->add_flag("--quiet,-q", verify.quiet, "No progress or summary on stderr");
+  std::string against, junit, verify_log;
+  v->add_option("--against", against, "Check the frames in DIR (named as in the manifest) instead of rendering: e.g. a CI render against a golden manifest");
+  v->add_option("--max-abs-diff", verify.tolerance.max_abs_diff, "Tolerance: a frame passes (WITHIN) when no value differs by more than X")
+      ->check(CLI::NonNegativeNumber);
+  v->add_option("--min-psnr", verify.tolerance.min_psnr_db, "Tolerance: a frame passes (WITHIN) when its PSNR over RGBA (peak 1) is at least DB");
+  v->add_option("--max-differing-fraction", verify.tolerance.max_differing_fraction,
+                "Tolerance: a frame passes (WITHIN) when at most F of its values differ (needs a whole reference image)")
+      ->check(CLI::Range(0.0, 1.0));
+  v->add_option("--junit", junit, "Write a JUnit XML report to FILE (one test case per frame)");
+  v->add_option("--log-json", verify_log, "Write one JSON line per frame to FILE; - is stdout (the text report then goes to stderr)");
   add_device_options(v, verify.device);
 
   app::PosesOptions poses;
@@ -200,6 +210,13 @@ int main(int argc, char** argv) {
     if (v->parsed()) {
       if (!verify_shot.empty()) verify.shot = verify_shot;
       if (!diff_dir.empty()) verify.diff_dir = diff_dir;
+      if (!against.empty()) verify.against = against;
+      if (!junit.empty()) verify.junit = junit;
+      if (!verify_log.empty()) verify.log_json = verify_log;
+      if (verify.files && verify.against) {
+        std::fprintf(stderr, "flythrough: verify: --files and --against exclude each other\n");
+        return app::kExitInput;
+      }
       return app::run_verify(verify);
     }
     if (x->parsed()) {

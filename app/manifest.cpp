@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -44,9 +46,46 @@ T get(const json& j, const char* key, const std::string& file, const std::string
   }
 }
 
+// 7 significant digits (float precision), printed as the shortest decimal that reads back the same.
+double float_digits(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.7g", v);
+  return std::strtod(buf, nullptr);
+}
+
+json summary_json(const FrameSummary& s) {
+  json mean = json::object();
+  for (const auto& [name, m] : s.mean) mean[name] = float_digits(m);
+  std::vector<double> values;
+  for (double v : s.thumb) values.push_back(float_digits(v));
+  return {{"size", {s.width, s.height}},
+          {"mean", mean},
+          {"thumbnail", {{"size", {s.thumb_width, s.thumb_height}}, {"channels", s.thumb_channels}, {"values", values}}}};
+}
+
+FrameSummary parse_summary(const json& j, const std::string& name, const std::string& where) {
+  if (!j.is_object()) throw scenes::InputError(name, where, "expected an object");
+  FrameSummary s;
+  const auto size = get<std::vector<int>>(j, "size", name, where);
+  const json thumb = get<json>(j, "thumbnail", name, where);
+  if (!thumb.is_object()) throw scenes::InputError(name, where + "/thumbnail", "expected an object");
+  const auto tsize = get<std::vector<int>>(thumb, "size", name, where + "/thumbnail");
+  s.mean = get<std::map<std::string, double>>(j, "mean", name, where);
+  s.thumb_channels = get<std::vector<std::string>>(thumb, "channels", name, where + "/thumbnail");
+  s.thumb = get<std::vector<double>>(thumb, "values", name, where + "/thumbnail");
+  if (size.size() != 2 || tsize.size() != 2 || tsize[0] < 0 || tsize[1] < 0 ||
+      s.thumb.size() != static_cast<std::size_t>(tsize[0]) * static_cast<std::size_t>(tsize[1]) * s.thumb_channels.size()) {
+    throw scenes::InputError(name, where + "/thumbnail", "expected size [W, H] and W x H x channels values");
+  }
+  s.width = size[0], s.height = size[1], s.thumb_width = tsize[0], s.thumb_height = tsize[1];
+  return s;
+}
+
 json frame_json(const ManifestFrame& e) {
-  return {{"frame", e.frame}, {"file", e.file},   {"checksum", e.checksum}, {"render_s", e.render_s},
-          {"samples", e.samples}, {"rays", e.rays}, {"host", e.host}, {"isa", e.isa}, {"cpu", e.cpu}};
+  json j = {{"frame", e.frame}, {"file", e.file},   {"checksum", e.checksum}, {"render_s", e.render_s},
+            {"samples", e.samples}, {"rays", e.rays}, {"host", e.host}, {"isa", e.isa}, {"cpu", e.cpu}};
+  if (e.summary) j["summary"] = summary_json(*e.summary);
+  return j;
 }
 
 ManifestFrame parse_frame(const json& e, const std::string& name, const std::string& where) {
@@ -64,21 +103,31 @@ ManifestFrame parse_frame(const json& e, const std::string& name, const std::str
   f.host = get<std::string>(e, "host", name, where);
   if (e.contains("isa")) f.isa = get<std::string>(e, "isa", name, where);  // older manifests have neither
   if (e.contains("cpu")) f.cpu = get<std::string>(e, "cpu", name, where);
+  if (e.contains("summary")) f.summary = parse_summary(e["summary"], name, where + "/summary");
   return f;
 }
 
 }  // namespace
 
 std::string manifest_json(const Manifest& m) {
-  json frames = json::array();
-  for (const auto& [f, e] : m.frames) frames.push_back(frame_json(e));
   const RenderRecipe& r = m.recipe;
   json render = {{"shot", r.shot ? json(*r.shot) : json(nullptr)}, {"name", r.name}, {"resolution", {r.width, r.height}},
                  {"spp", r.spp}, {"integrator", r.integrator}, {"fps", r.fps}, {"aovs", r.aovs}, {"portable", r.portable}};
   const json doc = {{"format", kFormat},       {"version", 1},    {"program", m.program},
                     {"checksum", kChecksumMethod}, {"shot_hash", m.shot_hash}, {"render", render},
-                    {"planned", json(std::vector<int>(m.planned.begin(), m.planned.end()))}, {"frames", frames}};
-  return doc.dump(2) + "\n";
+                    {"planned", json(std::vector<int>(m.planned.begin(), m.planned.end()))}, {"frames", json::array()}};
+  // Pretty-printed, but one line per frame: a frame's summary would otherwise take hundreds.
+  std::string text = doc.dump(2);
+  const std::string empty = "\"frames\": []";
+  const std::size_t at = text.rfind(empty);
+  std::string frames = "\"frames\": [";
+  for (auto it = m.frames.begin(); it != m.frames.end(); ++it) {
+    frames += it == m.frames.begin() ? "\n    " : ",\n    ";
+    frames += frame_json(it->second).dump();
+  }
+  frames += m.frames.empty() ? "]" : "\n  ]";
+  text.replace(at, empty.size(), frames);
+  return text + "\n";
 }
 
 namespace {

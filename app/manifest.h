@@ -21,12 +21,17 @@
 //               "integrator": NAME, "fps": X, "aovs": [NAME, ...], "portable": BOOL},
 //    "planned": [F, ...],
 //    "frames": [{"frame": F, "file": NAME, "checksum": HEX, "render_s": S, "samples": N,
-//                "rays": N, "host": NAME, "isa": ISA, "cpu": MODEL}, ...]}
+//                "rays": N, "host": NAME, "isa": ISA, "cpu": MODEL,
+//                "summary": {"size": [W, H], "mean": {CHANNEL: X, ...},
+//                            "thumbnail": {"size": [W, H], "channels": [...], "values": [...]}}}, ...]}
+// (summary values as float; older manifests lack isa, cpu and summary).
 // "planned" is every frame some render of this shot set out to produce (each shard records the
 // whole range and step it is a part of; merged as a union), so `verify` can name frames that
 // were planned but never recorded (optional when read: older manifests have none).
 // render.shot is relative to the manifest's directory (null: the built-in default shot).
 #pragma once
+
+#include "app/frame_summary.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -59,6 +64,7 @@ struct ManifestFrame {
   std::string host;
   std::string isa{};  // Embree kernel ISA that rendered it (sse2 ... avx512); "" in older manifests
   std::string cpu{};  // the CPU model that rendered it; "" in older manifests
+  std::optional<FrameSummary> summary{};  // means and thumbnail (frame_summary.h); older manifests: none
 };
 
 struct Manifest {

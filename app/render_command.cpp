@@ -210,7 +210,7 @@ void Recorder::output(const RenderedFrame& r, const std::string& name, const fs:
   const std::string checksum = renderer::frame_checksum(pixels);
   record_frame(dir, header,
                {.frame = r.frame, .file = name, .checksum = checksum, .render_s = r.render_s, .samples = r.samples,
-                .rays = r.stats.total(), .host = host, .isa = isa, .cpu = cpu},
+                .rays = r.stats.total(), .host = host, .isa = isa, .cpu = cpu, .summary = summarize(pixels)},
                overwrite);
   const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   nlohmann::json entry = {{"frame", r.frame},        {"file", name},     {"status", "rendered"}, {"time_s", r.render_s + write_s},

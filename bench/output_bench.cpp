@@ -88,14 +88,15 @@ void output(const app::FrameRenderer& fr, const app::Manifest& header, const fs:
   const std::string name = "frame." + std::to_string(r.frame) + ".exr";
   const renderer::FramePixels pixels = renderer::exr_pixels(r.image);
   fr.write(r, dir / name, &pixels);
-  app::record_frame(dir, header, {.frame = r.frame, .file = name, .checksum = renderer::frame_checksum(pixels), .host = "bench"}, false);
+  app::record_frame(dir, header, {.frame = r.frame, .file = name, .checksum = renderer::frame_checksum(pixels), .host = "bench",
+                                                           .summary = app::summarize(pixels)}, false);
 }
 
 // One pass over the frames with every stage timed on its own, summed over the frames: the
 // frame-time breakdown (render: scene update, and inside the tiles CPU time in Embree against
 // shading, sampling and film; output: convert, encode + write + fsync, checksum, record).
 void breakdown(app::FrameRenderer& fr, const app::Manifest& header, const fs::path& dir, int first, int frames) {
-  double update = 0, render = 0, trace_cpu = 0, tiles_cpu = 0, convert = 0, write = 0, checksum = 0, record = 0;
+  double update = 0, render = 0, trace_cpu = 0, tiles_cpu = 0, convert = 0, write = 0, checksum = 0, summarize = 0, record = 0;
   for (int f = first; f < first + frames; ++f) {
     const app::RenderedFrame r = fr.render(f);
     update += r.update.seconds;
@@ -108,13 +109,15 @@ void breakdown(app::FrameRenderer& fr, const app::Manifest& header, const fs::pa
     write += seconds_of([&] { fr.write(r, dir / name, &pixels); });
     std::string sum;
     checksum += seconds_of([&] { sum = renderer::frame_checksum(pixels); });
-    record += seconds_of([&] { app::record_frame(dir, header, {.frame = f, .file = name, .checksum = sum, .host = "bench"}, false); });
+    app::FrameSummary summary;
+    summarize += seconds_of([&] { summary = app::summarize(pixels); });
+    record += seconds_of([&] { app::record_frame(dir, header, {.frame = f, .file = name, .checksum = sum, .host = "bench", .summary = summary}, false); });
   }
-  const double total = update + render + convert + write + checksum + record;
+  const double total = update + render + convert + write + checksum + summarize + record;
   std::printf("breakdown, shares of %.2f s (serial, %d frames): scene update %.1f%%, render %.1f%% (of its CPU time: inside Embree %.0f%%, "
-              "shading + sampling + film %.0f%%), convert %.1f%%, encode + write + fsync %.1f%%, checksum %.1f%%, manifest record %.2f%%\n",
+              "shading + sampling + film %.0f%%), convert %.1f%%, encode + write + fsync %.1f%%, checksum %.1f%%, summary %.1f%%, manifest record %.2f%%\n",
               total, frames, 100 * update / total, 100 * render / total, 100 * trace_cpu / tiles_cpu, 100 * (1 - trace_cpu / tiles_cpu),
-              100 * convert / total, 100 * write / total, 100 * checksum / total, 100 * record / total);
+              100 * convert / total, 100 * write / total, 100 * checksum / total, 100 * summarize / total, 100 * record / total);
 }
 
 void records(const fs::path& dir, int n) {

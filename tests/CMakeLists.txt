@@ -36,7 +36,7 @@ target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT
 
 flythrough_test(app_tests
   SOURCES app/cli_test.cpp app/sequence_cli_test.cpp app/compare_test.cpp app/morph_test.cpp app/export_look_test.cpp app/camera_effects_test.cpp
-          app/portable_test.cpp
+          app/portable_test.cpp app/verify_ci_test.cpp
   LIBS flythrough_app_core flythrough::renderer flythrough::scenes OpenImageIO::OpenImageIO)
 add_executable(libm_probe app/libm_probe.cpp)  # glibc's own maths, for the portable test
 add_dependencies(app_tests flythrough libm_probe)
@@ -44,6 +44,6 @@ target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flyth
                                              FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_core_tests
-  SOURCES app/manifest_test.cpp app/ordered_worker_test.cpp app/device_config_test.cpp
+  SOURCES app/manifest_test.cpp app/ordered_worker_test.cpp app/device_config_test.cpp app/frame_summary_test.cpp
   LIBS flythrough_app_core)
 target_compile_definitions(app_core_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -228,7 +228,7 @@ TEST(Manifest, MalformedManifestsNameTheProblem) {
   EXPECT_NE(message("{").find("not valid JSON"), std::string::npos);
   EXPECT_NE(message("{\"format\": \"x\"}").find("/format"), std::string::npos);
   std::string good = manifest_json([] { Manifest m = header("h"); m.frames[0] = entry(0); return m; }());
-  const std::string bad = good.replace(good.find("\"rays\": 200"), 11, "\"rays\": \"x\"");
+  const std::string bad = good.replace(good.find("\"rays\":200"), 10, "\"rays\":\"x\"");  // one line per frame, compact
   EXPECT_NE(message(bad).find("/frames/0/rays"), std::string::npos) << message(bad);
   fs::remove_all(d);
 }

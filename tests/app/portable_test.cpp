@@ -76,8 +76,8 @@ TEST_F(Portable, TheManifestRecordsModeIsaAndCpu) {
   ASSERT_EQ(run("render --portable --frames 0-1 --resolution 32x18 --out out -q").code, 0);
   const std::string m = cli_support::slurp(dir_ / "out/manifest.json");
   EXPECT_NE(m.find("\"portable\": true"), std::string::npos) << m;
-  EXPECT_NE(m.find("\"isa\": \"sse2\""), std::string::npos) << m;
-  EXPECT_NE(m.find("\"cpu\": \"" + app::cpu_model() + "\""), std::string::npos) << m;
+  EXPECT_NE(m.find("\"isa\":\"sse2\""), std::string::npos) << m;
+  EXPECT_NE(m.find("\"cpu\":\"" + app::cpu_model() + "\""), std::string::npos) << m;
   // verify renders in the manifest's mode without being told.
   const auto v = run("verify out/manifest.json");
   EXPECT_EQ(v.code, 0) << v.out << v.err;
@@ -87,7 +87,7 @@ TEST_F(Portable, TheManifestRecordsModeIsaAndCpu) {
       "points": [[0, 2, 30], [0, 2, 10]]}, "timing": {"duration": 1}, "look": {"mode": "tangent"}},
       "output": {"dir": "shot_out", "portable": true, "resolution": [32, 18]}})";
   ASSERT_EQ(run("render shot.json --frames 0 -q").code, 0);
-  EXPECT_NE(cli_support::slurp(dir_ / "shot_out/manifest.json").find("\"isa\": \"sse2\""), std::string::npos);
+  EXPECT_NE(cli_support::slurp(dir_ / "shot_out/manifest.json").find("\"isa\":\"sse2\""), std::string::npos);
   const auto native = run("render --frames 0-1 --resolution 32x18 --out out -q");
   EXPECT_EQ(native.code, 1) << native.err;
 }

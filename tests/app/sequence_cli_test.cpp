@@ -94,7 +94,7 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 // A frame's "checksum" entry from manifest.json text, by file name.
 std::map<std::string, std::string> manifest_checksums(const std::string& json) {
   std::map<std::string, std::string> out;
-  const std::regex entry(R"re("checksum": "([0-9a-f]{64})",\s*(?:"cpu": "[^"]*",\s*)?"file": "([^"]+)")re");
+  const std::regex entry(R"re("checksum":\s*"([0-9a-f]{64})",\s*(?:"cpu":\s*"[^"]*",\s*)?"file":\s*"([^"]+)")re");
   for (auto it = std::sregex_iterator(json.begin(), json.end(), entry); it != std::sregex_iterator(); ++it) {
     out[(*it)[2]] = (*it)[1];
   }
