@@ -225,7 +225,8 @@ Verdict Verifier::check(int f, const ManifestFrame& entry) {
     if (!checked) problem = "file unreadable: " + error;
     else if ((v.actual = renderer::frame_checksum(*checked)) != entry.checksum) problem = "file != manifest";
     if (checked && !problem.empty()) {
-      if (opt_.against) image = read(beside, beside_error), reference = "golden image";
+      std::string golden_error;  // an unreadable golden image is only not used
+      if (opt_.against) image = read(beside, golden_error), reference = "golden image";
       if (image && renderer::frame_checksum(*image) != entry.checksum) image.reset();  // not the golden one
       if (opt_.files) {
         try {
