@@ -47,3 +47,9 @@ flythrough_test(app_core_tests
   SOURCES app/manifest_test.cpp app/ordered_worker_test.cpp app/device_config_test.cpp app/frame_summary_test.cpp
   LIBS flythrough_app_core)
 target_compile_definitions(app_core_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# End to end against real Slurm daemons: a one-node cluster bound to 127.0.0.1 (skipped, with
+# the reason, where the daemons cannot start).
+add_test(NAME Slurm.RealClusterRendersCancelsResumesAndVerifies
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_cluster_test.sh $<TARGET_FILE:flythrough> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.RealClusterRendersCancelsResumesAndVerifies PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)

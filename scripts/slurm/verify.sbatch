@@ -3,7 +3,7 @@
 # its checksum compared with OUT/manifest.json (mismatches are re-rendered to measure them);
 # VERIFY_RENDER=1 renders every frame again instead. Exit code 1 on any mismatch or missing frame.
 #
-#   sbatch --dependency=afterok:JOBID scripts/slurm/verify.sbatch OUT/manifest.json
+#   sbatch --dependency=afterany:JOBID scripts/slurm/verify.sbatch OUT/manifest.json
 #SBATCH --job-name=flythrough-verify
 #SBATCH --cpus-per-task=8
 #SBATCH --output=flythrough-verify-%j.log
