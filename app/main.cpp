@@ -6,9 +6,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -20,6 +24,71 @@ void add_device_options(CLI::App* command, app::DeviceOptions& d) {
   command->add_option("--embree-config", d.embree_config,
                       "Appended to the Embree device configuration, e.g. max_isa=avx2 to render as an AVX2 CPU would (tuning and testing)");
 }
+
+// Levenshtein distance, for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean "X"?" for the shortest of `names` that `word` begins, else the closest within
+// a few edits, else "".
+std::string suggestion(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const std::string& n : names) {
+    if (n.rfind(word, 0) == 0 && (best.empty() || best.rfind(word, 0) != 0 || n.size() < best.size())) best = n, best_d = 0;
+    if (best_d == 0) continue;
+    const std::size_t d = edit_distance(word, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  return best.empty() ? "" : "; did you mean \"" + best + "\"?";
+}
+
+// An unknown subcommand or long option, with a suggestion: the message, or "" when all are known.
+std::string unknown_word(CLI::App& cli, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return "";
+  std::vector<std::string> commands;
+  CLI::App* sub = nullptr;
+  for (CLI::App* s : cli.get_subcommands([](CLI::App*) { return true; })) {
+    commands.push_back(s->get_name());
+    if (s->get_name() == argv[1]) sub = s;
+  }
+  if (!sub) return std::string("unknown command \"") + argv[1] + "\"" + suggestion(argv[1], commands) + " (see flythrough --help)";
+  std::vector<std::string> options;
+  for (const CLI::Option* o : sub->get_options()) {
+    for (const std::string& n : o->get_lnames()) options.push_back("--" + n);
+  }
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (a.rfind("--", 0) != 0) continue;
+    const std::string name = a.substr(0, a.find('='));
+    if (std::find(options.begin(), options.end(), name) == options.end()) {
+      return sub->get_name() + ": unknown option " + name + suggestion(name, options) + " (see flythrough " + sub->get_name() + " --help)";
+    }
+  }
+  return "";
+}
+
+// CLI11's validator for a finite number (its Range lets NaN through).
+const CLI::Validator kFinite(
+    [](std::string& v) {
+      double x = 0.0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+      return ec == std::errc() && end == v.data() + v.size() && std::isfinite(x) ? std::string() : std::string("expected a finite number");
+    },
+    "FINITE");
 
 }  // namespace
 
@@ -52,7 +121,7 @@ int main(int argc, char** argv) {
   r->add_option("--resolution", resolution, "Override output.resolution: WxH, e.g. 1280x720");
   r->add_option("--spp", spp, "Override output.spp: camera samples per pixel")->check(CLI::Range(1, 65536));
   r->add_option("--integrator", integrator, "Override output.integrator: preview (headlight, fast), direct, or path (path tracing)");
-  r->add_option("--fps", fps, "Override output.fps: frames per second")->check(CLI::Range(0.001, 1000.0));
+  r->add_option("--fps", fps, "Override output.fps: frames per second")->check(kFinite & CLI::Range(0.001, 1000.0));
   std::vector<std::string> aovs;
   r->add_option("--aovs", aovs, "Override output.aovs: comma-separated subset of depth,normal,albedo,id (channels Z, "
                                 "N.X/Y/Z, albedo.R/G/B, id.object/id.material in the same EXR)")
@@ -94,11 +163,12 @@ int main(int argc, char** argv) {
   std::string against, junit, verify_log;
   v->add_option("--against", against, "Check the frames in DIR (named as in the manifest) instead of rendering: e.g. a CI render against a golden manifest");
   v->add_option("--max-abs-diff", verify.tolerance.max_abs_diff, "Tolerance: a frame passes (WITHIN) when no value differs by more than X")
-      ->check(CLI::NonNegativeNumber);
-  v->add_option("--min-psnr", verify.tolerance.min_psnr_db, "Tolerance: a frame passes (WITHIN) when its PSNR over RGBA (peak 1) is at least DB");
+      ->check(kFinite & CLI::NonNegativeNumber);
+  v->add_option("--min-psnr", verify.tolerance.min_psnr_db, "Tolerance: a frame passes (WITHIN) when its PSNR over RGBA (peak 1) is at least DB")
+      ->check(kFinite);
   v->add_option("--max-differing-fraction", verify.tolerance.max_differing_fraction,
                 "Tolerance: a frame passes (WITHIN) when at most F of its values differ (needs a whole reference image)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(kFinite & CLI::Range(0.0, 1.0));
   v->add_option("--junit", junit, "Write a JUnit XML report to FILE (one test case per frame)");
   v->add_option("--log-json", verify_log, "Write one JSON line per frame to FILE; - is stdout (the text report then goes to stderr)");
   add_device_options(v, verify.device);
@@ -158,11 +228,16 @@ int main(int argc, char** argv) {
   x->add_option("--out", exp.out, "Output file, .glb or .gltf")->required();
   x->add_flag("--animation", exp.animation, "Add the camera path sampled at every frame as a glTF animation");
 
+  if (const std::string unknown = unknown_word(cli, argc, argv); !unknown.empty()) {
+    std::fprintf(stderr, "flythrough: %s\n", unknown.c_str());
+    return app::kExitInput;
+  }
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = cli.exit(e);
-    return code == 0 ? app::kExitOk : app::kExitInput;
+    if (e.get_exit_code() == 0) return cli.exit(e);  // --help, --version
+    std::fprintf(stderr, "flythrough: %s (see flythrough --help)\n", e.what());
+    return app::kExitInput;
   }
 
   // --frames TEXT into `out` (left alone when TEXT is empty); false, with the message, when malformed.

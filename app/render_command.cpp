@@ -114,27 +114,6 @@ struct Recorder {
 
 }  // namespace
 
-std::optional<std::pair<int, int>> parse_frame_range(const std::string& text) {
-  // Digits only, at most 7 of them (frames 0 .. 9,999,999): no overflow, no absurd ranges.
-  auto number = [](const std::string& t) -> std::optional<int> {
-    if (t.empty() || t.size() > 7 || t.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
-    return std::stoi(t);
-  };
-  const auto dash = text.find('-');
-  const std::optional<int> a = number(text.substr(0, dash));
-  const std::optional<int> b = dash == std::string::npos ? a : number(text.substr(dash + 1));
-  if (!a || !b || *b < *a) return std::nullopt;
-  return std::make_pair(*a, *b);
-}
-
-std::optional<std::pair<int, int>> parse_resolution(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X')) return std::nullopt;
-  if (w < 1 || h < 1 || w > 16384 || h > 16384) return std::nullopt;
-  return std::make_pair(w, h);
-}
-
 namespace {
 
 constexpr std::size_t kQueuedFrames = 2;  // rendered frames waiting for the output worker
@@ -254,6 +233,11 @@ int run_render(const RenderOptions& opt) {
   const scenes::OutputSpec& out = shot.output;
 
   const std::vector<int> plan = select_frames(shot.first_frame(), shot.last_frame(), opt.step, opt.shard);
+  if (const int end = shot.frame_count() - 1; shot.last_frame() > end) {
+    // Rendered as asked (a held last frame can be wanted), but never without a word.
+    std::fprintf(stderr, "flythrough: warning: frames %d-%d lie past the shot's end (its last frame is %d, at %.6g s): the camera holds its last pose there\n",
+                 std::max(end + 1, shot.first_frame()), shot.last_frame(), end, shot.frame_time(end));
+  }
   std::error_code ec;
   fs::create_directories(out.dir, ec);
   if (ec) throw renderer::Error(out.dir.string() + ": cannot create output directory: " + ec.message());

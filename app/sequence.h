@@ -24,7 +24,11 @@ struct Shard {
 // Requires first <= last, step >= 1, 0 <= shard.index < shard.count.
 std::vector<int> select_frames(int first, int last, int step, const Shard& shard);
 
-// Parses "I/N" with 0 <= I < N <= 100000; nullopt when malformed.
+// Parses "I/N" with 0 <= I < N <= 100000; nullopt when malformed or out of range.
 std::optional<Shard> parse_shard(const std::string& text);
+
+// Decimal digits only, as an int in [min, max] (min >= 0); nullopt otherwise, also for numbers
+// too long for any integer type (no wrap-around).
+std::optional<int> parse_bounded(const std::string& text, int min, int max);
 
 }  // namespace app

@@ -499,6 +499,11 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
   if (out.name.size() < 4 || out.name.substr(out.name.size() - 4) != ".exr" || out.name.find('/') != std::string::npos) {
     o.fail("name", "expected a plain file name ending in \".exr\"");
   }
+  if (out.name.front() == '.' || std::any_of(out.name.begin(), out.name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; })) {
+    o.fail("name", "expected a visible file name: no leading '.', no control characters (a NUL would cut the name short)");
+  }
+  const std::string dir_text = dir.string();
+  if (std::any_of(dir_text.begin(), dir_text.end(), [](char c) { return c == '\0'; })) o.fail("dir", "expected a directory path without NUL characters");
   out.fps = o.number("fps", out.fps);
   if (!(out.fps > 0.0 && out.fps <= 1000.0)) o.fail("fps", "expected frames per second in (0, 1000]");
   if (o.has("resolution")) {

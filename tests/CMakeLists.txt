@@ -36,7 +36,7 @@ target_compile_definitions(scenes_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT
 
 flythrough_test(app_tests
   SOURCES app/cli_test.cpp app/sequence_cli_test.cpp app/compare_test.cpp app/morph_test.cpp app/export_look_test.cpp app/camera_effects_test.cpp
-          app/portable_test.cpp app/verify_ci_test.cpp
+          app/portable_test.cpp app/verify_ci_test.cpp app/cli_errors_test.cpp
   LIBS flythrough_app_core flythrough::renderer flythrough::scenes OpenImageIO::OpenImageIO)
 add_executable(libm_probe app/libm_probe.cpp)  # glibc's own maths, for the portable test
 add_dependencies(app_tests flythrough libm_probe)

@@ -94,6 +94,9 @@ TEST(Shot, WrongTypesAndRangesNameTheValue) {
   EXPECT_EQ(error_of(with("\"spp\": 4", "\"spp\": 2.5")).where(), "/output/spp");
   EXPECT_EQ(error_of(with("frame.####.exr", "frame.exr")).where(), "/output/name");
   EXPECT_EQ(error_of(with("frame.####.exr", "frame.####.png")).where(), "/output/name");
+  EXPECT_EQ(error_of(with("frame.####.exr", "frame\\u0000.####.exr")).where(), "/output/name");  // a NUL would cut the name
+  EXPECT_EQ(error_of(with("frame.####.exr", ".frame.####.exr")).where(), "/output/name");         // hidden: `checksum DIR` skips it
+  EXPECT_EQ(error_of(with("\"dir\": \"out/city\"", "\"dir\": \"out\\u0000/city\"")).where(), "/output/dir");
   EXPECT_EQ(error_of(with("\"builtin\": \"city\"", "\"builtin\": \"town\"")).where(), "/scene/builtin");
 }
 

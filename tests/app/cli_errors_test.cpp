@@ -1,0 +1,86 @@
+// Command-line mistakes get one line in the house style (flythrough: ...), exit code 2, and a
+// suggestion for a mistyped command or option; numbers never wrap around.
+#include "app/commands.h"
+#include "app/sequence.h"
+#include "tests/app/cli_support.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace {
+
+using cli_support::CliTest;
+
+class CliErrors : public CliTest {
+ protected:
+  CliErrors() : CliTest("flythrough_cli_errors_test") {}
+};
+
+TEST_F(CliErrors, TyposGetASuggestion) {
+  struct Case {
+    std::string args, err;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"rendr", "flythrough: unknown command \"rendr\"; did you mean \"render\"? (see flythrough --help)\n"},
+           {"verfy x.json", "flythrough: unknown command \"verfy\"; did you mean \"verify\"? (see flythrough --help)\n"},
+           {"frobnicate", "flythrough: unknown command \"frobnicate\" (see flythrough --help)\n"},
+           {"render --frame 0-3", "flythrough: render: unknown option --frame; did you mean \"--frames\"? (see flythrough render --help)\n"},
+           {"render --resoluton=64x36", "flythrough: render: unknown option --resoluton; did you mean \"--resolution\"? (see flythrough render --help)\n"},
+           {"verify m.json --max-abs 1", "flythrough: verify: unknown option --max-abs; did you mean \"--max-abs-diff\"? (see flythrough verify --help)\n"},
+       }) {
+    const auto r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_EQ(r.err, c.err) << c.args;
+  }
+}
+
+TEST_F(CliErrors, BadValuesAreOneHouseStyleLine) {
+  for (const std::string args :
+       {"render --shard 4294967296/5", "render --shard 5/5", "render --resolution 4294967360x36", "render --resolution 64x", "render --fps nan",
+        "render --fps inf", "render --tile-size abc", "render --tile-size 99999999999", "verify", "render --spp x",
+        "verify m.json --min-psnr nan"}) {
+    const auto r = run(args + " --out o");
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("flythrough: ", 0), 0u) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+  }
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_EQ(run("render --help").code, 0);
+}
+
+TEST(CliParsers, NumbersNeverWrapAround) {
+  EXPECT_EQ(app::parse_bounded("4294967296", 0, 100000), std::nullopt);
+  EXPECT_EQ(app::parse_bounded("99999999999999999999999", 0, 100000), std::nullopt);
+  EXPECT_EQ(app::parse_bounded("-1", 0, 10), std::nullopt);
+  EXPECT_EQ(app::parse_bounded("", 0, 10), std::nullopt);
+  EXPECT_EQ(app::parse_bounded("10", 0, 10), 10);
+  EXPECT_EQ(app::parse_shard("4294967296/5"), std::nullopt);
+  EXPECT_EQ(app::parse_shard("1/4294967297"), std::nullopt);
+  ASSERT_TRUE(app::parse_shard("3/4"));
+  EXPECT_EQ(app::parse_shard("3/4")->index, 3);
+  EXPECT_EQ(app::parse_resolution("4294967360x36"), std::nullopt);
+  EXPECT_EQ(app::parse_resolution("64x36x"), std::nullopt);
+  EXPECT_EQ(app::parse_resolution("64X36"), std::make_optional(std::make_pair(64, 36)));
+}
+
+}  // namespace
+
+namespace {
+
+class FrameRange : public cli_support::CliTest {
+ protected:
+  FrameRange() : CliTest("flythrough_frame_range_test") {}
+};
+
+// The default shot is 4 s at 24 fps: frames 0-95.
+TEST_F(FrameRange, FramesPastTheShotsEndAreNamedInOneWarning) {
+  auto r = run("render --frames 94-97 --resolution 16x9 --spp 1 --integrator preview --out o -q --no-contact-sheet");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("flythrough: warning: frames 96-97 lie past the shot's end (its last frame is 95, at 3.95833 s)"), std::string::npos) << r.err;
+  r = run("render --frames 90-95 --resolution 16x9 --spp 1 --integrator preview --out p -q --no-contact-sheet");
+  EXPECT_EQ(r.err.find("past the shot's end"), std::string::npos) << r.err;
+}
+
+}  // namespace
