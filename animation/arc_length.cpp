@@ -178,7 +178,7 @@ double ArcLength::quadrature_distance(double u) const {
 double ArcLength::distance_at_param(double u) const {
   if (spec_.method != ArcLengthMethod::kPolyline) return quadrature_distance(u);
   if (u_table_.size() < 2) return 0.0;
-  u = std::clamp(u, 0.0, curve_.u_max());
+  u = u > 0.0 ? std::min(u, curve_.u_max()) : 0.0;  // NaN to 0, not through a cast to an index
   const double f = u / curve_.u_max() * static_cast<double>(u_table_.size() - 1);
   const std::size_t i = std::min(static_cast<std::size_t>(f), u_table_.size() - 2);
   return s_table_[i] + (f - static_cast<double>(i)) * (s_table_[i + 1] - s_table_[i]);
@@ -225,7 +225,7 @@ double ArcLength::newton_inverse(double s) const {
 double ArcLength::param_at_distance(double s) const {
   if (!(length_ > 0.0)) return 0.0;
   if (s >= length_) return curve_.u_max();
-  s = std::max(s, 0.0);
+  if (!(s > 0.0)) s = 0.0;  // also NaN: every lookup below casts s to an index
   switch (spec_.method) {
     case ArcLengthMethod::kNewton: return newton_inverse(s);
     case ArcLengthMethod::kTableS: {

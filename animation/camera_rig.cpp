@@ -145,7 +145,8 @@ glm::dquat CameraRig::frame(double t, double s, double u, const glm::dvec3& posi
 void CameraRig::find_cones() {
   const double T = duration();
   if (!(T > 0.0)) return;
-  const int n = std::clamp(static_cast<int>(T * 960.0), 4096, 1 << 20);
+  const double want = T * 960.0;  // compared as a double: a long (or NaN) T must not overflow the cast
+  const int n = want >= static_cast<double>(1 << 20) ? 1 << 20 : want > 4096.0 ? static_cast<int>(want) : 4096;
   auto degenerate = [&](double t) {
     const double s = motion_.distance(t), u = motion_.param_at(s);
     const glm::dvec3 p = motion_.arc_length().curve().position(u);

@@ -282,7 +282,8 @@ Curve Curve::bezier(std::span<const glm::dvec3> p, bool closed) {
 }
 
 void Curve::locate(double u, int& segment, double& x) const {
-  const double un = std::clamp(u, 0.0, u_max());
+  // NaN goes to 0 (std::clamp would pass it through, and a NaN cast to int indexes anywhere).
+  const double un = u > 0.0 ? std::min(u, u_max()) : 0.0;
   segment = std::min(static_cast<int>(un), segment_count() - 1);
   x = un - segment;
 }

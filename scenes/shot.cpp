@@ -23,6 +23,16 @@
 namespace scenes {
 namespace {
 
+// Key times increase by at least a microsecond (a 1000 fps frame is 1 ms): closer keys make the
+// timing's divisions overflow to infinities and NaN.
+constexpr double kMinKeyGap = 1e-6;
+void check_key_gap(const JsonObject& o, const std::string& at, const std::vector<double>& before, double x) {
+  if (before.empty() || x - before.back() >= kMinKeyGap) return;
+  char gap[64];
+  std::snprintf(gap, sizeof gap, "%.3g", x - before.back());
+  throw InputError(o.file(), at, std::string("expected key_times to increase by at least 1e-06 s (a microsecond), got a step of ") + gap + " s");
+}
+
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 
@@ -249,7 +259,7 @@ animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpe
       if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) throw InputError(o.file(), at, "expected a finite number of seconds");
       const double x = v[i].get<double>();
       if (x < 0.0) throw InputError(o.file(), at, "expected a time >= 0");
-      if (!t.key_times.empty() && !(x > t.key_times.back())) throw InputError(o.file(), at, "expected key_times to increase strictly");
+      check_key_gap(o, at, t.key_times, x);
       t.key_times.push_back(x);
     }
   } else if (speed) {
@@ -317,9 +327,7 @@ animation::LookSpec parse_look(const JsonObject& o, const animation::TimingSpec&
     for (std::size_t i = 0; i < kt.size(); ++i) {
       const std::string at = json_pointer(o.at("key_times"), i);
       if (!kt[i].is_number() || !std::isfinite(kt[i].get<double>())) throw InputError(o.file(), at, "expected a finite number of seconds");
-      if (!l.key_times.empty() && !(kt[i].get<double>() > l.key_times.back())) {
-        throw InputError(o.file(), at, "expected key_times to increase strictly");
-      }
+      check_key_gap(o, at, l.key_times, kt[i].get<double>());
       l.key_times.push_back(kt[i].get<double>());
     }
     const std::string order = o.string("order", "xyz");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -21,6 +22,17 @@ std::vector<glm::dvec3> random_points(std::mt19937_64& rng, int n) {
     at += glm::normalize(glm::dvec3(coord(rng), coord(rng), coord(rng)) + glm::dvec3(0.1)) * step(rng);
   }
   return p;
+}
+
+// A NaN parameter (from a degenerate timing) evaluates at the start instead of indexing outside
+// the segments; infinities clamp to the ends.
+TEST(Curve, NonFiniteParametersStayInsideTheCurve) {
+  const std::vector<glm::dvec3> p = {{0, 0, 0}, {1, 0, 0}, {2, 1, 0}, {3, 1, 1}};
+  const Curve c = Curve::catmull_rom(p, 0.5, false);
+  EXPECT_EQ(c.position(std::nan("")), c.position(0.0));
+  EXPECT_EQ(c.derivative(std::nan("")), c.derivative(0.0));
+  EXPECT_EQ(c.position(-std::numeric_limits<double>::infinity()), c.position(0.0));
+  EXPECT_EQ(c.position(std::numeric_limits<double>::infinity()), c.position(c.u_max()));
 }
 
 TEST(Curve, CatmullRomInterpolatesEveryPointForAllAlphas) {

@@ -210,6 +210,11 @@ TEST(Shot, PathAndTimingRulesNameTheOffendingValue) {
             "/camera/path/tcb/2/1");
   EXPECT_EQ(where(with_path_timing(lin, R"({"key_times": [0, 1, 2, 3]})")), "/camera/timing/key_times");
   EXPECT_EQ(where(with_path_timing(lin, R"({"key_times": [0, 1, 1, 3, 4]})")), "/camera/timing/key_times/2");
+  // Keys closer than a microsecond made the timing divide into NaN (and a NaN curve parameter
+  // indexed outside the curve's segments).
+  EXPECT_EQ(where(with_path_timing(lin, R"({"key_times": [0, 5e-324, 2, 3, 4]})")), "/camera/timing/key_times/1");
+  EXPECT_EQ(where(with_path_timing(lin, R"({"key_times": [0, 1, 1.0000001, 3, 4]})")), "/camera/timing/key_times/2");
+  EXPECT_NO_THROW(parse_shot(with_path_timing(lin, R"({"key_times": [0, 1e-6, 2, 3, 4]})"), "s.json", "/"));
   EXPECT_EQ(where(with_path_timing(lin, R"({"key_times": [0, 1, 2, 3, 4], "duration": 4})")), "/camera/timing/duration");
   EXPECT_EQ(where(with_path_timing(R"({"type": "bspline", "interpolate": false, "points": )" + std::string(five) + "}",
                                    R"({"key_times": [0, 1, 2, 3, 4]})")),
