@@ -6,12 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace {
 
 using cli_support::CliTest;
+namespace fs = std::filesystem;
 
 class CliErrors : public CliTest {
  protected:
@@ -81,6 +84,38 @@ TEST_F(FrameRange, FramesPastTheShotsEndAreNamedInOneWarning) {
   EXPECT_NE(r.err.find("flythrough: warning: frames 96-97 lie past the shot's end (its last frame is 95, at 3.95833 s)"), std::string::npos) << r.err;
   r = run("render --frames 90-95 --resolution 16x9 --spp 1 --integrator preview --out p -q --no-contact-sheet");
   EXPECT_EQ(r.err.find("past the shot's end"), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+class Answers : public cli_support::CliTest {
+ protected:
+  Answers() : CliTest("flythrough_answers_test") {}
+};
+
+// `poses MODEL.glb` flies the model as `render MODEL.glb` does (it was a JSON syntax error).
+TEST_F(Answers, PosesOfAModelFollowTheRenderedCamera) {
+  const std::string box = cli_support::shell_quote(std::string(FLYTHROUGH_SOURCE_DIR) + "/../shared/gltf/Box/Box.glb");
+  const auto poses = run("poses " + box);
+  ASSERT_EQ(poses.code, 0) << poses.err;
+  EXPECT_EQ(poses.out.rfind("frame,time,distance,", 0), 0u);
+  EXPECT_EQ(std::count(poses.out.begin(), poses.out.end(), '\n'), 1 + 6 * 24) << "6 s at 24 fps, and the header";
+}
+
+// A directory with no frames (only a render's hidden temporaries, or nothing) is an answer, not silence.
+TEST_F(Answers, ChecksumOfADirectoryWithoutFramesSaysSo) {
+  ASSERT_EQ(run("render --frames 0 --resolution 16x9 --spp 1 --integrator preview --out o -q --no-contact-sheet").code, 0);
+  fs::create_directories(dir_ / "hidden");
+  fs::copy_file(dir_ / "o/frame.0000.exr", dir_ / "hidden/.frame.0000.exr");
+  auto r = run("checksum hidden");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("flythrough: hidden: no EXR frames in this directory (1 hidden .exr file skipped"), std::string::npos) << r.err;
+  r = run("checksum o hidden");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("o/frame.0000.exr  "), std::string::npos) << r.out;
 }
 
 }  // namespace
