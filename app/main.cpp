@@ -25,22 +25,6 @@ void add_device_options(CLI::App* command, app::DeviceOptions& d) {
                       "Appended to the Embree device configuration, e.g. max_isa=avx2 to render as an AVX2 CPU would (tuning and testing)");
 }
 
-// Levenshtein distance, for "did you mean".
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // "; did you mean "X"?" for the shortest of `names` that `word` begins, else the closest within
 // a few edits, else "".
 std::string suggestion(const std::string& word, const std::vector<std::string>& names) {
@@ -49,7 +33,7 @@ std::string suggestion(const std::string& word, const std::vector<std::string>& 
   for (const std::string& n : names) {
     if (n.rfind(word, 0) == 0 && (best.empty() || best.rfind(word, 0) != 0 || n.size() < best.size())) best = n, best_d = 0;
     if (best_d == 0) continue;
-    const std::size_t d = edit_distance(word, n);
+    const std::size_t d = scenes::edit_distance(word, n);
     if (d < best_d) best_d = d, best = n;
   }
   return best.empty() ? "" : "; did you mean \"" + best + "\"?";

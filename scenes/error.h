@@ -6,6 +6,7 @@
 // (`meshes[2].primitives[0]`). what() reads "FILE: WHERE: EXPECTED" (WHERE omitted when empty).
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -22,5 +23,9 @@ class InputError : public std::runtime_error {
  private:
   std::string file_, where_, message_;
 };
+
+// Levenshtein distance (insertions, deletions, substitutions) between two names: what the
+// "did you mean" suggestions of shot files and the command line rank candidates by.
+std::size_t edit_distance(const std::string& a, const std::string& b);
 
 }  // namespace scenes
