@@ -222,8 +222,7 @@ int run_compare(const CompareOptions& opt) {
                   sheet_frames[static_cast<std::size_t>(c)]);
     grid.set_column_label(c, label);
   }
-  const DeviceOptions device{.portable = opt.device.portable || shot.output.portable, .embree_config = opt.device.embree_config};
-  renderer::RayScene scene(desc, embree_device_config(opt.threads, device));
+  renderer::RayScene scene(desc, embree_device_config(opt.threads, effective_device(opt.device, shot.output.portable)));
   const renderer::Integrator integrator = opt.integrator == "path"     ? renderer::Integrator::kPath
                                           : opt.integrator == "direct" ? renderer::Integrator::kDirect
                                                                        : renderer::Integrator::kPreview;

@@ -23,6 +23,12 @@ struct DeviceOptions {
 
 inline constexpr const char* kPortableIsa = "sse2";
 
+// The options a command runs with: portable when the command line or the shot (or manifest)
+// asks for it, the command line's Embree configuration.
+inline DeviceOptions effective_device(const DeviceOptions& command_line, bool portable_by_input) {
+  return {.portable = command_line.portable || portable_by_input, .embree_config = command_line.embree_config};
+}
+
 // "threads=N" (when threads > 0), "isa=sse2" (portable), then options.embree_config, joined by
 // commas. Throws scenes::InputError naming --embree-config when it holds characters outside
 // [A-Za-z0-9_=.,], a key Embree 3 does not document, an ISA name Embree does not know, or, in portable mode, an isa= that would undo the pin (max_isa= is allowed).

@@ -59,8 +59,8 @@ RenderJob prepare_job(const RenderOptions& opt) {
     }
     shot.output.integrator = *opt.integrator;
   }
-  shot.output.portable = shot.output.portable || opt.device.portable;
-  job.device = {.portable = shot.output.portable, .embree_config = opt.device.embree_config};
+  job.device = effective_device(opt.device, shot.output.portable);
+  shot.output.portable = job.device.portable;
   // After the fps override: an animated glTF camera is sampled at the frame times.
   if (!(opt.shot && scenes::is_gltf_file(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
   job.desc.motion_steps = shot.geometry_steps();

@@ -134,7 +134,7 @@ renderer::FramePixels Verifier::render(int f) {
     ro.fps = recipe.fps;
     ro.integrator = recipe.integrator;
     ro.aovs = recipe.aovs;
-    ro.device = {.portable = recipe.portable || opt_.device.portable, .embree_config = opt_.device.embree_config};
+    ro.device = effective_device(opt_.device, recipe.portable);
     job_ = std::make_unique<RenderJob>(prepare_job(ro));
     job_->shot.output.name = recipe.name;
     if (job_->hash != manifest_.shot_hash) {
@@ -260,8 +260,7 @@ Verdict Verifier::check(int f, const ManifestFrame& entry) {
 // Native-mode checksums differ between Embree kernel ISAs: when rendered frames mismatch and
 // were recorded under another ISA than this machine uses, that is the likely cause.
 void explain_isa_mismatch(const VerifyOptions& opt, const RenderRecipe& recipe, const std::set<std::string>& isas) {
-  const DeviceOptions here{.portable = recipe.portable || opt.device.portable, .embree_config = opt.device.embree_config};
-  const std::string isa = embree_isa(here);
+  const std::string isa = embree_isa(effective_device(opt.device, recipe.portable));
   std::string others;
   for (const std::string& i : isas) {
     if (i.empty() || i == isa) continue;
