@@ -130,7 +130,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
   // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
   const bool lifted = sp.origin_shadow != sp.origin;
   const SamplePair sun = pair(si, kDimSun);
-  const glm::vec3 l = cone_direction(ctx.c.sun_dir, ctx.c.sun_cos_max, sun.u0, sun.u1);
+  const glm::vec3 l = ctx.c.sun_frame.cone(ctx.c.sun_cos_max, sun.u0, sun.u1);
   sh.sun_cos = ctx.c.sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
   if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
   if (sh.sun_cos > 0.0f) s.shadow.push_back(ray_to(l, kInf));
@@ -157,11 +157,12 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
     }
   }
   const std::uint32_t sky_seed = pair_seed(settings.frame, upx, upy, kDimSky / 2);
+  const DirectionFrame about_ns(ns);
   for (int j = 0; j < ctx.sky_n; ++j) {
     // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
     const auto index = si * static_cast<std::uint32_t>(ctx.sky_n) + static_cast<std::uint32_t>(j);
     const SamplePair v = sample_pair(sky_seed, index);
-    const glm::vec3 dir = cosine_direction(ns, v.u0, v.u1);
+    const glm::vec3 dir = about_ns.cosine(v.u0, v.u1);
     // Directions below the geometric surface cannot see the sky.
     s.sky.push_back(ray_to(dir, glm::dot(dir, ng) > 0.0f || lifted ? kInf : -kInf));
   }

@@ -100,7 +100,7 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
   };
   const auto& u = in.u;
   if (in.fc.sun_on) {
-    const glm::vec3 wi = cone_direction(in.fc.sun_dir, in.fc.sun_cos_max, u[0], u[1]);
+    const glm::vec3 wi = in.fc.sun_frame.cone(in.fc.sun_cos_max, u[0], u[1]);
     shadow_ray(wi, kInf, throughput * bsdf.eval(wi) * in.desc.sun.irradiance);
   }
   for (const Light& light : in.desc.lights) {

@@ -97,35 +97,6 @@ void set_origins(SurfacePoint& sp, const glm::vec3& error) {
   sp.origin_shadow = sp.origin;
 }
 
-void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
-  // Duff et al. 2017.
-  const float sign = std::copysign(1.0f, n.z);
-  const float a = -1.0f / (sign + n.z);
-  const float c = n.x * n.y * a;
-  t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
-  b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
-}
-
-glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) {
-  glm::vec3 t, b;
-  basis(n, t, b);
-  const float r = std::sqrt(u1);
-  const float z = std::sqrt(std::max(0.0f, 1.0f - u1));
-  float sin_phi, cos_phi;
-  sincos_turns(u2, sin_phi, cos_phi);
-  return glm::normalize(r * cos_phi * t + r * sin_phi * b + z * n);
-}
-
-glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2) {
-  glm::vec3 t, b;
-  basis(axis, t, b);
-  const float c = 1.0f - u1 * (1.0f - cos_max);
-  const float s = std::sqrt(std::max(0.0f, 1.0f - c * c));
-  float sin_phi, cos_phi;
-  sincos_turns(u2, sin_phi, cos_phi);
-  return glm::normalize(s * cos_phi * t + s * sin_phi * b + c * axis);
-}
-
 bool light_incidence(const Light& light, const glm::vec3& origin, glm::vec3& wi, float& tfar, glm::vec3& e) {
   e = light.intensity;
   tfar = std::numeric_limits<float>::infinity();
@@ -236,6 +207,7 @@ void combine_stats(tbb::combinable<FrameStats>& counts, FrameStats* stats) {
 FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera) {
   FrameConstants c;
   c.sun_dir = glm::normalize(desc.sun.direction);
+  c.sun_frame = DirectionFrame(c.sun_dir);
   c.sun_cos_max = portable::cos(std::max(desc.sun.angular_radius_rad, 1e-5f));
   c.sun_on = desc.sun.irradiance.x + desc.sun.irradiance.y + desc.sun.irradiance.z > 0.0f;
   c.forward = camera.forward();

@@ -27,9 +27,12 @@
 #include "renderer/camera.h"
 #include "renderer/image.h"
 #include "renderer/integrator.h"
+#include "renderer/portable_math.h"
 #include "renderer/ray_scene.h"
 #include "renderer/scene_desc.h"
 
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <tbb/blocked_range.h>
@@ -37,7 +40,9 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -154,21 +159,57 @@ glm::vec3 emitted_radiance(const SceneDesc& desc, const RayHit& r);
 // lens (camera.h). tfar infinite.
 Ray camera_ray(const Camera& camera, const RenderSettings& settings, std::uint32_t px, std::uint32_t py, std::uint32_t si, float x, float y);
 
+// Orthonormal basis around unit n (Duff et al. 2017); directions about n.
+inline void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = glm::vec3(1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x);
+  b = glm::vec3(c, sign + n.y * n.y * a, -n.y);
+}
+
+// The basis around one unit axis, built once for many directions about it (a hit's sky rays,
+// the frame's sun samples). Each direction equals the free function's of the same arguments,
+// bit for bit.
+class DirectionFrame {
+ public:
+  DirectionFrame() = default;
+  explicit DirectionFrame(const glm::vec3& axis) : n_(axis) { basis(axis, t_, b_); }
+  // Cosine-weighted about the axis, for u1, u2 in [0, 1).
+  glm::vec3 cosine(float u1, float u2) const {
+    return around(std::sqrt(u1), std::sqrt(std::max(0.0f, 1.0f - u1)), u2);
+  }
+  // Uniform in the cone of half-angle acos(cos_max) about the axis.
+  glm::vec3 cone(float cos_max, float u1, float u2) const {
+    const float c = 1.0f - u1 * (1.0f - cos_max);
+    return around(std::sqrt(std::max(0.0f, 1.0f - c * c)), c, u2);
+  }
+
+ private:
+  // The unit direction at sine r and cosine z from the axis, azimuth u2 turns.
+  glm::vec3 around(float r, float z, float u2) const {
+    float sin_phi, cos_phi;
+    sincos_turns(u2, sin_phi, cos_phi);
+    return glm::normalize(r * cos_phi * t_ + r * sin_phi * b_ + z * n_);
+  }
+  glm::vec3 n_{0.0f, 0.0f, 1.0f}, t_{1.0f, 0.0f, 0.0f}, b_{0.0f, 1.0f, 0.0f};
+};
+inline glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2) { return DirectionFrame(n).cosine(u1, u2); }
+inline glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2) {
+  return DirectionFrame(axis).cone(cos_max, u1, u2);
+}
+
 // What both integrators derive once per frame from the scene and the camera.
 struct FrameConstants {
   glm::vec3 sun_dir{0.0f};   // unit, from the scene towards the sun
   float sun_cos_max = 1.0f;  // cos of the sun's angular radius (at least 1e-5 rad)
   bool sun_on = false;       // the sun has any irradiance
+  DirectionFrame sun_frame;  // about sun_dir, for sampling the sun's disc
   glm::vec3 forward{0.0f};   // the camera's unit view axis (depth AOV)
   float pixel_angle = 0.0f;  // Camera::pixel_angle
   float pixel_size = 0.0f;   // Camera::pixel_size
 };
 FrameConstants frame_constants(const SceneDesc& desc, const Camera& camera);
-
-// Orthonormal basis around unit n; directions about n.
-void basis(const glm::vec3& n, glm::vec3& t, glm::vec3& b);
-glm::vec3 cosine_direction(const glm::vec3& n, float u1, float u2);
-glm::vec3 cone_direction(const glm::vec3& axis, float cos_max, float u1, float u2);
 
 // Direction, shadow-ray length and irradiance (at normal incidence) of a punctual light seen
 // from `origin`; false when it cannot light the point (zero distance or no energy).
