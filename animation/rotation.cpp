@@ -41,10 +41,42 @@ glm::dvec3 unit_axis(int i) {
 
 }  // namespace
 
-glm::dquat safe_normalize(const glm::dquat& q) {
-  const double n = std::sqrt(dot4(q, q));
-  if (!(n > 0.0) || !std::isfinite(n)) return glm::dquat(1.0, 0.0, 0.0, 0.0);
+glm::dquat safe_normalize(const glm::dquat& q_in) {
+  glm::dquat q = q_in;
+  double n = std::sqrt(dot4(q, q));
+  if (!(n > 1e-150) || !std::isfinite(n)) {
+    const double m = std::max({std::abs(q.w), std::abs(q.x), std::abs(q.y), std::abs(q.z)});
+    if (!(m > 0.0) || !std::isfinite(m)) return glm::dquat(1.0, 0.0, 0.0, 0.0);
+    q = glm::dquat(q.w / m, q.x / m, q.y / m, q.z / m);
+    n = std::sqrt(dot4(q, q));
+  }
   return glm::dquat(q.w / n, q.x / n, q.y / n, q.z / n);
+}
+
+namespace {
+// The sum of squares of v stays well inside the double range (no overflow, no underflow).
+bool squares_in_range(const glm::dvec3& v) {
+  const double d = glm::dot(v, v);
+  return std::isfinite(d) && d > 1e-300;
+}
+double largest_component(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+}  // namespace
+
+glm::dvec3 in_range(const glm::dvec3& v) {
+  if (squares_in_range(v)) return v;
+  const double m = largest_component(v);
+  return m > 0.0 && std::isfinite(m) ? v / m : v;
+}
+
+double safe_length(const glm::dvec3& v) {
+  if (squares_in_range(v)) return glm::length(v);
+  const double m = largest_component(v);
+  return m > 0.0 && std::isfinite(m) ? m * glm::length(v / m) : m + glm::length(v);  // 0, inf or NaN
+}
+
+glm::dvec3 unit_vector(const glm::dvec3& v) {
+  const glm::dvec3 r = in_range(v);
+  return squares_in_range(r) ? glm::normalize(r) : glm::dvec3(0.0);
 }
 
 glm::dquat quat_from_matrix(const glm::dmat3& m) { return safe_normalize(glm::quat_cast(m)); }
@@ -59,7 +91,8 @@ glm::dquat quat_from_basis(const glm::dvec3& x_axis, const glm::dvec3& y_axis, c
   return quat_from_matrix(m);
 }
 
-glm::dquat look_rotation(const glm::dvec3& forward_in, const glm::dvec3& up_in) {
+glm::dquat look_rotation(const glm::dvec3& forward_raw, const glm::dvec3& up_raw) {
+  const glm::dvec3 forward_in = in_range(forward_raw), up_in = in_range(up_raw);  // directions only
   const double fl = glm::length(forward_in);
   const glm::dvec3 f = fl > 0.0 && std::isfinite(fl) ? forward_in / fl : glm::dvec3(0.0, 0.0, -1.0);
   glm::dvec3 right = glm::cross(f, up_in);

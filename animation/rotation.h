@@ -20,8 +20,20 @@
 
 namespace animation {
 
-// Normalise, mapping zero (or non-finite) quaternions to identity.
+// Normalise, mapping zero (or non-finite) quaternions to identity. Finite quaternions whose
+// squared norm leaves the double range (components near 1e300 or 1e-300) are scaled by their
+// largest component first, so they normalise to the rotation they mean.
 glm::dquat safe_normalize(const glm::dquat& q);
+
+// |v| for any finite v without overflow or underflow (glm::length's bits where its sum of
+// squares stays in range); inf or NaN for non-finite v.
+double safe_length(const glm::dvec3& v);
+// v with its direction kept and its sum of squares in the double range: v itself where it is
+// already (the same bits), else v divided by its largest |component|. Zero and non-finite v
+// are returned unchanged.
+glm::dvec3 in_range(const glm::dvec3& v);
+// The unit vector along v (glm::normalize of in_range(v)); zero for zero or non-finite v.
+glm::dvec3 unit_vector(const glm::dvec3& v);
 
 // Camera-to-world rotation whose -z axis is `forward` and whose +y axis is the component of
 // `up` orthogonal to forward. Degenerate input: a zero forward becomes (0, 0, -1); an up

@@ -149,5 +149,25 @@ TEST(Rotation, LogExpAreInverse) {
   EXPECT_EQ(quat_log(glm::dquat(1, 0, 0, 0)).x, 0.0);
 }
 
+TEST(Rotation, HugeAndTinyVectorsAndQuaternionsNormaliseWithoutOverflow) {
+  const glm::dvec3 want = glm::normalize(glm::dvec3(1, 2, 0));
+  for (double scale : {1e300, 1e200, 1e-200, 1e-310}) {
+    const glm::dvec3 u = unit_vector(glm::dvec3(1, 2, 0) * scale);
+    EXPECT_NEAR(glm::distance(u, want), 0.0, 1e-15) << scale;
+    EXPECT_NEAR(safe_length(glm::dvec3(3, 4, 0) * scale) / scale, 5.0, 1e-12) << scale;
+    const glm::dquat q = safe_normalize(glm::dquat(1.0 * scale, 1.0 * scale, 0.0, 0.0));
+    EXPECT_NEAR(q.w, std::sqrt(0.5), 1e-15) << scale;
+    EXPECT_NEAR(q.x, std::sqrt(0.5), 1e-15) << scale;
+  }
+  // Ordinary vectors keep glm's bits; zero and non-finite ones give zero / identity.
+  EXPECT_EQ(unit_vector(glm::dvec3(0.3, -0.4, 2.0)), glm::normalize(glm::dvec3(0.3, -0.4, 2.0)));
+  EXPECT_EQ(unit_vector(glm::dvec3(0.0)), glm::dvec3(0.0));
+  EXPECT_EQ(unit_vector(glm::dvec3(INFINITY, 0, 0)), glm::dvec3(0.0));
+  EXPECT_EQ(safe_normalize(glm::dquat(0, 0, 0, 0)), glm::dquat(1, 0, 0, 0));
+  // look_rotation with a huge forward and up: the rotation they mean.
+  const glm::dquat a = look_rotation({1, 0, 0}, {0, 1, 1}), b = look_rotation({1e300, 0, 0}, {0, 1e250, 1e250});
+  EXPECT_LT(rotation_distance(a, b), 1e-12);
+}
+
 }  // namespace
 }  // namespace animation
