@@ -98,7 +98,7 @@ void CameraRig::view_and_hint(double t, double s, double u, const glm::dvec3& po
   switch (spec_.look.mode) {
     case LookSpec::Mode::kFocus: {
       const glm::dvec3 f = target_ ? target_->position(t) : spec_.look.target;
-      if (glm::length(f - position) > 1e-12 * std::max(scale, glm::length(f))) view = f - position;
+      if (safe_length(f - position) > 1e-12 * std::max(scale, safe_length(f))) view = f - position;
       break;
     }
     case LookSpec::Mode::kSecant: {
@@ -127,9 +127,38 @@ void CameraRig::view_and_hint(double t, double s, double u, const glm::dvec3& po
   }
 }
 
+// The whole shot looks along its up hint: the up chosen once at t = 0 (look_rotation's
+// fallback axis) is carried from sample to sample by projecting it off each new view
+// direction (steps of T / n are small, so the projection is well conditioned and the up
+// turns only as much as the view does: a rotation-minimising up, to first order).
+void CameraRig::carry_up(int n) {
+  const double T = duration();
+  auto view_at = [&](double t) {
+    const double s = motion_.distance(t), u = motion_.param_at(s);
+    glm::dvec3 view, hint;
+    view_and_hint(t, s, u, motion_.arc_length().curve().position(u), view, hint);
+    return unit_vector(view);
+  };
+  glm::dvec3 up = look_rotation(view_at(0.0), spec_.up.vector) * glm::dvec3(0.0, 1.0, 0.0);
+  carried_up_.assign(static_cast<std::size_t>(n) + 1, up);
+  for (int i = 1; i <= n; ++i) {
+    const glm::dvec3 v = view_at(T * i / n);
+    const glm::dvec3 next = unit_vector(up - glm::dot(up, v) * v);
+    if (next != glm::dvec3(0.0)) up = next;  // a view that turned by 90 degrees in one step keeps the last up
+    carried_up_[static_cast<std::size_t>(i)] = up;
+  }
+}
+
 glm::dquat CameraRig::frame(double t, double s, double u, const glm::dvec3& position) const {
   glm::dvec3 view, hint;
   view_and_hint(t, s, u, position, view, hint);
+  if (!carried_up_.empty()) {
+    const double n = static_cast<double>(carried_up_.size() - 1);
+    const double x = std::clamp(duration() > 0.0 ? t / duration() : 0.0, 0.0, 1.0) * n;
+    const auto k = std::min(static_cast<std::size_t>(x), carried_up_.size() - 2);
+    const double w = x - static_cast<double>(k);
+    return look_rotation(view, (1.0 - w) * carried_up_[k] + w * carried_up_[k + 1]);
+  }
   for (const Cone& cone : cones_) {
     if (t > cone.t0 && t < cone.t1) {
       // Inside a degenerate cone: the up of the minimal rotation between the boundary frames.
@@ -194,8 +223,9 @@ void CameraRig::find_cones() {
   if (inside) {
     cur.t1 = T + 1e9;  // holds to the end (and beyond)
     if (cur.t0 == 0.0 && !cur.has0) {
-      // Degenerate for the whole shot: use the rotation-minimising frame's up as the hint.
+      // Degenerate for the whole shot: no frame outside the cone to hold, so carry an up along.
       cones_.clear();
+      carry_up(n);
       return;
     }
     cones_.push_back(cur);

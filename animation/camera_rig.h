@@ -22,7 +22,8 @@
 // the up of the frame is interpolated (slerp, the minimal rotation) between the frames at the
 // times the view enters and leaves that cone, found when the rig is built, so the camera turns
 // smoothly through the vertical instead of flipping (a cone at the start or end of the shot
-// holds the frame at its one boundary). Details per step are in the cpp.
+// holds the frame at its one boundary; a view inside the cone for the whole shot carries the
+// up chosen at t = 0 along, projected off each new view direction). Details are in the cpp.
 #pragma once
 
 #include "animation/arc_length.h"
@@ -178,6 +179,7 @@ class CameraRig {
   void view_and_hint(double t, double s, double u, const glm::dvec3& position, glm::dvec3& view, glm::dvec3& hint) const;
   glm::dquat frame(double t, double s, double u, const glm::dvec3& position) const;
   void find_cones();
+  void carry_up(int samples);
 
   RigSpec spec_;
   PathMotion motion_;
@@ -188,6 +190,9 @@ class CameraRig {
   void lens(Pose& p) const;  // aperture and focus at p.time (p's other fields set)
   ScalarTrack roll_, fov_, aperture_, focus_;
   std::vector<Cone> cones_;
+  // Up hints at samples + 1 uniform times over [0, duration] (carry_up), used instead of the
+  // up hint when the view is inside its degenerate cone for the whole shot; else empty.
+  std::vector<glm::dvec3> carried_up_;
   std::vector<double> sample_distance_;  // polyline distance at each of spec_.samples
 };
 

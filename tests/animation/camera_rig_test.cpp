@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -292,6 +293,28 @@ TEST(CameraRig, OrientationKeysDriveTheCameraOnTheirTimes) {
       EXPECT_LT(rotation_distance(rig.pose(s.look.key_times[i]).orientation, s.look.quaternions[i]), 1e-9);
     }
   }
+}
+
+// #17: a camera rising straight up and looking up sees along its up hint for the whole shot;
+// the up it falls back to must be continuous (it swung through 180 degrees before).
+TEST(CameraRig, LookingAlongTheUpHintForTheWholeShotKeepsAContinuousUp) {
+  RigSpec s;
+  s.path.type = PathType::kCatmullRom;
+  s.path.points = {{0, 10, 0}, {0.01, 40, 0.02}, {-0.02, 70, 0.01}, {0.01, 100, -0.01}};
+  s.timing = TimingSpec::eased(2.0, Ease::kLinear, 0.0, 0.0);
+  s.look.mode = LookSpec::Mode::kTangent;
+  s.up.vector = {0, 1, 0};
+  const CameraRig rig(s);
+  glm::dvec3 last = rig.pose(0.0).up();
+  double largest_step = 0.0;
+  for (int f = 1; f <= 48; ++f) {
+    const Pose p = rig.pose(f / 24.0);
+    EXPECT_NEAR(glm::dot(p.up(), p.forward()), 0.0, 1e-12);
+    largest_step = std::max(largest_step, std::acos(std::clamp(glm::dot(last, p.up()), -1.0, 1.0)));
+    last = p.up();
+  }
+  // The view turns by well under a degree per frame here; so must the up.
+  EXPECT_LT(largest_step, 0.5 * std::numbers::pi / 180.0);
 }
 
 }  // namespace
