@@ -69,9 +69,10 @@ void ArcLength::subdivide(int segment, double x0, double x1, int depth) {
 
 ArcLength::ArcLength(Curve curve, const ArcLengthSpec& spec) : curve_(std::move(curve)), spec_(spec) {
   spec_.tolerance = std::clamp(std::isfinite(spec_.tolerance) ? spec_.tolerance : 1e-10, 1e-15, 1e-2);
-  spec_.table_size = std::clamp(spec_.table_size, 2, 65536);
   const int n = curve_.segment_count();
   if (n == 0) return;
+  const auto most_per_segment = static_cast<int>(std::min<std::size_t>(65536, kMaxTableEntries / static_cast<std::size_t>(n)));
+  spec_.table_size = std::clamp(spec_.table_size, 2, std::max(2, most_per_segment));
   for (const BezierSegment& b : curve_.segments()) {
     // C'(x) = 3 [ (1-x)^2 (b1-b0) + 2 x (1-x) (b2-b1) + x^2 (b3-b2) ]
     const glm::dvec3 d0 = 3.0 * (b[1] - b[0]), d1 = 3.0 * (b[2] - b[1]), d2 = 3.0 * (b[3] - b[2]);
@@ -142,8 +143,10 @@ ArcLength::ArcLength(Curve curve, const ArcLengthSpec& spec) : curve_(std::move(
       const double eps = abs_tol_;
       std::vector<double> u, s;
       double previous = -1.0;
+      converged_ = false;
       for (int k2 = 0; k2 <= 16; ++k2) {
         const std::size_t samples = (std::size_t{1} << k2) * static_cast<std::size_t>(n);
+        if (k2 > 0 && samples > kMaxTableEntries) break;
         u.assign(samples + 1, 0.0);
         s.assign(samples + 1, 0.0);
         glm::dvec3 last = curve_.position(0.0);
@@ -153,7 +156,10 @@ ArcLength::ArcLength(Curve curve, const ArcLengthSpec& spec) : curve_(std::move(
           s[i] = s[i - 1] + glm::length(p - last);
           last = p;
         }
-        if (previous >= 0.0 && s.back() - previous < eps) break;
+        if (previous >= 0.0 && s.back() - previous < eps) {
+          converged_ = true;
+          break;
+        }
         previous = s.back();
       }
       u_table_ = std::move(u);

@@ -27,11 +27,18 @@
 
 #include "animation/curve.h"
 
+#include <cstddef>
 #include <vector>
 
 namespace animation {
 
 enum class ArcLengthMethod { kNewton, kTableU, kTableS, kPolyline };
+
+// The most entries a table (kTableU, kTableS) or polyline (kPolyline) holds over the whole
+// curve: segments x table_size, or segments x 2^k polyline samples. 2^22 entries of two
+// doubles are 64 MiB. Tables are clamped to it (scenes/ refuses larger specs by name); the
+// polyline stops doubling there and reports converged() false.
+inline constexpr std::size_t kMaxTableEntries = std::size_t{1} << 22;
 
 struct ArcLengthSpec {
   ArcLengthMethod method = ArcLengthMethod::kNewton;
@@ -48,6 +55,8 @@ class ArcLength {
   double length() const { return length_; }
   // tolerance x length(): the bound of kNewton's length and inverse.
   double absolute_tolerance() const { return abs_tol_; }
+  // False only for kPolyline when kMaxTableEntries samples did not reach the tolerance.
+  bool converged() const { return converged_; }
 
   // Arc length from u = 0 to u (clamped to the domain), by quadrature for every method but
   // kPolyline (which uses its polyline).
@@ -75,6 +84,7 @@ class ArcLength {
   std::vector<Poly> poly_;
   double length_ = 0.0;
   double abs_tol_ = 0.0;
+  bool converged_ = true;
   // Quadrature intervals (kNewton and the tables' ground truth): knot_u_[k] global u and
   // knot_s_[k] the arc length there; interval k (knots k, k + 1) lies in segment knot_seg_[k + 1].
   std::vector<double> knot_u_, knot_s_;
