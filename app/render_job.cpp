@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <tuple>
 
+#include <unistd.h>
+
 namespace app {
 namespace {
 
@@ -17,6 +19,27 @@ renderer::Integrator integrator_of(const std::string& name) {
   return name == "preview" ? renderer::Integrator::kPreview
          : name == "path"  ? renderer::Integrator::kPath
                            : renderer::Integrator::kDirect;
+}
+
+// What one frame holds in memory at the worst moment, roughly: the film of the frame being
+// rendered and, for each of the two frames in the output queue, its image and EXR channels.
+double frame_memory_bytes(const scenes::OutputSpec& out) {
+  double channels = 4.0;
+  for (const std::string& a : out.aovs) channels += a == "normal" || a == "albedo" ? 3.0 : 1.0;
+  return static_cast<double>(out.width) * out.height * channels * sizeof(float) * 5.0;
+}
+
+// A resolution and AOV set whose frames cannot fit in this machine's memory is an input error
+// before anything renders (instead of an allocation failure or the OOM killer mid-sequence).
+void check_frame_memory(const scenes::Shot& shot) {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return;
+  const double have = static_cast<double>(pages) * static_cast<double>(page), need = frame_memory_bytes(shot.output);
+  if (need <= 0.8 * have) return;
+  char text[200];
+  std::snprintf(text, sizeof text, "%dx%d frames with %zu AOVs need about %.1f GB while rendering; this machine has %.1f GB",
+                shot.output.width, shot.output.height, shot.output.aovs.size(), need / 1e9, have / 1e9);
+  throw scenes::InputError(shot.source, "/output/resolution", text);
 }
 
 }  // namespace
@@ -64,6 +87,8 @@ RenderJob prepare_job(const RenderOptions& opt) {
   // After the fps override: an animated glTF camera is sampled at the frame times.
   if (!(opt.shot && scenes::is_gltf_file(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
   job.desc.motion_steps = shot.geometry_steps();
+  scenes::check_frame_budget(shot);  // again: --fps and --frames may have changed it
+  check_frame_memory(shot);
   job.hash = shot_hash(job.source, shot);
   return job;
 }

@@ -14,7 +14,19 @@ std::string compose(const std::string& file, const std::string& where, const std
 
 }  // namespace
 
+std::string clip_for_message(const std::string& text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  const std::size_t keep = max_bytes / 2;
+  std::string out = text.substr(0, keep);
+  out += "...(";
+  out += std::to_string(text.size() - 2 * keep);
+  out += " bytes left out)...";
+  out += text.substr(text.size() - keep);
+  return out;
+}
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
+  if (a.size() > kMaxEditDistanceName || b.size() > kMaxEditDistanceName) return std::max(a.size(), b.size());
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
@@ -30,7 +42,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 InputError::InputError(std::string file, std::string where, std::string message)
-    : std::runtime_error(compose(file, where, message)), file_(std::move(file)), where_(std::move(where)),
-      message_(std::move(message)) {}
+    : std::runtime_error(compose(clip_for_message(file), clip_for_message(where), clip_for_message(message, 2 * kMaxEchoBytes))),
+      file_(std::move(file)), where_(std::move(where)), message_(std::move(message)) {}
 
 }  // namespace scenes

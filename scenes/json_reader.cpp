@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace scenes {
 
@@ -18,6 +19,76 @@ std::string json_pointer(const std::string& parent, const std::string& key) {
 
 std::string json_pointer(const std::string& parent, std::size_t index) {
   return parent + "/" + std::to_string(index);
+}
+
+namespace {
+
+// Where the parser is (strict_json_callback): one level per open object or array.
+class JsonPosition {
+ public:
+  explicit JsonPosition(std::string file) : file_(std::move(file)) {}
+
+  bool on_event(nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        enter_value();
+        levels_.push_back({event == Event::object_start, {}, 0, {}});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        levels_.pop_back();
+        break;
+      case Event::key: {
+        Level& l = levels_.back();
+        const std::string& key = parsed.get_ref<const std::string&>();
+        l.token = key;
+        check_length(key, "key");
+        if (!l.keys.insert(key).second) {
+          throw InputError(file_, pointer(), "key '" + key + "' appears twice in one object; give it once");
+        }
+        break;
+      }
+      case Event::value:
+        enter_value();
+        if (parsed.is_string()) check_length(parsed.get_ref<const std::string&>(), "string");
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Level {
+    bool object;
+    std::set<std::string> keys;
+    std::size_t next_index;
+    std::string token;  // the key or index of the value being read
+  };
+  // A value starts: inside an array it takes the next index.
+  void enter_value() {
+    if (!levels_.empty() && !levels_.back().object) levels_.back().token = std::to_string(levels_.back().next_index++);
+  }
+  std::string pointer() const {
+    std::string p;
+    for (const Level& l : levels_) p = l.object ? json_pointer(p, l.token) : p + "/" + l.token;
+    return p;
+  }
+  void check_length(const std::string& text, const char* what) const {
+    if (text.size() <= kMaxJsonString) return;
+    throw InputError(file_, pointer(), std::string("a ") + what + " of " + std::to_string(text.size()) + " bytes; the limit is " +
+                                           std::to_string(kMaxJsonString));
+  }
+
+  std::string file_;
+  std::vector<Level> levels_;
+};
+
+}  // namespace
+
+nlohmann::json::parser_callback_t strict_json_callback(const std::string& file) {
+  auto position = std::make_shared<JsonPosition>(file);
+  return [position](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) { return position->on_event(event, parsed); };
 }
 
 std::string json_type_name(const nlohmann::json& v) {

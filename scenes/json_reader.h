@@ -65,6 +65,15 @@ class JsonObject {
   mutable std::set<std::string> known_;
 };
 
+// The longest key or string value a shot file may hold (a path is at most PATH_MAX, 4096).
+inline constexpr std::size_t kMaxJsonString = 4096;
+
+// A parser callback for nlohmann::json::parse that throws InputError (naming `file` and the
+// JSON pointer) on a key repeated within one object (JSON parsers differ on which one wins,
+// so a repeated key is an error, not "the last wins") and on a key or string longer than
+// kMaxJsonString bytes. Each call gives a fresh callback; use it for one parse.
+nlohmann::json::parser_callback_t strict_json_callback(const std::string& file);
+
 // "a number", "a string", ... for messages.
 std::string json_type_name(const nlohmann::json& v);
 

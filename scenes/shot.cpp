@@ -23,6 +23,8 @@
 namespace scenes {
 namespace {
 
+constexpr double kMaxScenePlacement = 1e9;  // |translate| components and the scale's bound
+
 // Key times increase by at least a microsecond (a 1000 fps frame is 1 ms): closer keys make the
 // timing's divisions overflow to infinities and NaN.
 constexpr double kMinKeyGap = 1e-6;
@@ -125,10 +127,15 @@ SceneRef parse_scene(const JsonObject& o, const std::filesystem::path& base_dir)
         g = parse_gltf_file(f, "gltf", base_dir);
         if (f.has("animation")) g.animation = parse_animation_choice(f);
       }
+      // The renderer works in float: beyond 1e9 m (or scales beyond 1e9) geometry loses all
+      // precision or overflows, which would render empty or broken frames without a word.
       g.translate = f.vec3("translate", g.translate);
+      if (!(glm::all(glm::lessThanEqual(glm::abs(g.translate), glm::dvec3(kMaxScenePlacement))))) {
+        f.fail("translate", "expected each component within +-1e9 metres");
+      }
       g.rotate_deg = f.vec3("rotate_deg", g.rotate_deg);
       g.scale = f.number("scale", 1.0);
-      if (!(g.scale > 0.0)) f.fail("scale", "expected a uniform scale > 0");
+      if (!(g.scale >= 1.0 / kMaxScenePlacement && g.scale <= kMaxScenePlacement)) f.fail("scale", "expected a uniform scale in [1e-9, 1e9]");
       f.finish();
       s.files.push_back(std::move(g));
     }
@@ -359,9 +366,11 @@ animation::LookSpec parse_look(const JsonObject& o, const animation::TimingSpec&
         c[k] = v[i][k].get<double>();
       }
       if (key == "quaternions") {
-        const double n = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + c[3] * c[3]);
-        if (!(n > 1e-12)) throw InputError(o.file(), at, "a zero quaternion is no rotation; expected a unit quaternion [w, x, y, z]");
-        l.quaternions.push_back(glm::dquat(c[0] / n, c[1] / n, c[2] / n, c[3] / n));  // normalised
+        // The largest component decides "zero": the sum of squares of [1e300, 1e300, 0, 0] overflows.
+        if (!(std::max({std::abs(c[0]), std::abs(c[1]), std::abs(c[2]), std::abs(c[3])}) > 1e-12)) {
+          throw InputError(o.file(), at, "a zero quaternion is no rotation; expected a unit quaternion [w, x, y, z]");
+        }
+        l.quaternions.push_back(animation::safe_normalize(glm::dquat(c[0], c[1], c[2], c[3])));
       } else {
         l.euler.push_back(glm::dvec3(c[0], c[1], c[2]) * kDegToRad);
       }
@@ -380,8 +389,8 @@ animation::UpSpec parse_up(const JsonObject& o, const animation::TimingSpec& tim
                               : animation::UpSpec::Mode::kWorld;
   if (mode == "curve") u.path = parse_companion_path(o, "path", timing, path);
   u.vector = o.vec3("vector", {0.0, 1.0, 0.0});
-  if (!(glm::length(u.vector) > 0.0)) o.fail("vector", "expected a non-zero vector");
-  u.vector = glm::normalize(u.vector);
+  u.vector = animation::unit_vector(u.vector);  // without overflow for huge components
+  if (u.vector == glm::dvec3(0.0)) o.fail("vector", "expected a non-zero vector");
   o.finish();
   return u;
 }
@@ -536,6 +545,8 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
   }
   parse_shutter(o, out);
   out.portable = o.boolean("portable", out.portable);
+  out.max_frames = o.integer("max_frames", out.max_frames);
+  if (out.max_frames < 1 || out.max_frames > 100'000'000) o.fail("max_frames", "expected a frame limit in [1, 100000000]");
   if (o.has("aovs")) {
     const nlohmann::json& a = o.raw("aovs");
     if (!a.is_array()) o.fail("aovs", "expected an array of AOV names (depth, normal, albedo, id)");
@@ -551,7 +562,43 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
   return out;
 }
 
+// The arc-length tables and polylines stay within animation::kMaxTableEntries: a table_size
+// the rig had to clamp, or a polyline that stopped doubling there, is an error.
+void check_arc_length_budget(const animation::CameraRig& rig, const animation::ArcLengthSpec& asked, const std::string& file) {
+  const animation::ArcLength& arc = rig.arc_length();
+  const auto segments = std::to_string(arc.curve().segment_count());
+  const std::string limit = std::to_string(animation::kMaxTableEntries);
+  if (asked.method != animation::ArcLengthMethod::kNewton && asked.method != animation::ArcLengthMethod::kPolyline &&
+      arc.spec().table_size != asked.table_size) {
+    throw InputError(file, "/camera/path/arc_length/table_size",
+                     "table_size " + std::to_string(asked.table_size) + " x " + segments + " segments exceeds the limit of " + limit +
+                         " table entries; at most " + std::to_string(arc.spec().table_size) + " for this path");
+  }
+  if (!arc.converged()) {
+    throw InputError(file, "/camera/path/arc_length/tolerance",
+                     "the polyline did not reach this tolerance within " + limit + " samples (" + segments +
+                         " segments); raise the tolerance or use the method \"newton\"");
+  }
+}
+
 }  // namespace
+
+void check_frame_budget(const Shot& shot) {
+  const double planned = std::ceil(shot.duration * shot.output.fps - 1e-9);
+  const int limit = shot.output.max_frames;
+  auto fail = [&](const std::string& what) {
+    throw InputError(shot.source, "", what + "; the limit is " + std::to_string(limit) + " frames (raise output.max_frames if that is meant)");
+  };
+  if (planned > limit) {
+    char text[160];
+    std::snprintf(text, sizeof text, "the shot plans %.17g frames (duration %.17g s at %.17g fps)", planned, shot.duration, shot.output.fps);
+    fail(text);
+  }
+  if (shot.output.frames && shot.output.frames->second - shot.output.frames->first >= limit) {
+    fail("the frame range " + std::to_string(shot.output.frames->first) + "-" + std::to_string(shot.output.frames->second) + " holds " +
+         std::to_string(shot.output.frames->second - shot.output.frames->first + 1) + " frames");
+  }
+}
 
 int Shot::frame_count() const {
   const double n = std::ceil(duration * output.fps - 1e-9);
@@ -579,7 +626,7 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
     return "line " + std::to_string(line) + ", column " + std::to_string(col);
   };
   try {
-    doc = nlohmann::json::parse(text);
+    doc = nlohmann::json::parse(text, strict_json_callback(file));
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is one past the offending character.
     const std::string what = e.what();
@@ -617,7 +664,10 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
   else shot.output.dir = base_dir / shot.output.dir;
   shot.deform = parse_deform(root);
   root.finish();
-  shot.duration = animation::CameraRig(shot.camera).duration();
+  const animation::CameraRig rig(shot.camera);
+  check_arc_length_budget(rig, shot.camera.path.arc_length, file);
+  shot.duration = rig.duration();
+  check_frame_budget(shot);
   return shot;
 }
 

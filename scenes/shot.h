@@ -104,6 +104,9 @@ class SceneAnimator;
 renderer::SceneDesc load_scene(const SceneRef& ref, std::vector<GltfCamera>* cameras = nullptr,
                                std::vector<std::string>* warnings = nullptr, SceneAnimator* animator = nullptr);
 
+// output.max_frames by default: 1,000,000 frames (11.6 hours at 24 fps).
+inline constexpr int kDefaultMaxFrames = 1'000'000;
+
 struct OutputSpec {
   std::filesystem::path dir = "out/default";
   std::string name = "frame.####.exr";
@@ -122,6 +125,9 @@ struct OutputSpec {
   // Portable checksums (app/device_config.h): Embree's kernels pinned to SSE2, so frames are the
   // same bits on every x86-64 CPU. Also --portable.
   bool portable = false;
+  // The most frames the shot may plan (its duration x fps, and its frame range), a guard
+  // against typos such as a duration of 1e9 s; check_frame_budget enforces it.
+  int max_frames = kDefaultMaxFrames;
 };
 
 // Parses an AOV list ("depth,normal" on the command line); false and a message when a name is
@@ -153,6 +159,11 @@ struct Shot {
   // empty without motion blur.
   std::vector<double> step_times(int frame) const;
 };
+
+// Throws InputError (naming the shot's source) when the frames the shot plans, ceil(duration x
+// fps) or its frame range, exceed output.max_frames. parse_shot calls it; callers that change
+// fps or the range afterwards (command-line overrides) call it again.
+void check_frame_budget(const Shot& shot);
 
 // Reads and validates a shot file. Throws InputError (file, JSON pointer, expectation) for
 // unreadable files, malformed JSON (with line and column) and every rule above.

@@ -53,6 +53,18 @@ TEST_F(CliErrors, BadValuesAreOneHouseStyleLine) {
   EXPECT_EQ(run("render --help").code, 0);
 }
 
+// #17: limits that only the command line's overrides can break are checked after them, before
+// anything renders: a --frames range beyond output.max_frames, a resolution that cannot fit.
+TEST_F(CliErrors, OverridesThatBreakALimitAreRefusedBeforeRendering) {
+  const auto frames = run("render --frames 0-1000000 --resolution 8x8 --out o");
+  EXPECT_EQ(frames.code, 2) << frames.err;
+  EXPECT_NE(frames.err.find("the frame range 0-1000000 holds 1000001 frames; the limit is 1000000 frames"), std::string::npos) << frames.err;
+  const auto memory = run("render --resolution 16384x16384 --aovs depth,normal,albedo,id --frames 0-0 --out o");
+  EXPECT_EQ(memory.code, 2) << memory.err;
+  EXPECT_NE(memory.err.find("/output/resolution: 16384x16384 frames with 4 AOVs need about 64.4 GB"), std::string::npos) << memory.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o")) << "nothing written";
+}
+
 TEST(CliParsers, NumbersNeverWrapAround) {
   EXPECT_EQ(app::parse_bounded("4294967296", 0, 100000), std::nullopt);
   EXPECT_EQ(app::parse_bounded("99999999999999999999999", 0, 100000), std::nullopt);

@@ -1,5 +1,6 @@
 #include "scenes/shot.h"
 
+#include "animation/camera_rig.h"
 #include "animation/rotation.h"
 #include "scenes/error.h"
 #include "scenes/gltf_loader.h"
@@ -446,6 +447,99 @@ TEST(Shot, LensRulesNameTheOffendingKey) {
   EXPECT_NO_THROW(parse_shot(in_tangent(R"({"aperture_radius": 0.1, "focus_distance": 8})"), "shot.json", "/"));
   const std::string ortho = with(R"("fov_y":  50)", R"("fov_y":  50, "projection": "orthographic", "lens": {"aperture_radius": 0.1})");
   EXPECT_EQ(error_of(ortho).where(), "/camera/lens/aperture_radius");
+}
+
+// #17: sizes that multiply are bounded by name, before anything big is built.
+TEST(ShotLimits, FramesPlannedBeyondTheLimitAreRefusedUnlessRaised) {
+  const InputError e = error_of(with("\"duration\": 6.0", "\"duration\": 1e9"));
+  EXPECT_NE(std::string(e.what()).find("plans 24000000000 frames"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("output.max_frames"), std::string::npos) << e.what();
+  const InputError range = error_of(with("\"fps\": 24,", "\"fps\": 24, \"frames\": [0, 9999999],"));
+  EXPECT_NE(std::string(range.what()).find("holds 10000000 frames"), std::string::npos) << range.what();
+  // Raised on purpose: accepted, and the count is what was asked.
+  const std::string big = with("\"fps\": 24,", "\"fps\": 24, \"max_frames\": 2000000,");
+  const std::size_t at = big.find("\"duration\": 6.0");
+  const Shot ok = parse_shot(std::string(big).replace(at, 15, "\"duration\": 50000.0"), "shot.json", "/shots");
+  EXPECT_EQ(ok.frame_count(), 1200000);
+  EXPECT_EQ(error_of(with("\"fps\": 24,", "\"fps\": 24, \"max_frames\": 0,")).where(), "/output/max_frames");
+}
+
+TEST(ShotLimits, ArcLengthTablesAndPolylinesStayWithinTheirEntryLimit) {
+  std::string points = "[[0, 2, 30]";
+  for (int i = 1; i < 300; ++i) points += ", [" + std::to_string(i) + ", " + std::to_string(2 + i % 3) + ", " + std::to_string(30 - i) + "]";
+  points += "]";
+  const std::string path = with("\"points\": [[0, 2, 30], [10, 3, 10], [0, 4, -10], [-12, 3, -25]]", "\"points\": " + points);
+  auto with_arc = [&](const std::string& arc) {
+    std::string s = path;
+    return s.replace(s.find("\"alpha\": 0.5,"), 13, "\"alpha\": 0.5, \"arc_length\": " + arc + ",");
+  };
+  const InputError table = error_of(with_arc(R"({"method": "table-s", "table_size": 65536})"));
+  EXPECT_EQ(table.where(), "/camera/path/arc_length/table_size");
+  EXPECT_NE(table.message().find("at most 14027 for this path"), std::string::npos) << table.what();  // 2^22 / 299 segments
+  EXPECT_NO_THROW(parse_shot(with_arc(R"({"method": "table-s", "table_size": 14027})"), "shot.json", "/shots"));
+  const InputError poly = error_of(with_arc(R"({"method": "polyline", "tolerance": 1e-15})"));
+  EXPECT_EQ(poly.where(), "/camera/path/arc_length/tolerance");
+  EXPECT_NO_THROW(parse_shot(with_arc(R"({"method": "polyline", "tolerance": 1e-6})"), "shot.json", "/shots"));
+}
+
+TEST(ShotLimits, RepeatedKeysAndOverlongStringsAreLocatedErrors) {
+  const InputError dup = error_of(with("\"fps\": 24,", "\"fps\": 24, \"fps\": 30,"));
+  EXPECT_EQ(dup.where(), "/output/fps");
+  EXPECT_NE(dup.message().find("appears twice"), std::string::npos);
+  // Inside arrays too: the pointer counts the elements.
+  EXPECT_EQ(error_of(with("\"spp\": 4,", "\"spp\": 4, \"aovs\": [\"depth\"], \"x\": [1, {\"a\": 1, \"a\": 2}],")).where(), "/output/x/1/a");
+  // The same key in two objects is fine.
+  EXPECT_NO_THROW(parse_shot(kValid, "shot.json", "/shots"));
+  const std::string huge(5'000'000, 'k');
+  const InputError key = error_of(with("\"fov_y\":  50", "\"fov_y\":  50, \"" + huge + "\": 1"));
+  EXPECT_NE(key.message().find("a key of 5000000 bytes; the limit is 4096"), std::string::npos);
+  EXPECT_LT(std::string(key.what()).size(), 1200u) << "the key is not echoed whole";
+  EXPECT_NE(std::string(key.what()).find("bytes left out"), std::string::npos);
+  const InputError value = error_of(with("\"dir\": \"out/city\"", "\"dir\": \"" + huge + "\""));
+  EXPECT_EQ(value.where(), "/output/dir");
+}
+
+TEST(ShotLimits, HugeDirectionsAndQuaternionsNormaliseToWhatTheyMean) {
+  const Shot plain = parse_shot(with("\"vector\": [0, 1, 0]", "\"vector\": [1, 1, 0]"), "shot.json", "/shots");
+  const Shot huge = parse_shot(with("\"vector\": [0, 1, 0]", "\"vector\": [1e200, 1e200, 0]"), "shot.json", "/shots");
+  EXPECT_EQ(huge.camera.up.vector, plain.camera.up.vector);
+  const Shot tiny = parse_shot(with("\"vector\": [0, 1, 0]", "\"vector\": [1e-200, 1e-200, 0]"), "shot.json", "/shots");
+  EXPECT_EQ(tiny.camera.up.vector, plain.camera.up.vector);
+  EXPECT_EQ(error_of(with("\"vector\": [0, 1, 0]", "\"vector\": [0, 0, 0]")).where(), "/camera/up/vector");
+  // A far target: the camera looks towards it (not along its travel, as the overflowing length made it).
+  const Shot far = parse_shot(with("\"target\": [0, 1, 0]", "\"target\": [1e308, 0, 0]"), "shot.json", "/shots");
+  const glm::dvec3 f = animation::CameraRig(far.camera).pose(0.0).forward();
+  EXPECT_GT(f.x, 0.999999) << f.x << " " << f.y << " " << f.z;
+  auto keyed = [&](const std::string& q) {
+    return with("\"look\":   { \"mode\": \"focus\", \"target\": [0, 1, 0] }",
+                "\"look\": {\"mode\": \"keys\", \"key_times\": [0, 6], \"quaternions\": [" + q + ", [1, 0, 0, 0]]}");
+  };
+  const Shot qh = parse_shot(keyed("[1e300, 1e300, 0, 0]"), "shot.json", "/shots");
+  const Shot q1 = parse_shot(keyed("[1, 1, 0, 0]"), "shot.json", "/shots");
+  EXPECT_LT(animation::rotation_distance(animation::CameraRig(qh.camera).pose(0.0).orientation,
+                                         animation::CameraRig(q1.camera).pose(0.0).orientation), 1e-12);
+}
+
+TEST(ShotLimits, SceneFilePlacementBeyondFloatRangeIsRefused) {
+  auto placed = [&](const std::string& entry) {
+    return with("\"scene\":  { \"builtin\": \"city\" }", "\"scene\": {\"files\": [" + entry + "]}");
+  };
+  EXPECT_EQ(error_of(placed(R"({"builtin": "city", "scale": 1e300})")).where(), "/scene/files/0/scale");
+  EXPECT_EQ(error_of(placed(R"({"builtin": "city", "scale": 1e-300})")).where(), "/scene/files/0/scale");
+  EXPECT_EQ(error_of(placed(R"({"builtin": "city", "translate": [0, 1e300, 0]})")).where(), "/scene/files/0/translate");
+  EXPECT_NO_THROW(parse_shot(placed(R"({"builtin": "city", "scale": 0.001, "translate": [1e6, 0, 0]})"), "shot.json", "/shots"));
+}
+
+TEST(InputErrorText, LongPartsAreClippedInTheMiddleAndKeptWholeInTheAccessors) {
+  const std::string key(100000, 'q');
+  const InputError e("shot.json", "/" + key, "unknown key '" + key + "'");
+  EXPECT_LT(std::string(e.what()).size(), 1000u);
+  EXPECT_NE(std::string(e.what()).find("(99761 bytes left out)"), std::string::npos) << e.what();
+  EXPECT_EQ(e.where().size(), key.size() + 1);
+  EXPECT_EQ(clip_for_message("short"), "short");
+  // The edit distance does not run |a| x |b| steps for hostile names, and reports them as far apart.
+  EXPECT_EQ(edit_distance(key, "camera"), key.size());
+  EXPECT_EQ(edit_distance("camrea", "camera"), 2u);
 }
 
 }  // namespace
