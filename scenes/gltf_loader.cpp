@@ -667,9 +667,58 @@ std::uint32_t read_materials(const tinygltf::Model& model, TextureCache& texture
   return default_material;
 }
 
+// The deepest node hierarchy accepted (a root is depth 0).
+constexpr int kMaxNodeDepth = 1000;
+
+// Each node's parent (-1 for a root), after checking glTF 2.0's rule that the nodes form
+// disjoint strict trees: every child index names a node, no node has two parents or is listed
+// twice, no node is its own ancestor, and no chain is deeper than kMaxNodeDepth. Checked before
+// anything walks the graph, so every walk visits each node once: no cycle can hang it and no
+// shared subtree can multiply the instances (a DAG of 40 doubled levels would be 2^40 paths).
+std::vector<int> node_parents(const tinygltf::Model& model, const std::string& name) {
+  const std::size_t n = model.nodes.size();
+  std::vector<int> parent(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<int>& children = model.nodes[i].children;
+    for (std::size_t k = 0; k < children.size(); ++k) {
+      const int c = children[k];
+      const std::string where = "nodes[" + std::to_string(i) + "].children[" + std::to_string(k) + "]";
+      if (c < 0 || static_cast<std::size_t>(c) >= n) throw InputError(name, where, "no such node " + std::to_string(c));
+      int& p = parent[static_cast<std::size_t>(c)];
+      if (p >= 0) {
+        throw InputError(name, where, "nodes[" + std::to_string(c) + "] is already a child of nodes[" + std::to_string(p) +
+                                          "]; glTF requires the node hierarchy to be disjoint trees (one parent per node)");
+      }
+      p = static_cast<int>(i);
+    }
+  }
+  // Depth by walking up to a node of known depth; a walk that meets itself is a cycle.
+  std::vector<int> depth(n, -1);
+  std::vector<std::size_t> chain;
+  for (std::size_t i = 0; i < n; ++i) {
+    chain.clear();
+    std::size_t at = i;
+    while (depth[at] < 0 && parent[at] >= 0 && chain.size() <= n) {
+      chain.push_back(at);
+      at = static_cast<std::size_t>(parent[at]);
+    }
+    if (chain.size() > n) throw InputError(name, "nodes[" + std::to_string(i) + "]", "is its own ancestor (a cycle in the node hierarchy)");
+    int d = depth[at] >= 0 ? depth[at] : 0;
+    depth[at] = d;
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      depth[*it] = ++d;
+      if (d > kMaxNodeDepth) {
+        throw InputError(name, "nodes[" + std::to_string(*it) + "]", "node hierarchy deeper than " + std::to_string(kMaxNodeDepth) + " levels");
+      }
+    }
+  }
+  return parent;
+}
+
 // The root nodes of the scene options.scene names (by name or number), else of the default
-// scene; every node when the file has no scenes.
+// scene; every root node when the file has no scenes. A scene must list roots, each once.
 std::vector<int> scene_roots(const tinygltf::Model& model, const GltfOptions& options, const std::string& name) {
+  const std::vector<int> parent = node_parents(model, name);
   int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
   if (options.scene) {
     scene_index = -1;
@@ -683,7 +732,20 @@ std::vector<int> scene_roots(const tinygltf::Model& model, const GltfOptions& op
     if (static_cast<std::size_t>(scene_index) >= model.scenes.size()) throw InputError(name, "scene", "refers to a missing scene");
     roots = model.scenes[static_cast<std::size_t>(scene_index)].nodes;
   } else {
-    for (std::size_t i = 0; i < model.nodes.size(); ++i) roots.push_back(static_cast<int>(i));  // no scenes: every node
+    for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+      if (parent[i] < 0) roots.push_back(static_cast<int>(i));  // no scenes: every root node
+    }
+  }
+  std::vector<char> listed(model.nodes.size(), 0);
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    const int r = roots[k];
+    const std::string where = "scenes[" + std::to_string(scene_index) + "].nodes[" + std::to_string(k) + "]";
+    if (r < 0 || static_cast<std::size_t>(r) >= model.nodes.size()) throw InputError(name, where, "no such node " + std::to_string(r));
+    const std::string node = "nodes[" + std::to_string(r) + "]";
+    if (parent[static_cast<std::size_t>(r)] >= 0) {
+      throw InputError(name, where, node + " is a child of nodes[" + std::to_string(parent[static_cast<std::size_t>(r)]) + "]; a scene lists root nodes only");
+    }
+    if (listed[static_cast<std::size_t>(r)]++) throw InputError(name, where, node + " is listed twice");
   }
   return roots;
 }
@@ -848,8 +910,8 @@ std::vector<char> moving_nodes(const tinygltf::Model& model, const GltfMotion& m
   return dynamic;
 }
 
-// How many nodes of the scene (below `roots`) use each mesh unmorphed and unskinned; bad node
-// references and too-deep hierarchies are skipped here (the walk reports them).
+// How many nodes of the scene (below `roots`) use each mesh unmorphed and unskinned (node_parents
+// has refused bad references, cycles and too-deep hierarchies; they are skipped here regardless).
 std::vector<int> mesh_use_counts(const tinygltf::Model& model, const std::vector<int>& roots) {
   std::vector<int> use_count(model.meshes.size(), 0);
   std::vector<std::pair<int, int>> todo;  // (node, depth)
@@ -1209,11 +1271,10 @@ GltfScene load_gltf(const std::filesystem::path& file, const GltfOptions& option
   EncodedImages encoded;
   read_model(file, model, encoded, out);
   const Reader r(model, name);
+  const std::vector<int> roots = scene_roots(model, options, name);  // checks the node hierarchy first
 
   TextureCache textures(model, encoded, out);
   const auto default_material = read_materials(model, textures, out);
-
-  const std::vector<int> roots = scene_roots(model, options, name);
 
   // Animations: the selected ones' channels, and which nodes they move (directly or through an
   // ancestor) or morph.

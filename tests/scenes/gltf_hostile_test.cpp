@@ -36,6 +36,19 @@ class Hostile : public test_support::ScratchDirTest {
     std::ofstream(dir_ / "t.gltf") << json;
     return dir_ / "t.gltf";
   }
+  // The triangle mesh under the given nodes and scenes JSON (e.g. R"([{"mesh": 0}])").
+  fs::path with_nodes(const std::string& nodes, const std::string& scenes) const {
+    std::vector<unsigned char> b;
+    test_support::append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    const std::string json = R"({"asset": {"version": "2.0"},
+      "buffers": [{"byteLength": 36, "uri": ")" + test_support::data_uri(b) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+      "nodes": )" + nodes + (scenes.empty() ? "" : R"(, "scenes": )" + scenes + R"(, "scene": 0)") + "}";
+    std::ofstream(dir_ / "n.gltf") << json;
+    return dir_ / "n.gltf";
+  }
   // The InputError's element ("where") for loading `file`, or "" when it loads.
   static std::string refused_at(const fs::path& file) {
     try {
@@ -105,6 +118,45 @@ TEST_F(Hostile, TruncatedGlbContainersAreRefused) {
   EXPECT_NE(glb(header).find("GLB header says"), std::string::npos);
   std::string chunk("glTF\x02\0\0\0\x18\0\0\0\xff\0\0\0JSON{}{}", 24);
   EXPECT_NE(glb(chunk).find("JSON chunk runs past"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace scenes
+
+namespace scenes {
+namespace {
+
+// #17: the node graph must be the disjoint trees glTF requires, checked before any walk.
+TEST_F(Hostile, SharedSubtreesCyclesAndDeepChainsAreRefusedBeforeAnyWalk) {
+  // 40 levels, each listing its child twice: 2^40 paths if walked as a DAG.
+  std::string dag = "[";
+  for (int i = 0; i < 40; ++i) dag += R"({"children": [)" + std::to_string(i + 1) + ", " + std::to_string(i + 1) + "]},";
+  dag += R"({"mesh": 0}])";
+  EXPECT_EQ(refused_at(with_nodes(dag, R"([{"nodes": [0]}])")),
+            "nodes[0].children[1]: nodes[1] is already a child of nodes[0]; glTF requires the node hierarchy to be disjoint trees (one parent per node)");
+  // Two parents of one node.
+  EXPECT_EQ(refused_at(with_nodes(R"([{"children": [2]}, {"children": [2]}, {"mesh": 0}])", R"([{"nodes": [0, 1]}])")).substr(0, 59),
+            "nodes[1].children[0]: nodes[2] is already a child of nodes[");
+  // A cycle that no scene reaches is still a cycle.
+  EXPECT_EQ(refused_at(with_nodes(R"([{"mesh": 0}, {"children": [2]}, {"children": [1]}])", R"([{"nodes": [0]}])")),
+            "nodes[1]: is its own ancestor (a cycle in the node hierarchy)");
+  EXPECT_EQ(refused_at(with_nodes(R"([{"children": [0], "mesh": 0}])", R"([{"nodes": [0]}])")),
+            "nodes[0]: is its own ancestor (a cycle in the node hierarchy)");
+  std::string chain = "[";
+  for (int i = 0; i < 1500; ++i) chain += R"({"children": [)" + std::to_string(i + 1) + "]},";
+  chain += R"({"mesh": 0}])";
+  EXPECT_EQ(refused_at(with_nodes(chain, R"([{"nodes": [0]}])")), "nodes[1001]: node hierarchy deeper than 1000 levels");
+  EXPECT_EQ(refused_at(with_nodes(R"([{"children": [7]}])", R"([{"nodes": [0]}])")), "nodes[0].children[0]: no such node 7");
+}
+
+TEST_F(Hostile, ASceneListsEachRootOnceAndAFileWithoutScenesDrawsEachNodeOnce) {
+  EXPECT_EQ(refused_at(with_nodes(R"([{"children": [1]}, {"mesh": 0}])", R"([{"nodes": [0, 1]}])")),
+            "scenes[0].nodes[1]: nodes[1] is a child of nodes[0]; a scene lists root nodes only");
+  EXPECT_EQ(refused_at(with_nodes(R"([{"mesh": 0}])", R"([{"nodes": [0, 0]}])")), "scenes[0].nodes[1]: nodes[0] is listed twice");
+  // No scenes: the roots are drawn, and their children once, through them (not again as roots).
+  const GltfScene g = load_gltf(with_nodes(R"([{"children": [1], "translation": [5, 0, 0]}, {"mesh": 0}])", ""));
+  EXPECT_EQ(g.desc.triangle_count(), 1u);
+  EXPECT_FLOAT_EQ(g.bounds_min.x, 5.0f);
 }
 
 }  // namespace
