@@ -280,9 +280,35 @@ ManifestLock::~ManifestLock() {
   if (fd_ >= 0) ::close(fd_);  // releases the flock
 }
 
+namespace {
+
+// Under the lock: the directory's manifest, for a render that will write into it. A manifest that
+// cannot be read (truncated, edited by hand into invalid JSON or fields) blocks the render with
+// a hint, or, with `overwrite`, is renamed to manifest.json.corrupt (kept for inspection; its
+// journal removed) with one warning, and the render starts a new one.
+std::optional<Manifest> read_for_render(const fs::path& dir, bool overwrite) {
+  try {
+    return read_manifest(dir);
+  } catch (const scenes::InputError& e) {
+    const fs::path file = dir / kManifestName, aside = dir / (std::string(kManifestName) + ".corrupt");
+    if (!overwrite) {
+      throw scenes::InputError(e.file(), e.where(), e.message() + "; pass --overwrite to set it aside as " + aside.filename().string() +
+                                                        " and render the frames again, or restore it");
+    }
+    fs::rename(file, aside);
+    std::error_code ec;
+    fs::remove(journal_of(file), ec);
+    std::fprintf(stderr, "flythrough: warning: %s: %s; set aside as %s, starting a new manifest (--overwrite)\n", file.c_str(),
+                 scenes::clip_for_message(e.message()).c_str(), aside.c_str());
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
 std::optional<Manifest> check_manifest(const fs::path& dir, const std::string& shot_hash, bool overwrite) {
   const ManifestLock lock(dir);
-  std::optional<Manifest> m = read_manifest(dir);
+  std::optional<Manifest> m = read_for_render(dir, overwrite);
   if (m && m->shot_hash != shot_hash) {
     if (!overwrite) conflict(dir, m->shot_hash, shot_hash);
     return std::nullopt;
@@ -296,7 +322,7 @@ namespace {
 // atomically, and a fresh journal claiming the directory for header's shot. Returns what was
 // there for the same shot (nullopt: nothing, or another shot's, replaced when `overwrite`).
 std::optional<Manifest> claim_locked(const fs::path& dir, const Manifest& header, bool overwrite) {
-  std::optional<Manifest> current = read_manifest(dir);
+  std::optional<Manifest> current = read_for_render(dir, overwrite);
   if (current && current->shot_hash != header.shot_hash) {
     if (!overwrite) conflict(dir, current->shot_hash, header.shot_hash);
     current.reset();

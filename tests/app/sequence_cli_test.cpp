@@ -255,6 +255,30 @@ TEST_F(Sequence, ResumeRendersAgainFramesThatAreDamagedOrMissing) {
   EXPECT_EQ(count_of(log2, "\"status\":\"rendered\""), 2u) << log2;
 }
 
+// #17: a manifest truncated or edited by hand blocks --resume and verify with a hint, and
+// --overwrite sets it aside and starts again (it used to block all three alike).
+TEST_F(Sequence, AManifestTruncatedOrEditedByHandIsSetAsideByOverwrite) {
+  write_shot("s.json", 3, R"({"dir": "o", "resolution": [32, 18], "spp": 1, "integrator": "preview"})");
+  ASSERT_EQ(sh("\"$F\" render s.json -q").code, 0);
+  const std::map<std::string, std::string> ref = checksums(dir_ / "o");
+  const std::string good = slurp(dir_ / "o" / "manifest.json");
+  for (const std::string& bad : {good.substr(0, good.size() / 2), std::string("{\"format\": \"flythrough-manifest\", \"version\": 1}")}) {
+    std::ofstream(dir_ / "o" / "manifest.json", std::ios::trunc) << bad;
+    const Result resume = sh("\"$F\" render s.json -q --resume");
+    EXPECT_EQ(resume.code, 2) << resume.err;
+    EXPECT_NE(resume.err.find("pass --overwrite to set it aside as manifest.json.corrupt"), std::string::npos) << resume.err;
+    EXPECT_EQ(slurp(dir_ / "o" / "manifest.json"), bad) << "left as it was";
+    EXPECT_EQ(sh("\"$F\" verify o/manifest.json --files").code, 2);
+    const Result again = sh("\"$F\" render s.json -q --overwrite");
+    ASSERT_EQ(again.code, 0) << again.err;
+    EXPECT_EQ(count_of(again.err, "set aside as"), 1u) << again.err;
+    EXPECT_EQ(slurp(dir_ / "o" / "manifest.json.corrupt"), bad);
+    EXPECT_EQ(checksums(dir_ / "o"), ref);
+    EXPECT_EQ(manifest_checksums(slurp(dir_ / "o" / "manifest.json")), ref);
+    EXPECT_EQ(sh("\"$F\" verify o/manifest.json --files").code, 0);
+  }
+}
+
 TEST_F(Sequence, AnotherShotsFramesAreNotOverwrittenUnlessAsked) {
   write_shot("a.json", 2, R"({"dir": "o", "resolution": [32, 18], "spp": 1, "integrator": "preview"})");
   write_shot("b.json", 2, R"({"dir": "o", "resolution": [32, 18], "spp": 2, "integrator": "preview"})");
