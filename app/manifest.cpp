@@ -97,6 +97,9 @@ ManifestFrame parse_frame(const json& e, const std::string& name, const std::str
     throw scenes::InputError(name, where + "/file", "expected a file name inside the manifest's directory");
   }
   f.checksum = get<std::string>(e, "checksum", name, where);
+  if (f.checksum.size() != 64 || f.checksum.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    throw scenes::InputError(name, where + "/checksum", "expected 64 lower-case hex digits (a SHA-256)");
+  }
   f.render_s = get<double>(e, "render_s", name, where);
   f.samples = get<std::uint64_t>(e, "samples", name, where);
   f.rays = get<std::uint64_t>(e, "rays", name, where);

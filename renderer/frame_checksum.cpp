@@ -205,8 +205,8 @@ void write_difference_exr(const std::filesystem::path& path, const FramePixels& 
     for (std::size_t i = 0; i < ca.bits.size(); ++i) {
       const double va = ca.value(i), vb = cb->value(i);
       if (ca.bits[i] == cb->bits[i] || (std::isnan(va) && std::isnan(vb)) || va == vb) continue;
-      plane[i] = std::isfinite(va) && std::isfinite(vb) ? static_cast<float>(std::abs(vb - va))
-                                                        : std::numeric_limits<float>::infinity();
+      const double d = std::abs(vb - va);
+      plane[i] = std::isfinite(d) && d <= kDifferenceMarker ? static_cast<float>(d) : kDifferenceMarker;
     }
     header.channels().insert(ca.name, Imf::Channel(Imf::FLOAT));
     fb.insert(ca.name, Imf::Slice::Make(Imf::FLOAT, plane.data(), dw, sizeof(float),

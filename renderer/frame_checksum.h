@@ -66,8 +66,13 @@ struct FrameDifference {
 };
 FrameDifference compare_frames(const FramePixels& a, const FramePixels& b);
 
+// The difference image's value where |b - a| is not a finite float (one side NaN or infinite,
+// or the difference overflows): the largest finite float, so the image stays finite.
+inline constexpr float kDifferenceMarker = 3.40282347e38f;
+
 // Writes |b - a| of every common channel as FLOAT channels of the same names (ZIP, scanline),
-// atomically. Requires comparable frames (throws renderer::Error otherwise, or on write errors).
+// atomically; kDifferenceMarker where that is not finite. Requires comparable frames (throws
+// renderer::Error otherwise, or on write errors).
 void write_difference_exr(const std::filesystem::path& path, const FramePixels& a, const FramePixels& b);
 
 }  // namespace renderer

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace scenes {
@@ -25,10 +27,13 @@ class Checker {
   Checker(const json& doc, const std::string& file) : doc_(doc), file_(file) {}
 
   void run() {
+    asset();
     const std::vector<std::uint64_t> buffer_lengths = buffers();
     buffer_views(buffer_lengths);
     accessors();
     images();
+    materials_used();
+    cameras();
   }
 
  private:
@@ -113,6 +118,77 @@ class Checker {
     for (std::size_t i = 0; i < a->size(); ++i) {
       const std::string where = "images[" + std::to_string(i) + "]";
       index(object_at(*a, i, where), "bufferView", where, views_);
+    }
+  }
+
+  // asset.version "2.x" (and minVersion, where given, at most 2.0): a glTF 3 file would be
+  // read by 2.0's rules into a plausible but wrong scene.
+  void asset() const {
+    const auto a = doc_.find("asset");
+    if (a == doc_.end() || !a->is_object()) fail("asset", "missing (every glTF file has asset.version)");
+    for (const char* key : {"version", "minVersion"}) {
+      const auto v = a->find(key);
+      if (v == a->end()) {
+        if (std::string(key) == "version") fail("asset.version", "missing");
+        continue;
+      }
+      const std::string text = v->is_string() ? v->get<std::string>() : std::string();
+      const bool two = text.rfind("2.", 0) == 0 && (std::string(key) == "version" || text == "2.0");
+      if (!two) fail(std::string("asset.") + key, "this loader reads glTF 2.0; the file asks for " + clip_for_message(v->dump(), 40));
+    }
+  }
+  // Every primitive's material names an existing material (tinygltf keeps the index as given).
+  void materials_used() const {
+    const json* meshes = array("meshes");
+    if (!meshes) return;
+    const json* mats = array("materials");
+    const std::size_t count = mats ? mats->size() : 0;
+    for (std::size_t m = 0; m < meshes->size(); ++m) {
+      const std::string mwhere = "meshes[" + std::to_string(m) + "]";
+      const auto prims = object_at(*meshes, m, mwhere).find("primitives");
+      if (prims == (*meshes)[m].end() || !prims->is_array()) continue;
+      for (std::size_t p = 0; p < prims->size(); ++p) {
+        const std::string where = mwhere + ".primitives[" + std::to_string(p) + "]";
+        index(object_at(*prims, p, where), "material", where, count);
+      }
+    }
+  }
+  // Perspective cameras: yfov in (0, pi), znear > 0, aspectRatio and zfar > 0 where given;
+  // orthographic: xmag and ymag non-zero (glTF 2.0's own rules, so a camera a shot uses means
+  // something).
+  void cameras() const {
+    const json* a = array("cameras");
+    if (!a) return;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string where = "cameras[" + std::to_string(i) + "]";
+      const json& cam = object_at(*a, i, where);
+      auto number = [&](const json& o, const char* key, const std::string& at, bool required) -> std::optional<double> {
+        const auto it = o.find(key);
+        if (it == o.end()) {
+          if (required) fail(at + "." + key, "missing");
+          return std::nullopt;
+        }
+        if (!it->is_number()) fail(at + "." + key, "expected a number");
+        return it->get<double>();
+      };
+      for (const char* kind : {"perspective", "orthographic"}) {
+        const auto it = cam.find(kind);
+        if (it == cam.end() || !it->is_object()) continue;
+        const std::string at = where + "." + kind;
+        if (std::string(kind) == "perspective") {
+          const double yfov = *number(*it, "yfov", at, true);
+          if (!(yfov > 0.0 && yfov < 3.14159265358979)) fail(at + ".yfov", "expected a vertical field of view in radians in (0, pi), got " + json(yfov).dump());
+          if (!(*number(*it, "znear", at, true) > 0.0)) fail(at + ".znear", "expected a near distance > 0");
+          for (const char* key : {"aspectRatio", "zfar"}) {
+            const auto v = number(*it, key, at, false);
+            if (v && !(*v > 0.0)) fail(at + "." + key, "expected a number > 0");
+          }
+        } else {
+          for (const char* key : {"xmag", "ymag"}) {
+            if (*number(*it, key, at, true) == 0.0) fail(at + "." + key, "expected a non-zero magnification");
+          }
+        }
+      }
     }
   }
 

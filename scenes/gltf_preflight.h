@@ -8,7 +8,12 @@
 //     accessors[i].byteOffset / count / sparse.*.byteOffset are non-negative integers;
 //   - every bufferView names an existing buffer and lies inside its declared byteLength (the
 //     sum is computed without wrap-around);
-//   - images[i].bufferView names an existing bufferView.
+//   - images[i].bufferView names an existing bufferView;
+//   - asset.version is 2.x and minVersion (where given) 2.0: a later major version is refused,
+//     not read by 2.0's rules;
+//   - every primitive's material names an existing material (tinygltf keeps the bad index);
+//   - cameras follow glTF's ranges: yfov in (0, pi), znear > 0, aspectRatio and zfar > 0,
+//     orthographic xmag and ymag non-zero.
 // Everything else is left to tinygltf and the loader (scenes/gltf_loader.h).
 #pragma once
 

@@ -173,6 +173,17 @@ TEST(FrameChecksum, IgnoresCompressionTilingAndAttributesButNotOnePixel) {
   EXPECT_EQ(dp.find("R")->value(7), diff.max_abs);
   EXPECT_EQ(dp.find("R")->value(6), 0.0);
   EXPECT_EQ(dp.find("G")->value(7), 0.0);
+  // A NaN or an infinity against a number is marked with the largest finite float, not inf.
+  FramePixels r = q;
+  for (FrameChannel& c : r.channels) {
+    if (c.name != "G") continue;
+    c.bits[3] = 0x7c00u;  // HALF +inf
+    c.bits[5] = 0x7e00u;  // HALF NaN
+  }
+  write_difference_exr(d / "diff2.exr", p, r);
+  const FramePixels dr = read_frame_pixels(d / "diff2.exr");
+  EXPECT_EQ(dr.find("G")->value(3), static_cast<double>(kDifferenceMarker));
+  EXPECT_EQ(dr.find("G")->value(5), static_cast<double>(kDifferenceMarker));
   fs::remove_all(d);
 }
 
