@@ -12,6 +12,8 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <type_traits>
+#include <limits>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -34,15 +36,44 @@ std::string short_hash(const std::string& h) { return h.substr(0, 12); }
                         "...); refusing to overwrite them: pass --overwrite to replace them, or choose another --out directory");
 }
 
+// An integer of type T, only from a JSON integer in T's range (nlohmann's own conversion of a
+// float such as 2e19 to int is undefined behaviour).
+template <typename T>
+T checked_integer(const json& v, const std::string& file, const std::string& where) {
+  const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+                    : v.is_number_integer() ? v.get<std::int64_t>() >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+                                                  (v.get<std::int64_t>() < 0 || static_cast<std::uint64_t>(v.get<std::int64_t>()) <=
+                                                                                     static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+                                            : false;
+  if (!v.is_number()) throw scenes::InputError(file, where, "has the wrong type in the manifest (expected an integer)");
+  if (!fits) throw scenes::InputError(file, where, "expected an integer in the range of its field");
+  return v.is_number_unsigned() ? static_cast<T>(v.get<std::uint64_t>()) : static_cast<T>(v.get<std::int64_t>());
+}
+
+template <typename T>
+struct is_int_vector : std::false_type {};
+template <>
+struct is_int_vector<std::vector<int>> : std::true_type {};
+
 // Typed access with a JSON pointer in every error.
 template <typename T>
 T get(const json& j, const char* key, const std::string& file, const std::string& where) {
   const auto it = j.find(key);
-  if (it == j.end()) throw scenes::InputError(file, where + "/" + key, "missing in the manifest");
-  try {
-    return it->get<T>();
-  } catch (const json::exception&) {
-    throw scenes::InputError(file, where + "/" + key, "has the wrong type in the manifest");
+  const std::string at = where + "/" + key;
+  if (it == j.end()) throw scenes::InputError(file, at, "missing in the manifest");
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    return checked_integer<T>(*it, file, at);
+  } else if constexpr (is_int_vector<T>::value) {
+    if (!it->is_array()) throw scenes::InputError(file, at, "has the wrong type in the manifest");
+    T out;
+    for (std::size_t i = 0; i < it->size(); ++i) out.push_back(checked_integer<int>((*it)[i], file, at + "/" + std::to_string(i)));
+    return out;
+  } else {
+    try {
+      return it->get<T>();
+    } catch (const json::exception&) {
+      throw scenes::InputError(file, at, "has the wrong type in the manifest");
+    }
   }
 }
 
@@ -148,10 +179,10 @@ std::optional<Manifest> read_manifest_json(const fs::path& file) {
   json j;
   try {
     j = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax, and numbers out of range (1e999)
     throw scenes::InputError(name, "", std::string("not valid JSON: ") + e.what());
   }
-  if (!j.is_object() || j.value("format", "") != kFormat) {
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != kFormat) {
     throw scenes::InputError(name, "/format", std::string("expected \"") + kFormat + "\": not a flythrough manifest");
   }
   if (get<int>(j, "version", name, "") != 1) throw scenes::InputError(name, "/version", "expected 1 (manifest written by a newer flythrough?)");
@@ -345,7 +376,9 @@ std::optional<Manifest> claim_locked(const fs::path& dir, const Manifest& header
 
 std::optional<Manifest> claim_manifest(const fs::path& dir, const Manifest& header, bool overwrite) {
   const ManifestLock lock(dir);
-  return claim_locked(dir, header, overwrite);
+  std::optional<Manifest> previous = claim_locked(dir, header, overwrite);
+  renderer::remove_stale_temporaries(dir);  // what an earlier render killed with -9 left behind
+  return previous;
 }
 
 void record_frame(const fs::path& dir, const Manifest& header, const ManifestFrame& frame, bool overwrite) {
