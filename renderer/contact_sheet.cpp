@@ -162,7 +162,7 @@ int LabelledGrid::label_width_for(const std::vector<std::string>& labels) {
     int text = static_cast<int>(l.size()) * kFontSize * 2 / 3;  // without a font: a generous estimate
     if (!font.empty()) {
       const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(l, kFontSize, font.string());
-      if (r.defined()) text = r.width();
+      if (r.defined()) text = static_cast<int>(std::max(0LL, static_cast<long long>(r.xend) - r.xbegin));  // see write()
     }
     w = std::max(w, text + 2 * kFontSize);
   }
@@ -210,7 +210,10 @@ void LabelledGrid::write(const std::filesystem::path& path) const {
       const std::string& label = g.column_labels[static_cast<std::size_t>(c)];
       int size = kFontSize;
       const OIIO::ROI box = OIIO::ImageBufAlgo::text_size(label, size, font.string());
-      if (box.defined() && box.width() > g.cell_width - 4) size = std::max(7, size * (g.cell_width - 4) / box.width());
+      // Measured in 64 bits: the box of an empty label runs from INT_MAX to INT_MIN, and ROI::width()
+      // would overflow.
+      const long long text_w = box.defined() ? static_cast<long long>(box.xend) - box.xbegin : 0;
+      if (text_w > g.cell_width - 4) size = std::max(7, static_cast<int>(size * (g.cell_width - 4) / text_w));
       OIIO::ImageBufAlgo::render_text(out, cell_x(c) + g.cell_width / 2, kHeaderHeight / 2, label, size, font.string(), white,
                                       TextAlignX::Center, TextAlignY::Center);
     }
