@@ -105,7 +105,8 @@ std::optional<Manifest> check_manifest(const std::filesystem::path& dir, const s
 // rewritten with header's program, recipe and planned frames (planned merged as a union) and a
 // new journal claims it. Returns the frames recorded before for the same shot (nullopt when
 // none). Another shot's manifest: renderer::Error as in check_manifest, or replaced (its frames
-// dropped) when `overwrite`.
+// dropped) when `overwrite`. Also removes the temporaries killed renders of this host left
+// (renderer::remove_stale_temporaries).
 std::optional<Manifest> claim_manifest(const std::filesystem::path& dir, const Manifest& header, bool overwrite);
 
 // Under the lock: records `frame` (replacing an entry with the same number) by appending it to

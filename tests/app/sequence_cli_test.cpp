@@ -6,6 +6,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <signal.h>
 #include <fcntl.h>
@@ -18,7 +19,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -277,6 +280,83 @@ TEST_F(Sequence, AManifestTruncatedOrEditedByHandIsSetAsideByOverwrite) {
     EXPECT_EQ(manifest_checksums(slurp(dir_ / "o" / "manifest.json")), ref);
     EXPECT_EQ(sh("\"$F\" verify o/manifest.json --files").code, 0);
   }
+}
+
+// #17: kill -9 at random (seeded) moments of a sequence, and of one of two shards rendering into
+// one directory: no partial file under a frame's name, manifest.json always valid, and
+// --resume afterwards gives exactly the frames of an uninterrupted render, with no temporary
+// of the killed process left behind.
+TEST_F(Sequence, KillNineAtRandomMomentsLosesNoRecordedFrameAndResumeCompletesIt) {
+  // About 0.5 s to start and 0.1 s a frame on one thread: kills land anywhere from before the
+  // directory is claimed to the last frames.
+  write_shot("s.json", 24, R"({"dir": "o", "resolution": [320, 180], "spp": 8, "integrator": "path"})");
+  ASSERT_EQ(sh("\"$F\" render s.json -q --out whole").code, 0);
+  const std::map<std::string, std::string> whole = checksums(dir_ / "whole");
+  ASSERT_EQ(whole.size(), 24u);
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> delay_ms(300, 2500);
+  for (int trial = 0; trial < 4; ++trial) {
+    std::string out = "k";
+    out += std::to_string(trial);
+    const bool shards = trial % 2 == 1;  // odd trials: two shards, one of them killed
+    const int wait_ms = delay_ms(rng);
+    const std::string ms = std::to_string(wait_ms);
+    std::string line;  // built with += (GCC 12 warns falsely on long + chains)
+    for (int k = 0; k < (shards ? 2 : 1); ++k) {
+      line += "\"$F\" render s.json -q --threads 1 --out ";
+      line += out;
+      if (shards) line += k == 0 ? " --shard 0/2" : " --shard 1/2";
+      line += k == 0 ? " & a=$!; " : " & b=$!; ";
+    }
+    line += "sleep ";
+    line += std::to_string(wait_ms / 1000.0);
+    line += "; kill -9 $a; wait $a; ";
+    if (shards) line += "wait $b; ";
+    line += "true";
+    const Result killed = sh(line);
+    ASSERT_EQ(killed.code, 0) << killed.err;
+    const fs::path d = dir_ / out;
+    if (fs::exists(d / "manifest.json")) {
+      EXPECT_TRUE(nlohmann::json::accept(slurp(d / "manifest.json"))) << "trial " << trial << " after " << ms << " ms";
+    }
+    // Every file under a frame's name is a complete frame of this shot (atomic rename).
+    if (fs::exists(d)) {  // a kill before the claim leaves no directory at all
+      for (const auto& [name, sum] : checksums(d)) EXPECT_EQ(sum, whole.at(name)) << name << ", trial " << trial << " after " << ms << " ms";
+    }
+    const std::size_t before = fs::exists(d) ? checksums(d).size() : 0;
+    std::cout << "trial " << trial << (shards ? " (shards)" : "") << ": killed after " << ms << " ms with " << before << " of 24 frames\n";
+    const Result resumed = sh("\"$F\" render s.json -q --resume --out " + out);
+    ASSERT_EQ(resumed.code, 0) << resumed.err;
+    EXPECT_EQ(checksums(d), whole) << "trial " << trial;
+    EXPECT_EQ(manifest_checksums(slurp(d / "manifest.json")), whole) << "trial " << trial;
+    for (const std::string& n : names(d)) {
+      EXPECT_TRUE(n == "manifest.json" || n == ".manifest.json.lock" || n == ".manifest.json.journal" || n == "contact_sheet.png" || whole.count(n))
+          << n << " left behind, trial " << trial;
+    }
+  }
+}
+
+// #17: a full disk (a 1 MB tmpfs, where this machine lets the test mount one) ends the render
+// with one clear error; the frames before it stay complete and recorded, nothing partial sits
+// under a frame's name, and manifest.json stays valid.
+TEST_F(Sequence, AFullDiskIsAClearErrorAndLeavesOnlyCompleteFrames) {
+  const fs::path mnt = dir_ / "small";
+  fs::create_directories(mnt);
+  if (sh("mount -t tmpfs -o size=1m tmpfs " + q(mnt) + " 2>/dev/null").code != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root and mount rights); the disk-full case is not run";
+  }
+  write_shot("s.json", 40, R"({"dir": "o", "resolution": [256, 144], "spp": 1, "integrator": "preview", "aovs": ["depth", "normal", "albedo"]})");
+  const Result full = sh("\"$F\" render s.json -q --no-contact-sheet --out " + q(mnt / "o"));
+  const std::map<std::string, std::string> on_disk = checksums(mnt / "o");
+  const std::string manifest = slurp(mnt / "o" / "manifest.json");
+  sh("umount " + q(mnt));
+  EXPECT_EQ(full.code, 1) << full.err;
+  EXPECT_NE(full.err.find("No space left on device"), std::string::npos) << full.err;
+  EXPECT_GE(on_disk.size(), 1u);
+  EXPECT_LT(on_disk.size(), 40u) << "the disk never filled: make the frames larger";
+  EXPECT_TRUE(nlohmann::json::accept(manifest));
+  const std::map<std::string, std::string> recorded = manifest_checksums(manifest);
+  for (const auto& [name, sum] : recorded) EXPECT_EQ(on_disk.count(name) ? on_disk.at(name) : "", sum) << name;
 }
 
 TEST_F(Sequence, AnotherShotsFramesAreNotOverwrittenUnlessAsked) {
