@@ -106,68 +106,74 @@ ArcLength::ArcLength(Curve curve, const ArcLengthSpec& spec) : curve_(std::move(
     bucket_[j] = static_cast<int>(k);
   }
 
-  const std::size_t m = static_cast<std::size_t>(spec_.table_size) * static_cast<std::size_t>(n);
   switch (spec_.method) {
     case ArcLengthMethod::kNewton: break;
     case ArcLengthMethod::kTableU:
-    case ArcLengthMethod::kTableS: {
-      // Variant 1: l(u_i) at equidistant u_i (exact to the tolerance).
-      std::vector<double> u1(m + 1), s1(m + 1);
-      for (std::size_t i = 0; i <= m; ++i) {
-        u1[i] = curve_.u_max() * static_cast<double>(i) / static_cast<double>(m);
-        s1[i] = quadrature_distance(u1[i]);
-      }
-      if (spec_.method == ArcLengthMethod::kTableU) {
-        u_table_ = std::move(u1);
-        s_table_ = std::move(s1);
-        break;
-      }
-      // Variant 2: u at equidistant s, per segment so that no table interval straddles a
-      // segment join (where |C'| may jump and u(s) has a kink that interpolation would smear).
-      // The entries come from the exact inverse.
-      const std::size_t per = static_cast<std::size_t>(spec_.table_size);
-      u_table_.resize(m + 1);
-      s_table_.resize(static_cast<std::size_t>(n) + 1);  // arc length at each segment start
-      for (int seg = 0; seg <= n; ++seg) s_table_[static_cast<std::size_t>(seg)] = s1[static_cast<std::size_t>(seg) * per];
-      for (int seg = 0; seg < n; ++seg) {
-        const double a = s_table_[static_cast<std::size_t>(seg)], b = s_table_[static_cast<std::size_t>(seg) + 1];
-        for (std::size_t j = 0; j <= per; ++j) {
-          const double target = a + (b - a) * static_cast<double>(j) / static_cast<double>(per);
-          u_table_[static_cast<std::size_t>(seg) * per + j] =
-              j == 0 ? seg : (j == per ? seg + 1.0 : std::clamp(newton_inverse(target), double(seg), seg + 1.0));
-        }
-      }
-      break;
-    }
-    case ArcLengthMethod::kPolyline: {
-      const double eps = abs_tol_;
-      std::vector<double> u, s;
-      double previous = -1.0;
-      converged_ = false;
-      for (int k2 = 0; k2 <= 16; ++k2) {
-        const std::size_t samples = (std::size_t{1} << k2) * static_cast<std::size_t>(n);
-        if (k2 > 0 && samples > kMaxTableEntries) break;
-        u.assign(samples + 1, 0.0);
-        s.assign(samples + 1, 0.0);
-        glm::dvec3 last = curve_.position(0.0);
-        for (std::size_t i = 1; i <= samples; ++i) {
-          u[i] = curve_.u_max() * static_cast<double>(i) / static_cast<double>(samples);
-          const glm::dvec3 p = curve_.position(u[i]);
-          s[i] = s[i - 1] + glm::length(p - last);
-          last = p;
-        }
-        if (previous >= 0.0 && s.back() - previous < eps) {
-          converged_ = true;
-          break;
-        }
-        previous = s.back();
-      }
-      u_table_ = std::move(u);
-      s_table_ = std::move(s);
-      length_ = s_table_.back();
-      break;
+    case ArcLengthMethod::kTableS: build_tables(n); break;
+    case ArcLengthMethod::kPolyline: build_polyline(n); break;
+  }
+}
+
+// The lecture's look-up tables over the whole curve (kTableU: l at equidistant u; kTableS: u
+// at equidistant l per segment), table_size entries per segment.
+void ArcLength::build_tables(int n) {
+  const std::size_t m = static_cast<std::size_t>(spec_.table_size) * static_cast<std::size_t>(n);
+  // Variant 1: l(u_i) at equidistant u_i (exact to the tolerance).
+  std::vector<double> u1(m + 1), s1(m + 1);
+  for (std::size_t i = 0; i <= m; ++i) {
+    u1[i] = curve_.u_max() * static_cast<double>(i) / static_cast<double>(m);
+    s1[i] = quadrature_distance(u1[i]);
+  }
+  if (spec_.method == ArcLengthMethod::kTableU) {
+    u_table_ = std::move(u1);
+    s_table_ = std::move(s1);
+    return;
+  }
+  // Variant 2: u at equidistant s, per segment so that no table interval straddles a
+  // segment join (where |C'| may jump and u(s) has a kink that interpolation would smear).
+  // The entries come from the exact inverse.
+  const std::size_t per = static_cast<std::size_t>(spec_.table_size);
+  u_table_.resize(m + 1);
+  s_table_.resize(static_cast<std::size_t>(n) + 1);  // arc length at each segment start
+  for (int seg = 0; seg <= n; ++seg) s_table_[static_cast<std::size_t>(seg)] = s1[static_cast<std::size_t>(seg) * per];
+  for (int seg = 0; seg < n; ++seg) {
+    const double a = s_table_[static_cast<std::size_t>(seg)], b = s_table_[static_cast<std::size_t>(seg) + 1];
+    for (std::size_t j = 0; j <= per; ++j) {
+      const double target = a + (b - a) * static_cast<double>(j) / static_cast<double>(per);
+      u_table_[static_cast<std::size_t>(seg) * per + j] =
+          j == 0 ? seg : (j == per ? seg + 1.0 : std::clamp(newton_inverse(target), double(seg), seg + 1.0));
     }
   }
+}
+
+// The polyline of 2^k samples per segment, doubled until the gain is below the tolerance or the
+// next doubling would pass kMaxTableEntries (converged_ false).
+void ArcLength::build_polyline(int n) {
+  const double eps = abs_tol_;
+  std::vector<double> u, s;
+  double previous = -1.0;
+  converged_ = false;
+  for (int k2 = 0; k2 <= 16; ++k2) {
+    const std::size_t samples = (std::size_t{1} << k2) * static_cast<std::size_t>(n);
+    if (k2 > 0 && samples > kMaxTableEntries) break;
+    u.assign(samples + 1, 0.0);
+    s.assign(samples + 1, 0.0);
+    glm::dvec3 last = curve_.position(0.0);
+    for (std::size_t i = 1; i <= samples; ++i) {
+      u[i] = curve_.u_max() * static_cast<double>(i) / static_cast<double>(samples);
+      const glm::dvec3 p = curve_.position(u[i]);
+      s[i] = s[i - 1] + glm::length(p - last);
+      last = p;
+    }
+    if (previous >= 0.0 && s.back() - previous < eps) {
+      converged_ = true;
+      break;
+    }
+    previous = s.back();
+  }
+  u_table_ = std::move(u);
+  s_table_ = std::move(s);
+  length_ = s_table_.back();
 }
 
 double ArcLength::quadrature_distance(double u) const {

@@ -20,7 +20,8 @@
 //             build time by the exact inverse), u(s) by a binary search for the segment, one
 //             lookup and linear interpolation.
 //   kPolyline the lecture's reference estimate: polyline length with N = 2^k samples per segment,
-//             doubling N until the gain is below tolerance x length (at most 2^16 per segment);
+//             doubling N until the gain is below tolerance x length (at most 2^16 per segment and
+//             kMaxTableEntries in all; converged() says whether the tolerance was reached);
 //             u(s) by linear interpolation along that polyline. Always underestimates.
 // Immutable after construction; thread-safe; never NaN (a zero-length curve gives u = 0).
 #pragma once
@@ -43,7 +44,8 @@ inline constexpr std::size_t kMaxTableEntries = std::size_t{1} << 22;
 struct ArcLengthSpec {
   ArcLengthMethod method = ArcLengthMethod::kNewton;
   double tolerance = 1e-10;  // relative to the path length, clamped to [1e-15, 1e-2]
-  int table_size = 32;       // kTableU / kTableS entries per segment, clamped to [2, 65536]
+  int table_size = 32;       // kTableU / kTableS entries per segment, clamped to [2, 65536] and
+                             // to kMaxTableEntries / segments
 };
 
 class ArcLength {
@@ -76,6 +78,8 @@ class ArcLength {
   double gauss5(int segment, double x0, double x1) const;
   double gauss10(int segment, double x0, double x1) const;
   void subdivide(int segment, double x0, double x1, int depth);
+  void build_tables(int segments);
+  void build_polyline(int segments);
   double newton_inverse(double s) const;
   double quadrature_distance(double u) const;
 
