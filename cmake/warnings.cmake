@@ -9,6 +9,10 @@ if(FLYTHROUGH_WERROR)
   target_compile_options(flythrough_warnings INTERFACE -Werror)
 endif()
 if(FLYTHROUGH_SANITIZE)
-  target_compile_options(flythrough_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Every UBSan finding stops the program (a report that scrolls by is no test).
+  target_compile_options(flythrough_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(flythrough_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(FLYTHROUGH_FUZZ)
+  target_compile_options(flythrough_warnings INTERFACE -fsanitize=fuzzer-no-link)  # coverage for libFuzzer
 endif()

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libssl-dev
   libdraco-dev libmeshoptimizer-dev libsleef-dev
   slurm-wlm munge
+  clang libclang-rt-14-dev
 )
 
 missing=()

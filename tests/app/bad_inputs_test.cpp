@@ -26,7 +26,6 @@ using nlohmann::json;
 
 const fs::path kCatalogue = fs::path(FLYTHROUGH_SOURCE_DIR) / "tests" / "bad_inputs" / "catalogue.json";
 constexpr int kTimeLimitS = 60;             // a case that takes longer hangs
-constexpr long kMemoryLimitKb = 6'000'000;  // virtual memory per process (ulimit -v)
 
 // The sample models beside the repository ($SHARED in a case).
 std::string shared_models() { return (fs::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf").string(); }
@@ -99,6 +98,7 @@ TEST_P(BadInput, ExitsWithItsCodeAndMessageWithinLimits) {
 #ifdef FLYTHROUGH_SANITIZED
   const std::string limits;  // sanitisers reserve terabytes of address space
 #else
+  constexpr long kMemoryLimitKb = 6'000'000;  // virtual memory per process (ulimit -v)
   const std::string limits = "ulimit -v " + std::to_string(kMemoryLimitKb) + " && ";
 #endif
   const cli_support::Result r = sh(limits + "export SHARED=" + cli_support::shell_quote(shared_models()) +
