@@ -231,8 +231,9 @@ void model_rates(const std::filesystem::path& model, int width, int height, int 
   const animation::Pose mp = animation::CameraRig(ms.camera).pose(1.0);
   const renderer::Camera mcam(mp.position, mp.orientation, mp.fov_y_rad, width, height);
   std::printf("\n%s (%zu triangles), %dx%d, 4 spp:\n", model.filename().string().c_str(), g.desc.triangle_count(), width, height);
-  for (const auto& [name, integrator] : {std::pair{"preview", renderer::Integrator::kPreview}, std::pair{"direct", renderer::Integrator::kDirect},
-                                         std::pair{"path", renderer::Integrator::kPath}}) {
+  for (const auto& [name, chosen] : {std::pair{"preview", renderer::Integrator::kPreview}, std::pair{"direct", renderer::Integrator::kDirect},
+                                     std::pair{"path", renderer::Integrator::kPath}}) {
+    const renderer::Integrator integrator = chosen;  // clang 14 cannot capture a structured binding
     const double sec = best_seconds(std::max(1, repeats / 2), [&] {
       renderer::render_frame(mscene, mcam, {.integrator = integrator, .spp = 4, .frame = 1});
     });
