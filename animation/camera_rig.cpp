@@ -2,6 +2,7 @@
 
 #include "animation/rotation.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <glm/geometric.hpp>
 
@@ -12,7 +13,7 @@ namespace animation {
 namespace {
 
 // sin of the half-angle of the degenerate cone around the up hint (2 degrees).
-const double kConeSin = portable::sin(2.0 * 3.14159265358979323846 / 180.0);
+const double kConeSin = portable::sin(2.0 * constants::kDegToRad);
 
 double sin_between(const glm::dvec3& a, const glm::dvec3& b) {
   const double la = glm::length(a), lb = glm::length(b);
@@ -98,7 +99,7 @@ void CameraRig::view_and_hint(double t, double s, double u, const glm::dvec3& po
   switch (spec_.look.mode) {
     case LookSpec::Mode::kFocus: {
       const glm::dvec3 f = target_ ? target_->position(t) : spec_.look.target;
-      if (safe_length(f - position) > 1e-12 * std::max(scale, safe_length(f))) view = f - position;
+      if (safe_length(f - position) > constants::kRelativeEpsilon * std::max(scale, safe_length(f))) view = f - position;
       break;
     }
     case LookSpec::Mode::kSecant: {
@@ -113,7 +114,7 @@ void CameraRig::view_and_hint(double t, double s, double u, const glm::dvec3& po
       } else {
         p2 = c.position(c.u_max()) + (s2 - L) * c.tangent(c.u_max());
       }
-      if (glm::length(p2 - position) > 1e-12 * scale) view = p2 - position;
+      if (glm::length(p2 - position) > constants::kRelativeEpsilon * scale) view = p2 - position;
       break;
     }
     case LookSpec::Mode::kTangent:
@@ -257,7 +258,7 @@ Pose CameraRig::pose(double t) const {
     glm::dquat b = m.orientations[k1];
     if (glm::dot(m.orientations[k], b) < 0.0) b = -b;
     p.orientation = safe_normalize(slerp(m.orientations[k], b, w));
-    p.fov_y_rad = std::clamp(fov_.value(t), 1e-6, 3.14159);
+    p.fov_y_rad = std::clamp(fov_.value(t), constants::kMinFovYRad, constants::kMaxFovYRad);
     p.ortho_height = spec_.ortho_height;
     lens(p);
     return p;
@@ -265,7 +266,7 @@ Pose CameraRig::pose(double t) const {
   p.distance = motion_.distance(t);
   const double u = motion_.param_at(p.distance);
   p.position = motion_.arc_length().curve().position(u);
-  p.fov_y_rad = std::clamp(fov_.value(t), 1e-6, 3.14159);
+  p.fov_y_rad = std::clamp(fov_.value(t), constants::kMinFovYRad, constants::kMaxFovYRad);
   p.ortho_height = spec_.ortho_height;
   glm::dquat q = spec_.look.mode == LookSpec::Mode::kKeys ? keys_.value(t) : frame(t, p.distance, u, p.position);
   if (!roll_.empty()) {

@@ -32,6 +32,7 @@
 #include "animation/orientation_track.h"
 #include "animation/scalar_track.h"
 #include "animation/timing.h"
+#include "portable/constants.h"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec2.hpp>
@@ -103,7 +104,7 @@ struct RigSpec {
   TimingSpec timing;
   LookSpec look;
   UpSpec up;
-  double fov_y_rad = 0.872664625997164788;  // 50 degrees; used when fov_keys is empty
+  double fov_y_rad = constants::kDefaultFovYRad;  // 50 degrees; used when fov_keys is empty
   std::vector<glm::dvec2> fov_keys;         // (t, radians) keys, Catmull-Rom in time
   std::vector<glm::dvec2> roll_keys;        // (t, radians) keys, Catmull-Rom in time
   // > 0: an orthographic camera seeing this many metres from the bottom to the top of the
@@ -128,7 +129,7 @@ struct Pose {
   double distance = 0.0;  // metres of arc length travelled
   glm::dvec3 position{0.0};
   glm::dquat orientation{1.0, 0.0, 0.0, 0.0};
-  double fov_y_rad = 0.872664625997164788;
+  double fov_y_rad = constants::kDefaultFovYRad;
   double ortho_height = 0.0;  // RigSpec::ortho_height (> 0: orthographic, metres)
   double aperture_radius = 0.0;  // metres; 0: a pinhole (LensSpec)
   double focus_distance = 0.0;   // metres along the view axis (when aperture_radius > 0)

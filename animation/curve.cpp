@@ -1,5 +1,6 @@
 #include "animation/curve.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <glm/geometric.hpp>
 
@@ -112,7 +113,7 @@ std::vector<BezierSegment> hermite_chain(const std::vector<glm::dvec3>& p, const
 }  // namespace
 
 std::vector<glm::dvec3> merge_coincident(std::span<const glm::dvec3> points, bool closed, std::vector<int>* index) {
-  const double eps = 1e-12 * extent(points);
+  const double eps = constants::kRelativeEpsilon * extent(points);
   std::vector<glm::dvec3> out;
   out.reserve(points.size());
   if (index) index->clear();
@@ -254,7 +255,7 @@ Curve Curve::bspline_interpolating(std::span<const glm::dvec3> input, bool close
 
 Curve Curve::bspline_approximating(std::span<const glm::dvec3> d, bool closed) {
   const std::size_t n = d.size();
-  const double eps = 1e-12 * extent(d);
+  const double eps = constants::kRelativeEpsilon * extent(d);
   std::vector<BezierSegment> segs;
   const std::size_t count = closed ? (n >= 3 ? n : 0) : (n >= 4 ? n - 3 : 0);
   for (std::size_t i = 0; i < count; ++i) {
@@ -267,7 +268,7 @@ Curve Curve::bspline_approximating(std::span<const glm::dvec3> d, bool closed) {
 
 Curve Curve::bezier(std::span<const glm::dvec3> p, bool closed) {
   const std::size_t n = p.size();
-  const double eps = 1e-12 * extent(p);
+  const double eps = constants::kRelativeEpsilon * extent(p);
   const std::size_t count = closed ? n / 3 : (n >= 4 ? (n - 1) / 3 : 0);
   std::vector<BezierSegment> segs;
   std::vector<double> keys;
@@ -326,12 +327,12 @@ glm::dvec3 Curve::tangent(double u) const {
   const auto& b = segments_[static_cast<size_t>(i)];
   const double scale = glm::length(b[3] - b[0]) + glm::length(b[1] - b[0]) + glm::length(b[2] - b[1]);
   const double dl = glm::length(d);
-  if (dl > 1e-12 * scale) return d / dl;
+  if (dl > constants::kRelativeEpsilon * scale) return d / dl;
   // C' vanishes: the direction of travel is that of C'' (towards the inside of the segment).
   // Near x = 0 the curve leaves along C''; near x = 1 it arrives from -C''.
   const glm::dvec3 dd = x < 0.5 ? second_derivative(u) : -second_derivative(u);
   const double ddl = glm::length(dd);
-  if (ddl > 1e-12 * scale) return dd / ddl;
+  if (ddl > constants::kRelativeEpsilon * scale) return dd / ddl;
   const glm::dvec3 chord = b[3] - b[0];
   const double cl = glm::length(chord);
   return cl > 0.0 ? chord / cl : glm::dvec3(0.0, 0.0, -1.0);

@@ -1,5 +1,6 @@
 #include "animation/deform.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <glm/geometric.hpp>
 
@@ -10,7 +11,7 @@
 namespace animation {
 namespace {
 
-double flat_tolerance(double lo, double hi) { return 1e-12 * std::max({1.0, std::abs(lo), std::abs(hi)}); }
+double flat_tolerance(double lo, double hi) { return constants::kRelativeEpsilon * std::max({1.0, std::abs(lo), std::abs(hi)}); }
 
 double binomial(int n, int k) {
   double c = 1.0;

@@ -1,4 +1,5 @@
 #include "animation/ffd2d.h"
+#include "portable/constants.h"
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -36,7 +37,7 @@ Ffd2d::Ffd2d(int m, int n, std::vector<glm::dvec2> points)
     : m_(m), n_(n), points_(std::move(points)), binom_s_(binomials(m)), binom_t_(binomials(n)), binom_s1_(binomials(m - 1)), binom_t1_(binomials(n - 1)) {
   glm::dvec2 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   for (const glm::dvec2& p : points_) lo = glm::min(lo, p), hi = glm::max(hi, p);
-  tolerance_ = std::max(1e-12, 1e-12 * glm::length(hi - lo));
+  tolerance_ = std::max(constants::kRelativeEpsilon, constants::kRelativeEpsilon * glm::length(hi - lo));
   grid_ = 4 * std::max(m_, n_);
   grid_values_.reserve(static_cast<std::size_t>((grid_ + 1) * (grid_ + 1)));
   for (int b = 0; b <= grid_; ++b) {

@@ -1,5 +1,6 @@
 #include "animation/timing.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@
 namespace animation {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using constants::kPi;
 
 // Ramp speed shape r(x) on [0, 1] with r(1) = 1, its derivative and its integral R(x).
 double ramp_integral(Ease e, double x) {

@@ -2,6 +2,7 @@
 
 #include "renderer/portable_math.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -14,7 +15,7 @@ namespace renderer {
 Camera::Camera(const glm::dvec3& position, const glm::dquat& orientation, double fov_y_rad, int width, int height)
     : position_(position), orientation_(glm::normalize(orientation)), width_(std::max(width, 1)),
       height_(std::max(height, 1)) {
-  fov_y_rad = std::clamp(fov_y_rad, 1e-6, 3.14159);
+  fov_y_rad = std::clamp(fov_y_rad, constants::kMinFovYRad, constants::kMaxFovYRad);
   tan_half_y_ = portable::tan(0.5 * fov_y_rad);
   aspect_ = static_cast<double>(width_) / static_cast<double>(height_);
   const glm::dvec3 right = orientation_ * glm::dvec3(1, 0, 0);

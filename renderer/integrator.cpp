@@ -5,6 +5,7 @@
 #include "renderer/sampler.h"
 #include "renderer/shading.h"
 #include "renderer/sky.h"
+#include "portable/constants.h"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -24,7 +25,7 @@
 namespace renderer {
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kPi = constants::kPiF;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Sampler dimensions.

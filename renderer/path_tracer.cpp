@@ -6,6 +6,7 @@
 #include "renderer/shading.h"
 #include "renderer/sky.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
@@ -27,7 +28,7 @@
 namespace renderer {
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kPi = constants::kPiF;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 // Per bounce: sun 0-1, sky 2-3, lobe 4, direction 5-6, roulette 7, emitter point 8-9, emitter choice 10.
 constexpr std::uint32_t kDimsPerBounce = 12;

@@ -5,6 +5,7 @@
 #include "renderer/portable_math.h"
 #include "renderer/sampler.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -22,7 +23,7 @@
 namespace renderer {
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kPi = constants::kPiF;
 
 // The material a mesh names, or the default material for an index out of range.
 const Material& material_of(const SceneDesc& desc, const Mesh& mesh) {

@@ -4,6 +4,7 @@
 #include "scenes/error.h"
 #include "scenes/mesh_builder.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <array>
 #include <cmath>
@@ -27,7 +28,7 @@ constexpr float kPeriod = 36.0f;     // block + street
 constexpr float kHalfBlock = 12.0f;  // pavement half-size
 constexpr float kKerb = 0.18f;       // pavement height
 constexpr float kLotHalf = 9.5f;     // buildings stay inside this
-constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kPi = constants::kPiF;
 
 renderer::Mesh named_mesh(const std::string& name, std::uint32_t material) {
   renderer::Mesh m;

@@ -1,6 +1,7 @@
 #include "scenes/deform_parse.h"
 
 #include "scenes/json_reader.h"
+#include "portable/constants.h"
 
 #include <nlohmann/json.hpp>
 
@@ -12,7 +13,7 @@
 namespace scenes {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
+using constants::kDegToRad;
 
 double finite_number(const nlohmann::json& v, const std::string& file, const std::string& at, const std::string& what) {
   if (!v.is_number()) throw InputError(file, at, "expected " + what + ", got " + json_type_name(v));

@@ -1,6 +1,7 @@
 #include "scenes/gltf_preflight.h"
 
 #include "scenes/error.h"
+#include "portable/constants.h"
 
 #include <nlohmann/json.hpp>
 
@@ -177,7 +178,7 @@ class Checker {
         const std::string at = where + "." + kind;
         if (std::string(kind) == "perspective") {
           const double yfov = *number(*it, "yfov", at, true);
-          if (!(yfov > 0.0 && yfov < 3.14159265358979)) fail(at + ".yfov", "expected a vertical field of view in radians in (0, pi), got " + json(yfov).dump());
+          if (!(yfov > 0.0 && yfov < constants::kPi)) fail(at + ".yfov", "expected a vertical field of view in radians in (0, pi), got " + json(yfov).dump());
           if (!(*number(*it, "znear", at, true) > 0.0)) fail(at + ".znear", "expected a near distance > 0");
           for (const char* key : {"aspectRatio", "zfar"}) {
             const auto v = number(*it, key, at, false);

@@ -56,6 +56,7 @@
 #pragma once
 
 #include "renderer/scene_desc.h"
+#include "portable/constants.h"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -69,7 +70,7 @@ namespace scenes {
 struct ExportCamera {
   glm::dvec3 position{0.0};                    // world space, metres
   glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // camera-to-world (normalised when written)
-  double fov_y_rad = 0.8726646259971648;       // perspective: vertical field of view (50 degrees)
+  double fov_y_rad = constants::kDefaultFovYRad;      // perspective: vertical field of view (50 degrees)
   double aspect = 16.0 / 9.0;                  // width / height
   double ortho_height = 0.0;                   // > 0: orthographic, metres seen bottom to top
   double znear = 0.05;                         // metres, > 0

@@ -1,5 +1,6 @@
 #include "scenes/mesh_builder.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <glm/geometric.hpp>
 
@@ -13,7 +14,7 @@
 namespace scenes {
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kPi = constants::kPiF;
 
 std::uint32_t add_vertex(renderer::Mesh& m, const glm::vec3& p, const glm::vec3& n) {
   m.positions.push_back(p);

@@ -8,6 +8,7 @@
 #include "renderer/error.h"
 #include "scenes/json_reader.h"
 #include "portable/math.h"
+#include "portable/constants.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -35,7 +36,7 @@ void check_key_gap(const JsonObject& o, const std::string& at, const std::vector
   throw InputError(o.file(), at, std::string("expected key_times to increase by at least 1e-06 s (a microsecond), got a step of ") + gap + " s");
 }
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
+using constants::kDegToRad;
 
 
 GltfFile parse_gltf_file(const JsonObject& o, const std::string& key, const std::filesystem::path& base_dir) {
@@ -886,7 +887,7 @@ Shot model_shot(const std::filesystem::path& model, const glm::dvec3& lo, const 
   c.path.type = animation::PathType::kCatmullRom;
   c.path.closed = true;
   for (int k = 0; k < 12; ++k) {
-    const double a = 2.0 * std::numbers::pi * k / 12.0;
+    const double a = 2.0 * constants::kPi * k / 12.0;
     c.path.points.push_back(centre + distance * glm::dvec3(portable::cos(elevation) * portable::sin(a), portable::sin(elevation),
                                                            portable::cos(elevation) * portable::cos(a)));
   }
