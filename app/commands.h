@@ -42,9 +42,6 @@ struct RenderOptions {
   DeviceOptions device{};                        // --portable (or output.portable), --embree-config
 };
 
-// Parses "WxH" (each 1..16384); nullopt when malformed.
-std::optional<std::pair<int, int>> parse_resolution(const std::string& text);
-
 struct PosesOptions {
   std::optional<std::filesystem::path> shot;
   std::string format = "csv";  // csv | json
@@ -130,8 +127,5 @@ int run_compare(const CompareOptions& options);
 int run_poses(const PosesOptions& options);
 int run_checksum(const ChecksumOptions& options);
 int run_verify(const VerifyOptions& options);
-
-// Parses "A-B" or "A" (0 <= A <= B <= 9999999); nullopt when malformed.
-std::optional<std::pair<int, int>> parse_frame_range(const std::string& text);
 
 }  // namespace app

@@ -7,6 +7,7 @@
 #include "app/commands.h"
 #include "app/pose_table.h"
 #include "app/progress.h"
+#include "app/shot_input.h"
 #include "renderer/atomic_file.h"
 #include "renderer/camera.h"
 #include "renderer/contact_sheet.h"
@@ -15,12 +16,9 @@
 #include "renderer/plot.h"
 #include "renderer/ray_scene.h"
 #include "scenes/framing_variant.h"
-#include "scenes/gltf_loader.h"
-#include "scenes/scene_animator.h"
 #include "scenes/shot.h"
 
 #include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -133,134 +131,130 @@ void print_table(const std::vector<VariantResult>& results) {
   }
 }
 
-}  // namespace
-
-int run_compare(const CompareOptions& opt) {
-  embree_device_config(0, opt.device);  // a bad --embree-config is an input error before anything loads
-  const bool model = opt.shot && scenes::is_gltf_file(*opt.shot);
-  std::optional<renderer::SceneDesc> loaded;
-  scenes::SceneAnimator animator;
-  scenes::Shot shot;
-  if (model) {
-    // A model file: the same once-around flight `render MODEL` makes.
-    scenes::GltfScene g = scenes::load_gltf(*opt.shot);
-    for (const std::string& w : g.warnings) std::fprintf(stderr, "flythrough: warning: %s: %s\n", opt.shot->c_str(), w.c_str());
-    shot = scenes::model_shot(*opt.shot, g.bounds_min, g.bounds_max);
-    animator = scenes::SceneAnimator(g.desc, g.motion, g.cameras);
-    animator.mark_dynamic(g.desc);
-    loaded = std::move(g.desc);
-  } else {
-    shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
-  }
-  // The variants are checked before the scene is loaded, unless the camera comes from the scene.
-  auto load = [&] {
-    std::vector<scenes::GltfCamera> cameras;
-    std::vector<std::string> warnings;
-    loaded = scenes::load_scene(shot.scene, &cameras, &warnings, &animator);
-    if (!shot.deform.empty()) {
-      for (const std::string& w : animator.set_deformers(shot.deform, *loaded, shot.source)) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-    }
-    for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-    scenes::use_scene_camera(shot, cameras, &animator);
-  };
-  if (!model && shot.scene.use_camera) load();
-  if (opt.frames) shot.output.frames = opt.frames;
-  std::vector<scenes::FramingVariant> variants = scenes::parse_framing_list(opt.framing, shot);
-  if (!loaded) load();
-  loaded->motion_steps = shot.geometry_steps();
-  const renderer::SceneDesc& desc = *loaded;
-  const bool need_centre = std::any_of(variants.begin(), variants.end(), [](const auto& v) { return v.needs_scene_centre; });
-  if (need_centre) {
-    const glm::dvec3 centre = scenes::scene_centre(desc);
+// The shot and its framing variants, checked before the scene loads (unless the camera comes
+// from the scene), with the variants that aim at the scene's centre aimed.
+std::vector<scenes::FramingVariant> read_variants(const CompareOptions& opt, ShotInput& in) {
+  apply_scene_camera(in);
+  if (opt.frames) in.shot.output.frames = opt.frames;
+  std::vector<scenes::FramingVariant> variants = scenes::parse_framing_list(opt.framing, in.shot);
+  load_scene(in);
+  in.desc->motion_steps = in.shot.geometry_steps();
+  if (std::any_of(variants.begin(), variants.end(), [](const auto& v) { return v.needs_scene_centre; })) {
+    const glm::dvec3 centre = scenes::scene_centre(*in.desc);
     for (scenes::FramingVariant& v : variants) {
       if (v.needs_scene_centre) v.look.target = centre;
     }
   }
-  const fs::path dir = opt.out_dir ? *opt.out_dir : shot.output.dir / "compare";
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw renderer::Error(dir.string() + ": cannot create output directory: " + ec.message());
+  return variants;
+}
 
-  std::optional<tbb::global_control> thread_limit;
-  if (opt.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(opt.threads));
-
-  // Metrics and poses per variant (cheap), before the rendering.
-  const int first = shot.first_frame(), last = shot.last_frame();
+// Metrics and poses per variant (cheap, before any rendering); rigs receives each variant's rig.
+std::vector<VariantResult> analyse_variants(const std::vector<scenes::FramingVariant>& variants, const scenes::Shot& shot,
+                                            const fs::path& dir, std::vector<animation::CameraRig>& rigs) {
   const double h = 1.0 / (animation::kMetricSamplesPerFrame * shot.output.fps);
   std::vector<VariantResult> results;
-  std::vector<animation::CameraRig> rigs;
   rigs.reserve(variants.size());
   for (const scenes::FramingVariant& v : variants) {
     animation::RigSpec spec = shot.camera;
     v.apply(spec);
     rigs.emplace_back(spec);
     VariantResult r{v, "poses_" + scenes::variant_file_stem(v.name) + ".csv", {}};
-    const auto samples = animation::sample_framing(rigs.back(), shot.frame_time(first), shot.frame_time(last), h);
+    const auto samples = animation::sample_framing(rigs.back(), shot.frame_time(shot.first_frame()), shot.frame_time(shot.last_frame()), h);
     r.analysis = animation::analyse_framing(
         samples, {.spacing = h, .samples_per_frame = animation::kMetricSamplesPerFrame, .image_height = shot.output.height});
     write_poses(dir / r.poses_file, rigs.back(), shot);
     results.push_back(std::move(r));
   }
+  return results;
+}
 
-  // Contact sheet: one row per variant, `samples` evenly spaced frames.
-  const int frame_count = last - first + 1;
+// The contact sheet's layout: `samples` evenly spaced frames of the shot's range as columns.
+struct SheetLayout {
+  std::vector<int> frames;
+  std::vector<std::string> names;  // row labels: the variants' names
+  int cell_w = 0, cell_h = 0, label_w = 0;
+};
+
+SheetLayout sheet_layout(const CompareOptions& opt, const scenes::Shot& shot, const std::vector<scenes::FramingVariant>& variants) {
+  SheetLayout l;
+  for (const auto& v : variants) l.names.push_back(v.name);
+  l.label_w = renderer::LabelledGrid::label_width_for(l.names);
+  const int first = shot.first_frame(), frame_count = shot.last_frame() - first + 1;
   const int columns = std::min(opt.samples, frame_count);
-  std::vector<int> sheet_frames;
   for (int i = 0; i < columns; ++i) {
-    sheet_frames.push_back(first + (columns == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(i) * (frame_count - 1) / (columns - 1)))));
+    l.frames.push_back(first + (columns == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(i) * (frame_count - 1) / (columns - 1)))));
   }
-  const int cell_w = opt.cell_width;
-  const int cell_h = std::max(1, static_cast<int>(std::lround(static_cast<double>(cell_w) * shot.output.height / shot.output.width)));
-  std::vector<std::string> names;
-  for (const auto& v : variants) names.push_back(v.name);
-  const int label_w = renderer::LabelledGrid::label_width_for(names);
-  renderer::LabelledGrid grid(static_cast<int>(variants.size()), columns, cell_w, cell_h, label_w);
-  for (std::size_t r = 0; r < variants.size(); ++r) grid.set_row_label(static_cast<int>(r), variants[r].name);
+  l.cell_w = opt.cell_width;
+  l.cell_h = std::max(1, static_cast<int>(std::lround(static_cast<double>(l.cell_w) * shot.output.height / shot.output.width)));
+  return l;
+}
+
+// Renders every cell of `grid` (one row per variant, sized by `l`) and sets its labels.
+void render_sheet(const CompareOptions& opt, ShotInput& in, const std::vector<animation::CameraRig>& rigs, const SheetLayout& l,
+                  renderer::LabelledGrid& grid) {
+  const scenes::Shot& shot = in.shot;
+  const int rows = static_cast<int>(l.names.size()), columns = static_cast<int>(l.frames.size());
+  for (int r = 0; r < rows; ++r) grid.set_row_label(r, l.names[static_cast<std::size_t>(r)]);
   for (int c = 0; c < columns; ++c) {
+    const int f = l.frames[static_cast<std::size_t>(c)];
     char label[64];
-    std::snprintf(label, sizeof label, "t=%.2f s (#%d)", shot.frame_time(sheet_frames[static_cast<std::size_t>(c)]),
-                  sheet_frames[static_cast<std::size_t>(c)]);
+    std::snprintf(label, sizeof label, "t=%.2f s (#%d)", shot.frame_time(f), f);
     grid.set_column_label(c, label);
   }
-  renderer::RayScene scene(desc, embree_device_config(opt.threads, effective_device(opt.device, shot.output.portable)));
-  const renderer::Integrator integrator = opt.integrator == "path"     ? renderer::Integrator::kPath
-                                          : opt.integrator == "direct" ? renderer::Integrator::kDirect
-                                                                       : renderer::Integrator::kPreview;
-  const int cells = static_cast<int>(variants.size()) * columns;
-  Progress progress(cells, opt.quiet, "cell");
+  renderer::RayScene scene(*in.desc, embree_device_config(opt.threads, effective_device(opt.device, shot.output.portable)));
+  const renderer::Integrator integrator = integrator_named(opt.integrator, "--integrator");
+  Progress progress(rows * columns, opt.quiet, "cell");
   std::uint64_t samples = 0;
   int done = 0;
-  for (std::size_t r = 0; r < variants.size(); ++r) {
+  for (int r = 0; r < rows; ++r) {
+    const animation::CameraRig& rig = rigs[static_cast<std::size_t>(r)];
     for (int c = 0; c < columns; ++c) {
-      const int f = sheet_frames[static_cast<std::size_t>(c)];
-      if (animator.animated()) animator.apply(shot.frame_time(f), scene, shot.step_times(f));  // the scene at the cell's time
-      const animation::Pose pose = rigs[r].pose(shot.frame_time(f));
-      const renderer::Camera camera = scenes::pose_camera(pose, cell_w, cell_h);
+      const int f = l.frames[static_cast<std::size_t>(c)];
+      if (in.animator.animated()) in.animator.apply(shot.frame_time(f), scene, shot.step_times(f));  // the scene at the cell's time
+      const renderer::Camera camera = scenes::pose_camera(rig.pose(shot.frame_time(f)), l.cell_w, l.cell_h);
       renderer::RenderSettings settings{.integrator = integrator, .spp = opt.spp, .frame = static_cast<std::uint32_t>(f), .max_bounces = shot.output.max_bounces};
-      settings.camera_at = scenes::shutter_camera(shot, rigs[r], f, cell_w, cell_h);
-      const renderer::Image image = renderer::render_frame(scene, camera, settings);
-      grid.set_cell(static_cast<int>(r), c, image);
-      samples += static_cast<std::uint64_t>(cell_w) * static_cast<std::uint64_t>(cell_h) * static_cast<std::uint64_t>(opt.spp);
+      settings.camera_at = scenes::shutter_camera(shot, rig, f, l.cell_w, l.cell_h);
+      grid.set_cell(r, c, renderer::render_frame(scene, camera, settings));
+      samples += static_cast<std::uint64_t>(l.cell_w) * static_cast<std::uint64_t>(l.cell_h) * static_cast<std::uint64_t>(opt.spp);
       progress.update(++done, f, samples);
     }
   }
   progress.finish();
-  grid.write(dir / "contact_sheet.png");
-  grid.write(dir / "contact_sheet.exr");
+}
 
-  // Plot: view angular speed and roll over time, one line per variant.
+// Plot: view angular speed and roll over time, one line per variant.
+void write_speed_plot(const fs::path& path, const std::vector<VariantResult>& results) {
   renderer::PlotPanel speed{"View angular speed", "deg/s", {}}, roll{"Roll against world up (positive: banked right)", "deg", {}};
   for (const VariantResult& r : results) {
     speed.series.push_back({r.variant.name, r.analysis.time, r.analysis.view_speed_deg_s});
     roll.series.push_back(roll_series(r.variant.name, r.analysis.time, r.analysis.roll_deg));
   }
-  renderer::write_plot(dir / "plot.png", {speed, roll});
+  renderer::write_plot(path, {speed, roll});
+}
 
-  // Metrics.
-  write_text(dir / "metrics.csv", metrics_csv(results));
+nlohmann::json variant_json(const VariantResult& r) {
+  const animation::FramingMetrics& m = r.analysis.metrics;
+  return {{"variant", r.variant.name},
+          {"poses", r.poses_file},
+          {"mean_ang_speed_deg_s", m.mean_ang_speed_deg_s},
+          {"max_ang_speed_deg_s", m.max_ang_speed_deg_s},
+          {"max_ang_accel_deg_s2", m.max_ang_accel_deg_s2},
+          {"rms_jerk_deg_s3", m.rms_jerk_deg_s3},
+          {"mean_roll_deg", m.mean_roll_deg},
+          {"max_roll_deg", m.max_roll_deg},
+          {"flips", m.flips},
+          {"max_target_offset_px", m.max_target_offset_px ? finite_or_null(*m.max_target_offset_px) : nlohmann::json(nullptr)},
+          {"mean_travel_angle_deg", m.mean_travel_angle_deg},
+          {"max_travel_angle_deg", m.max_travel_angle_deg},
+          {"mean_rot_speed_deg_s", m.mean_rot_speed_deg_s},
+          {"max_rot_speed_deg_s", m.max_rot_speed_deg_s}};
+}
+
+nlohmann::json metrics_json(const CompareOptions& opt, const scenes::Shot& shot, const SheetLayout& l,
+                            const renderer::LabelledGrid& grid, const std::vector<VariantResult>& results) {
   nlohmann::json j;
   j["shot"] = shot.source;
-  j["frames"] = {first, last};
+  j["frames"] = {shot.first_frame(), shot.last_frame()};
   j["fps"] = shot.output.fps;
   j["sample_rate_hz"] = animation::kMetricSamplesPerFrame * shot.output.fps;
   j["image_height_px"] = shot.output.height;
@@ -268,41 +262,51 @@ int run_compare(const CompareOptions& opt) {
                         {"exr", "contact_sheet.exr"},
                         {"width", grid.width()},
                         {"height", grid.height()},
-                        {"rows", variants.size()},
-                        {"columns", columns},
-                        {"cell", {cell_w, cell_h}},
-                        {"label_width", label_w},
+                        {"rows", results.size()},
+                        {"columns", l.frames.size()},
+                        {"cell", {l.cell_w, l.cell_h}},
+                        {"label_width", l.label_w},
                         {"header_height", renderer::LabelledGrid::kHeaderHeight},
                         {"gutter", renderer::LabelledGrid::kGutter},
-                        {"frames", sheet_frames},
+                        {"frames", l.frames},
                         {"integrator", opt.integrator},
                         {"spp", opt.spp}};
   j["plot"] = "plot.png";
   nlohmann::json list = nlohmann::json::array();
-  for (const VariantResult& r : results) {
-    const animation::FramingMetrics& m = r.analysis.metrics;
-    list.push_back({{"variant", r.variant.name},
-                    {"poses", r.poses_file},
-                    {"mean_ang_speed_deg_s", m.mean_ang_speed_deg_s},
-                    {"max_ang_speed_deg_s", m.max_ang_speed_deg_s},
-                    {"max_ang_accel_deg_s2", m.max_ang_accel_deg_s2},
-                    {"rms_jerk_deg_s3", m.rms_jerk_deg_s3},
-                    {"mean_roll_deg", m.mean_roll_deg},
-                    {"max_roll_deg", m.max_roll_deg},
-                    {"flips", m.flips},
-                    {"max_target_offset_px", m.max_target_offset_px ? finite_or_null(*m.max_target_offset_px) : nlohmann::json(nullptr)},
-                    {"mean_travel_angle_deg", m.mean_travel_angle_deg},
-                    {"max_travel_angle_deg", m.max_travel_angle_deg},
-                    {"mean_rot_speed_deg_s", m.mean_rot_speed_deg_s},
-                    {"max_rot_speed_deg_s", m.max_rot_speed_deg_s}});
-  }
+  for (const VariantResult& r : results) list.push_back(variant_json(r));
   j["variants"] = list;
-  write_text(dir / "metrics.json", j.dump(2) + "\n");
+  return j;
+}
+
+}  // namespace
+
+int run_compare(const CompareOptions& opt) {
+  embree_device_config(0, opt.device);  // a bad --embree-config is an input error before anything loads
+  ShotInput in = read_shot_input(opt.shot);
+  const std::vector<scenes::FramingVariant> variants = read_variants(opt, in);
+  const scenes::Shot& shot = in.shot;
+  const fs::path dir = opt.out_dir ? *opt.out_dir : shot.output.dir / "compare";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw renderer::Error(dir.string() + ": cannot create output directory: " + ec.message());
+  const ThreadLimit thread_limit(opt.threads);
+
+  std::vector<animation::CameraRig> rigs;
+  const std::vector<VariantResult> results = analyse_variants(variants, shot, dir, rigs);
+  const SheetLayout layout = sheet_layout(opt, shot, variants);
+  renderer::LabelledGrid grid(static_cast<int>(variants.size()), static_cast<int>(layout.frames.size()), layout.cell_w,
+                              layout.cell_h, layout.label_w);
+  render_sheet(opt, in, rigs, layout, grid);
+  grid.write(dir / "contact_sheet.png");
+  grid.write(dir / "contact_sheet.exr");
+  write_speed_plot(dir / "plot.png", results);
+  write_text(dir / "metrics.csv", metrics_csv(results));
+  write_text(dir / "metrics.json", metrics_json(opt, shot, layout, grid, results).dump(2) + "\n");
 
   print_table(results);
   std::printf("flythrough: compared %zu framings over frames %d-%d; wrote %s (contact_sheet.png/.exr, metrics.csv/.json, "
               "plot.png, poses_*.csv)\n",
-              variants.size(), first, last, dir.string().c_str());
+              variants.size(), shot.first_frame(), shot.last_frame(), dir.string().c_str());
   return kExitOk;
 }
 

@@ -20,6 +20,11 @@
 namespace {
 
 // --portable and --embree-config, alike for render, verify and compare (app/device_config.h).
+// --threads N for every command that renders: 0 (all hardware threads) up to 4096.
+void add_threads_option(CLI::App* command, int& threads) {
+  command->add_option("--threads", threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
+}
+
 void add_device_options(CLI::App* command, app::DeviceOptions& d) {
   command->add_flag("--portable", d.portable,
                     "Portable checksums: Embree's kernels pinned to SSE2, so frames are the same bits on every x86-64 CPU "
@@ -116,7 +121,7 @@ void add_render_options(CLI::App* r, RenderTexts& t) {
                 "omitted: the built-in default fly-through")
       ->check(CLI::ExistingFile);
   r->add_option("--frames", t.frames, "Frame range A-B (inclusive) or a single frame A; default: the shot's frames");
-  r->add_option("--threads", t.o.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
+  add_threads_option(r, t.o.threads);
   r->add_option("--out", t.out, "Output directory (overrides the shot's output.dir)");
   r->add_flag("--quiet,-q", t.o.quiet, "No progress or summary on stderr (the written paths still go to stdout)");
   r->add_flag("!--no-contact-sheet", t.o.contact_sheet, "Do not write contact_sheet.png (by default up to 12 evenly spaced frames of the range)");
@@ -189,7 +194,7 @@ void add_verify_options(CLI::App* v, VerifyTexts& t) {
   v->add_flag("--files", o.files, "Compare the frame files with the manifest instead of rendering (mismatches are rendered to measure them)");
   v->add_option("--shot", t.shot, "Shot file to render instead of the manifest's render.shot")->check(CLI::ExistingFile);
   v->add_option("--diff-dir", t.diff_dir, "Where difference images go (default: MANIFEST_DIR/verify-diff)");
-  v->add_option("--threads", o.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
+  add_threads_option(v, o.threads);
   v->add_flag("--quiet,-q", o.quiet, "No progress or summary on stderr");
   v->add_option("--against", t.against, "Check the frames in DIR (named as in the manifest) instead of rendering: e.g. a CI render against a golden manifest");
   v->add_option("--max-abs-diff", o.tolerance.max_abs_diff, "Tolerance: a frame passes (WITHIN) when no value differs by more than X")
@@ -260,7 +265,7 @@ Command add_compare(CLI::App& cli) {
   cmp->add_option("--integrator", o.integrator, "Integrator of the cells: preview (default), direct or path")
       ->check(CLI::IsMember({"preview", "direct", "path"}));
   cmp->add_option("--spp", o.spp, "Camera samples per pixel of the cells (default 4)")->check(CLI::Range(1, 65536));
-  cmp->add_option("--threads", o.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
+  add_threads_option(cmp, o.threads);
   cmp->add_flag("--quiet,-q", o.quiet, "No progress on stderr");
   add_device_options(cmp, o.device);
   return {cmp, [t] {
@@ -287,7 +292,7 @@ Command add_morph(CLI::App& cli) {
   m->add_option("--name", o.name, "Frame file name with one run of '#' (default morph.####.exr)");
   m->add_option("--ease", o.ease, "Schedule of t over the frames, for the lattice and the colours: linear (default) or sine")
       ->check(CLI::IsMember({"linear", "sine"}));
-  m->add_option("--threads", o.threads, "Worker threads; 0 (default) uses every hardware thread")->check(CLI::Range(0, 4096));
+  add_threads_option(m, o.threads);
   m->add_flag("!--no-contact-sheet", o.contact_sheet, "Do not write contact_sheet.png (up to 6 frames per row)");
   m->add_flag("--quiet,-q", o.quiet, "No progress or summary on stderr (the written paths still go to stdout)");
   return {m, [t] {

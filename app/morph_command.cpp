@@ -3,16 +3,16 @@
 #include "animation/image_morph.h"
 #include "app/commands.h"
 #include "app/progress.h"
+#include "app/shot_input.h"
+#include "portable/math.h"
 #include "renderer/atomic_file.h"
 #include "renderer/contact_sheet.h"
 #include "renderer/error.h"
 #include "scenes/error.h"
 #include "scenes/morph_lattice.h"
 #include "scenes/shot.h"
-#include "portable/math.h"
 
 #include <OpenImageIO/imageio.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -167,8 +167,7 @@ int run_morph(const MorphOptions& opt) {
   const animation::ImageView va{a.width, a.height, ch, pa}, vb{b.width, b.height, ch, pb};
   const animation::ImageMorph morph(lattices.start, lattices.end);
 
-  std::optional<tbb::global_control> thread_limit;
-  if (opt.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(opt.threads));
+  const ThreadLimit thread_limit(opt.threads);
   std::error_code ec;
   fs::create_directories(opt.out_dir, ec);
   if (ec) throw renderer::Error(opt.out_dir.string() + ": cannot create directory: " + ec.message());

@@ -7,12 +7,12 @@
 #include "app/progress.h"
 #include "app/render_job.h"
 #include "app/sequence.h"
+#include "app/shot_input.h"
 #include "renderer/contact_sheet.h"
 #include "renderer/error.h"
 #include "renderer/exr_writer.h"
 #include "renderer/frame_checksum.h"
 
-#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -256,14 +256,11 @@ int run_render(const RenderOptions& opt) {
   const std::optional<Manifest> previous = claim_manifest(out.dir, header, opt.overwrite);
   FrameLog log(opt.log_json);
 
-  std::optional<tbb::global_control> thread_limit;
-  if (opt.threads > 0) {
-    thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(opt.threads));
-  }
+  const ThreadLimit thread_limit(opt.threads);
   install_interrupt_handlers();
   // The output worker's compression spreads over OpenEXR's own pool, so it keeps up with
   // renders on many cores.
-  renderer::set_exr_threads(opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency()));
+  renderer::set_exr_threads(thread_limit.threads());
   FrameRenderer renderer(job, opt.threads, opt.tile_size);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!opt.quiet) {

@@ -1,6 +1,7 @@
 #include "app/render_job.h"
 
 #include "app/shot_hash.h"
+#include "app/shot_input.h"
 #include "renderer/exr_writer.h"
 #include "scenes/error.h"
 #include "scenes/gltf_loader.h"
@@ -14,12 +15,6 @@
 
 namespace app {
 namespace {
-
-renderer::Integrator integrator_of(const std::string& name) {
-  return name == "preview" ? renderer::Integrator::kPreview
-         : name == "path"  ? renderer::Integrator::kPath
-                           : renderer::Integrator::kDirect;
-}
 
 // What one frame holds in memory at the worst moment, roughly: the film of the frame being
 // rendered and, for each of the two frames in the output queue, its image and EXR channels.
@@ -46,27 +41,9 @@ void check_frame_memory(const scenes::Shot& shot) {
 
 RenderJob prepare_job(const RenderOptions& opt) {
   embree_device_config(0, opt.device);  // a bad --embree-config is an input error before anything loads
-  RenderJob job;
-  job.source = opt.shot;
-  scenes::Shot& shot = job.shot;
-  std::vector<scenes::GltfCamera> cameras;
-  if (opt.shot && scenes::is_gltf_file(*opt.shot)) {
-    // Just show me my model: load it once, frame it from its bounds.
-    scenes::GltfScene g = scenes::load_gltf(*opt.shot);
-    for (const std::string& w : g.warnings) std::fprintf(stderr, "flythrough: warning: %s: %s\n", opt.shot->c_str(), w.c_str());
-    shot = scenes::model_shot(*opt.shot, g.bounds_min, g.bounds_max);
-    job.animator = scenes::SceneAnimator(g.desc, g.motion, g.cameras);
-    job.animator.mark_dynamic(g.desc);
-    job.desc = std::move(g.desc);
-  } else {
-    shot = opt.shot ? scenes::load_shot(*opt.shot) : scenes::default_shot();
-    std::vector<std::string> warnings;
-    job.desc = scenes::load_scene(shot.scene, &cameras, &warnings, &job.animator);
-    if (!shot.deform.empty()) {
-      for (const std::string& w : job.animator.set_deformers(shot.deform, job.desc, shot.source)) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-    }
-    for (const std::string& w : warnings) std::fprintf(stderr, "flythrough: warning: %s\n", w.c_str());
-  }
+  ShotInput in = read_shot_input(opt.shot);
+  load_scene(in);
+  scenes::Shot& shot = in.shot;
   if (opt.out_dir) shot.output.dir = *opt.out_dir;
   if (opt.frames) shot.output.frames = opt.frames;
   if (opt.resolution) std::tie(shot.output.width, shot.output.height) = *opt.resolution;
@@ -77,26 +54,25 @@ RenderJob prepare_job(const RenderOptions& opt) {
     if (!scenes::parse_aov_names(*opt.aovs, shot.output.aovs, error)) throw scenes::InputError("--aovs", "", error);
   }
   if (opt.integrator) {
-    if (*opt.integrator != "direct" && *opt.integrator != "preview" && *opt.integrator != "path") {
-      throw scenes::InputError("--integrator", "", "unknown integrator \"" + *opt.integrator + "\"; expected \"preview\", \"direct\" or \"path\"");
-    }
+    integrator_named(*opt.integrator, "--integrator");  // checks the name
     shot.output.integrator = *opt.integrator;
   }
-  job.device = effective_device(opt.device, shot.output.portable);
-  shot.output.portable = job.device.portable;
-  // After the fps override: an animated glTF camera is sampled at the frame times.
-  if (!(opt.shot && scenes::is_gltf_file(*opt.shot))) scenes::use_scene_camera(shot, cameras, &job.animator);
-  job.desc.motion_steps = shot.geometry_steps();
+  const DeviceOptions device = effective_device(opt.device, shot.output.portable);
+  shot.output.portable = device.portable;
+  apply_scene_camera(in);  // after the fps override: an animated glTF camera is sampled at the frame times
   scenes::check_frame_budget(shot);  // again: --fps and --frames may have changed it
   check_frame_memory(shot);
-  job.hash = shot_hash(job.source, shot);
+  RenderJob job{.source = in.source, .shot = std::move(in.shot), .desc = std::move(*in.desc), .animator = std::move(in.animator),
+                .hash = {}, .device = device};
+  job.desc.motion_steps = job.shot.geometry_steps();
+  job.hash = shot_hash(job.source, job.shot);
   return job;
 }
 
 FrameRenderer::FrameRenderer(RenderJob& job, int threads, int tile_size)
     : job_(job), scene_(std::move(job.desc), embree_device_config(threads, job.device)), rig_(job.shot.camera) {
   const scenes::OutputSpec& out = job.shot.output;
-  settings_.integrator = integrator_of(out.integrator);
+  settings_.integrator = integrator_named(out.integrator, job.shot.source, "/output/integrator");
   settings_.spp = out.spp;
   settings_.max_bounces = out.max_bounces;
   settings_.tile_size = tile_size;

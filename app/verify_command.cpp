@@ -6,6 +6,7 @@
 #include "app/manifest.h"
 #include "app/progress.h"
 #include "app/render_job.h"
+#include "app/shot_input.h"
 #include "renderer/atomic_file.h"
 #include "renderer/error.h"
 #include "renderer/frame_checksum.h"
@@ -13,7 +14,6 @@
 #include "scenes/shot.h"
 
 #include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -351,8 +351,7 @@ int run_verify(const VerifyOptions& opt) {
   embree_device_config(0, opt.device);  // a bad --embree-config is an input error before any frame
   if (opt.against && !fs::is_directory(*opt.against)) throw scenes::InputError("--against", "", "expected a directory of frames: " + opt.against->string());
   const fs::path dir = opt.manifest.has_parent_path() ? opt.manifest.parent_path() : fs::path(".");
-  std::optional<tbb::global_control> thread_limit;
-  if (opt.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(opt.threads));
+  const ThreadLimit thread_limit(opt.threads);
   std::FILE* log = open_log(opt.log_json);
   std::FILE* report = log == stdout ? stderr : stdout;
   const bool renders = !opt.files && !opt.against;

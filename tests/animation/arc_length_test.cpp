@@ -1,4 +1,5 @@
 #include "animation/arc_length.h"
+#include "tests/test_math.h"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -43,14 +44,7 @@ long double reference_length(const Curve& c, double u0, double u1, int per_unit 
 }
 
 std::vector<glm::dvec3> uneven_points(std::mt19937_64& rng, int n) {
-  std::uniform_real_distribution<double> step(0.5, 20.0), coord(-1.0, 1.0);
-  std::vector<glm::dvec3> p;
-  glm::dvec3 at(0.0);
-  for (int i = 0; i < n; ++i) {
-    p.push_back(at);
-    at += glm::normalize(glm::dvec3(coord(rng), 0.5 * coord(rng), coord(rng)) + glm::dvec3(1e-3)) * step(rng);
-  }
-  return p;
+  return test_support::random_walk(rng, n, {.step_min = 0.5, .step_max = 20.0, .y_scale = 0.5, .bias = 1e-3});
 }
 
 struct Named {

@@ -1,4 +1,5 @@
 #include "animation/curve.h"
+#include "tests/test_math.h"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -11,17 +12,10 @@
 namespace animation {
 namespace {
 
-constexpr double kTight = 1e-12;
+using test_support::kTight;
 
 std::vector<glm::dvec3> random_points(std::mt19937_64& rng, int n) {
-  std::uniform_real_distribution<double> step(0.2, 12.0), coord(-1.0, 1.0);
-  std::vector<glm::dvec3> p;
-  glm::dvec3 at(0.0);
-  for (int i = 0; i < n; ++i) {
-    p.push_back(at);
-    at += glm::normalize(glm::dvec3(coord(rng), coord(rng), coord(rng)) + glm::dvec3(0.1)) * step(rng);
-  }
-  return p;
+  return test_support::random_walk(rng, n, {.step_min = 0.2, .step_max = 12.0, .y_scale = 1.0, .bias = 0.1});
 }
 
 // A NaN parameter (from a degenerate timing) evaluates at the start instead of indexing outside
@@ -127,14 +121,7 @@ namespace {
 
 std::vector<glm::dvec3> uneven_points(std::uint64_t seed, int n) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> step(0.3, 15.0), coord(-1.0, 1.0);
-  std::vector<glm::dvec3> p;
-  glm::dvec3 at(0.0);
-  for (int i = 0; i < n; ++i) {
-    p.push_back(at);
-    at += glm::normalize(glm::dvec3(coord(rng), 0.4 * coord(rng), coord(rng)) + glm::dvec3(1e-3)) * step(rng);
-  }
-  return p;
+  return test_support::random_walk(rng, n, {.step_min = 0.3, .step_max = 15.0, .y_scale = 0.4, .bias = 1e-3});
 }
 
 TEST(KochanekBartels, ZeroTcbIsUniformCatmullRom) {

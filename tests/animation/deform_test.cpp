@@ -1,4 +1,5 @@
 #include "animation/deform.h"
+#include "tests/test_math.h"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -11,7 +12,7 @@
 namespace animation {
 namespace {
 
-constexpr double kTight = 1e-12;
+using test_support::kTight;
 constexpr double kPi = std::numbers::pi;
 
 void expect_near(const glm::dvec3& a, const glm::dvec3& b, double tol, const char* what = "") {

@@ -1,4 +1,5 @@
 #include "animation/ffd2d.h"
+#include "tests/test_math.h"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -11,7 +12,7 @@
 namespace animation {
 namespace {
 
-constexpr double kTight = 1e-12;
+using test_support::kTight;
 
 // A curved but not folded lattice over [0, w] x [0, h]: every control point moved by up to
 // `amount` of a cell in a seeded random direction.

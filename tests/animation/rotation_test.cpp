@@ -1,4 +1,5 @@
 #include "animation/rotation.h"
+#include "tests/test_math.h"
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -9,7 +10,7 @@
 namespace animation {
 namespace {
 
-constexpr double kTight = 1e-12;
+using test_support::kTight;
 
 void expect_orthonormal(const glm::dquat& q) {
   const glm::dvec3 x = q * glm::dvec3(1, 0, 0), y = q * glm::dvec3(0, 1, 0), z = q * glm::dvec3(0, 0, 1);

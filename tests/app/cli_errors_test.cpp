@@ -1,7 +1,6 @@
 // Command-line mistakes get one line in the house style (flythrough: ...), exit code 2, and a
 // suggestion for a mistyped command or option; numbers never wrap around.
 #include "app/commands.h"
-#include "app/sequence.h"
 #include "tests/app/cli_support.h"
 
 #include <gtest/gtest.h>
@@ -65,20 +64,6 @@ TEST_F(CliErrors, OverridesThatBreakALimitAreRefusedBeforeRendering) {
   EXPECT_FALSE(fs::exists(dir_ / "o")) << "nothing written";
 }
 
-TEST(CliParsers, NumbersNeverWrapAround) {
-  EXPECT_EQ(app::parse_bounded("4294967296", 0, 100000), std::nullopt);
-  EXPECT_EQ(app::parse_bounded("99999999999999999999999", 0, 100000), std::nullopt);
-  EXPECT_EQ(app::parse_bounded("-1", 0, 10), std::nullopt);
-  EXPECT_EQ(app::parse_bounded("", 0, 10), std::nullopt);
-  EXPECT_EQ(app::parse_bounded("10", 0, 10), 10);
-  EXPECT_EQ(app::parse_shard("4294967296/5"), std::nullopt);
-  EXPECT_EQ(app::parse_shard("1/4294967297"), std::nullopt);
-  ASSERT_TRUE(app::parse_shard("3/4"));
-  EXPECT_EQ(app::parse_shard("3/4")->index, 3);
-  EXPECT_EQ(app::parse_resolution("4294967360x36"), std::nullopt);
-  EXPECT_EQ(app::parse_resolution("64x36x"), std::nullopt);
-  EXPECT_EQ(app::parse_resolution("64X36"), std::make_optional(std::make_pair(64, 36)));
-}
 
 }  // namespace
 

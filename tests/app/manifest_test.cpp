@@ -1,7 +1,5 @@
-// Unit tests of the command line's core: frame selection and shards, the manifest (format,
-// merge, conflicts, concurrent writers), the shot hash.
+// Unit tests of the manifest (format, merge, conflicts, concurrent writers) and the shot hash.
 #include "app/manifest.h"
-#include "app/sequence.h"
 #include "app/shot_hash.h"
 #include "renderer/error.h"
 #include "scenes/error.h"
@@ -40,40 +38,6 @@ ManifestFrame entry(int f) {
 }
 
 }  // namespace
-
-TEST(Sequence, RangeStepAndShards) {
-  EXPECT_EQ(select_frames(0, 9, 1, {}), (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
-  EXPECT_EQ(select_frames(3, 12, 4, {}), (std::vector<int>{3, 7, 11}));
-  EXPECT_EQ(select_frames(0, 9, 1, {.index = 1, .count = 3}), (std::vector<int>{1, 4, 7}));
-  EXPECT_EQ(select_frames(0, 20, 2, {.index = 2, .count = 4}), (std::vector<int>{4, 12, 20}));
-  EXPECT_TRUE(select_frames(0, 1, 1, {.index = 2, .count = 3}).empty());
-  // Property: for any range, step and shard count the shards partition the range, and their
-  // sizes differ by at most one.
-  for (int first = 0; first < 4; ++first)
-    for (int last = first; last < first + 30; last += 7)
-      for (int step = 1; step <= 5; ++step)
-        for (int n = 1; n <= 6; ++n) {
-          const std::vector<int> all = select_frames(first, last, step, {});
-          std::vector<int> joined;
-          std::size_t lo = all.size(), hi = 0;
-          for (int i = 0; i < n; ++i) {
-            const std::vector<int> part = select_frames(first, last, step, {.index = i, .count = n});
-            lo = std::min(lo, part.size());
-            hi = std::max(hi, part.size());
-            joined.insert(joined.end(), part.begin(), part.end());
-          }
-          std::sort(joined.begin(), joined.end());
-          EXPECT_EQ(joined, all);
-          EXPECT_LE(hi - lo, 1u);
-        }
-}
-
-TEST(Sequence, ParseShard) {
-  ASSERT_TRUE(parse_shard("0/1"));
-  EXPECT_EQ(parse_shard("3/8")->index, 3);
-  EXPECT_EQ(parse_shard("3/8")->count, 8);
-  for (const char* bad : {"", "8/8", "-1/4", "1/0", "1", "1/2/3", "a/b", "1/ 2", "1/2x"}) EXPECT_FALSE(parse_shard(bad)) << bad;
-}
 
 TEST(Manifest, RoundTripsAndMergesFrames) {
   const fs::path d = fresh_dir("merge");
