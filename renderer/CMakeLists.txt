@@ -5,6 +5,8 @@ add_library(flythrough_renderer
   camera.cpp
   sky.cpp
   integrator.cpp
+  direct_integrator.cpp
+  pattern.cpp
   exr_writer.cpp
   contact_sheet.cpp
   plot.cpp

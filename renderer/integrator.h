@@ -4,106 +4,31 @@
 //   renderer::FrameStats stats;
 //   renderer::Image img = renderer::render_frame(scene, camera, s, &stats);
 //
-// Integrator `preview`: base colour x (0.15 + 0.85 |n . view|), a headlight, no secondary rays.
-// Integrator `direct`: base colour lit by the punctual lights (one shadow ray each per sample),
-// by emissive triangles (one shadow ray per sample towards a point chosen by power,
-// emitters.h) and by the sun (one shadow
-// ray per sample towards a point on the sun's disc) plus sky light (sky_samples cosine-weighted
-// occlusion rays per sample that take the sky's radiance where they escape). Escaping camera
-// rays see the sky and sun; alpha is the fraction of a pixel's samples that hit geometry.
+// The integrators (RenderSettings::integrator):
+//   preview  headlight shading of the base colour, no secondary rays (direct_integrator.h);
+//   direct   sun, punctual lights and emissive triangles by shadow rays, sky light by occlusion
+//            rays (direct_integrator.h);
+//   path     unidirectional path tracing with next-event estimation and MIS (path_tracer.h).
+// Escaping camera rays see the sky and the sun's disc; alpha is the fraction of a pixel's
+// samples that hit geometry.
 //
-// The image is split into fixed 16x16 tiles rendered in parallel with TBB; each tile traces its
-// primary and shadow rays as coherent rtcIntersect1M / rtcOccluded1M batches, and its sky rays as
-// one incoherent batch. Tiles write only their own pixels and every sample is a pure function
-// of (frame, pixel, sample, dimension), so the result is bit-identical for any thread count.
+// The image is split into square tiles (RenderSettings::tile_size, 16 pixels by default)
+// rendered in parallel with TBB. Tiles write only their own pixels and every sample is a pure
+// function of (frame, pixel, sample, dimension), so the result is bit-identical for any thread
+// count, tile order or tile size.
 #pragma once
 
 #include "renderer/camera.h"
 #include "renderer/image.h"
 #include "renderer/ray_scene.h"
-
-#include <array>
-#include <cstdint>
-#include <functional>
+#include "renderer/render_settings.h"
 
 namespace renderer {
-
-inline constexpr int kTileSize = 16;
-
-// Order of pixels inside a tile of `tile` x `tile` pixels (tile a multiple of 4): 4x4 quads,
-// row by row, so that each run of 16 consecutive rays (one Embree packet) covers a compact 4x4
-// block of the image. k in [0, tile^2).
-constexpr int tile_pixel_x(int k, int tile = kTileSize) { return (k & 3) | (((k >> 4) % (tile / 4)) << 2); }
-constexpr int tile_pixel_y(int k, int tile = kTileSize) { return ((k >> 2) & 3) | (((k >> 4) / (tile / 4)) << 2); }
-
-// Which AOVs to fill (see image.h for their definitions).
-struct AovSet {
-  bool depth = false, normal = false, albedo = false, id = false;
-  bool any() const { return depth || normal || albedo || id; }
-};
-
-enum class Integrator {
-  kPreview,  // headlight shading of the base colour, no secondary rays: checks framing, fast
-  kDirect,   // sun with shadow rays + sky light by occlusion rays (see the top of this file)
-  kPath,     // unidirectional path tracing with NEE and MIS (see path_tracer.h)
-};
-
-struct RenderSettings {
-  Integrator integrator = Integrator::kDirect;
-  int spp = 4;                // camera samples per pixel, >= 1
-  int sky_samples = 4;        // sky-light rays per camera sample, >= 0
-  std::uint32_t frame = 0;    // frame number: seeds the sampler
-  int max_bounces = 8;        // kPath: bounces after the camera ray, >= 0
-  AovSet aovs{};
-  // Next-event estimation of emissive triangles (emitters.h) in `direct` and `path`. false
-  // leaves `path` to find them by BSDF sampling alone and `direct` unlit by them: for tests
-  // and comparisons of the two estimators, not a quality setting.
-  bool sample_emitters = true;
-  // Motion blur: the camera at shutter fraction s in [0, 1] (0: the shutter opens, 1: it
-  // closes), e.g. the rig's pose at that exact time. When set, each camera sample takes its
-  // own s from the sampler (dimension kDimTime: a pure function of frame, pixel and sample),
-  // its ray comes from camera_at(s), and it and every ray of its path carry ray time s, so
-  // geometry with time steps (SceneDesc::motion_steps) is where it is at that instant. Called
-  // from many threads at once: it must be thread-safe. Empty (the default): no motion blur,
-  // every ray at time 0. The `camera` given to render_frame still sizes points and lines, the
-  // texture footprint and the depth AOV's axis (it should be the frame-time camera).
-  std::function<Camera(float)> camera_at{};
-  // Tile edge in pixels: a multiple of 4 in [4, 256] (render_frame throws renderer::Error
-  // otherwise). Pixels do not depend on it: a work-splitting knob, tested bit-identical.
-  int tile_size = kTileSize;
-};
-
-// Classes of rays, for statistics: camera rays (with the layers they continue through glass),
-// bounce rays of paths (kPath), shadow rays towards the sun, lights and emitters, and the
-// sky-light occlusion rays of `direct`.
-enum RayClass : int { kCameraRays, kBounceRays, kShadowRays, kSkyRays, kRayClasses };
-
-struct FrameStats {
-  std::uint64_t camera_rays = 0;  // kPath: camera and bounce rays
-  std::uint64_t shadow_rays = 0;
-  std::uint64_t sky_rays = 0;
-  std::uint64_t total() const { return camera_rays + shadow_rays + sky_rays; }
-  // Per RayClass: rays traced, and CPU seconds spent inside Embree's batch calls on them.
-  std::array<std::uint64_t, kRayClasses> class_rays{};
-  std::array<double, kRayClasses> trace_s{};
-  // CPU seconds of all tiles' work: tracing, shading, sampling and the film. Seconds are summed
-  // over threads (steady clock around each call), so trace_total() / tile_s is the share of
-  // the frame's work done inside Embree.
-  double tile_s = 0.0;
-  double trace_total() const { return trace_s[0] + trace_s[1] + trace_s[2] + trace_s[3]; }
-};
 
 // Renders with the TBB arena of the caller (limit threads with tbb::global_control or a
 // tbb::task_arena). stats, when given, receives ray counts. Throws renderer::Error for a bad
 // settings.tile_size.
 Image render_frame(const RayScene& scene, const Camera& camera, const RenderSettings& settings,
                    FrameStats* stats = nullptr);
-
-// Throws renderer::Error unless tile is a multiple of 4 in [4, 256] (RenderSettings::tile_size).
-void check_tile_size(int tile);
-
-// Base colour at a surface point with world position p and unit shading normal n (patterns
-// applied). Exposed for tests.
-glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm::vec3& n);
 
 }  // namespace renderer

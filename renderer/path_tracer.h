@@ -21,10 +21,14 @@
 // (shadow_transmittance), and stop at anything else.
 #pragma once
 
-#include "renderer/integrator.h"
+#include "renderer/camera.h"
+#include "renderer/image.h"
+#include "renderer/ray_scene.h"
+#include "renderer/render_settings.h"
 
 namespace renderer {
 
+// The tile size is checked and the scene faced to the camera by the caller (render_frame).
 Image render_path(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats);
 
 }  // namespace renderer

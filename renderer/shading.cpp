@@ -1,7 +1,7 @@
 #include "renderer/shading.h"
 
 #include "renderer/error.h"
-#include "renderer/integrator.h"
+#include "renderer/pattern.h"
 #include "renderer/portable_math.h"
 #include "renderer/sampler.h"
 #include "portable/math.h"

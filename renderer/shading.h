@@ -26,7 +26,7 @@
 
 #include "renderer/camera.h"
 #include "renderer/image.h"
-#include "renderer/integrator.h"
+#include "renderer/render_settings.h"
 #include "renderer/portable_math.h"
 #include "renderer/ray_scene.h"
 #include "renderer/scene_desc.h"

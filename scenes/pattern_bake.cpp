@@ -1,7 +1,7 @@
 #include "scenes/pattern_bake.h"
 
 #include "renderer/error.h"
-#include "renderer/integrator.h"
+#include "renderer/pattern.h"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>

@@ -2,7 +2,7 @@
 // or such a mesh read back from glTF) shows the procedural material's colours.
 #pragma once
 
-#include "renderer/integrator.h"
+#include "renderer/pattern.h"
 #include "renderer/scene_desc.h"
 
 #include <glm/geometric.hpp>
