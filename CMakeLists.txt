@@ -57,6 +57,7 @@ pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)  # deterministic element
 add_subdirectory(portable)
 add_subdirectory(animation)
 add_subdirectory(renderer)
+add_subdirectory(report)
 add_subdirectory(scenes)
 add_subdirectory(app)
 

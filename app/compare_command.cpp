@@ -10,11 +10,11 @@
 #include "app/shot_input.h"
 #include "renderer/atomic_file.h"
 #include "renderer/camera.h"
-#include "renderer/contact_sheet.h"
 #include "renderer/error.h"
 #include "renderer/integrator.h"
-#include "renderer/plot.h"
 #include "renderer/ray_scene.h"
+#include "report/contact_sheet.h"
+#include "report/plot.h"
 #include "scenes/framing_variant.h"
 #include "scenes/shot.h"
 
@@ -98,8 +98,8 @@ std::string metrics_csv(const std::vector<VariantResult>& results) {
 
 // The roll series for plotting: a gap where it wraps around +-180 degrees (a jump of more than
 // 180 degrees between samples is the same attitude seen from the other side of the wrap).
-renderer::PlotSeries roll_series(const std::string& name, const std::vector<double>& t, const std::vector<double>& roll) {
-  renderer::PlotSeries s{name, {}, {}};
+report::PlotSeries roll_series(const std::string& name, const std::vector<double>& t, const std::vector<double>& roll) {
+  report::PlotSeries s{name, {}, {}};
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (i > 0 && std::abs(roll[i] - roll[i - 1]) > 180.0) {
       s.x.push_back(0.5 * (t[i - 1] + t[i]));
@@ -178,7 +178,7 @@ struct SheetLayout {
 SheetLayout sheet_layout(const CompareOptions& opt, const scenes::Shot& shot, const std::vector<scenes::FramingVariant>& variants) {
   SheetLayout l;
   for (const auto& v : variants) l.names.push_back(v.name);
-  l.label_w = renderer::LabelledGrid::label_width_for(l.names);
+  l.label_w = report::LabelledGrid::label_width_for(l.names);
   const int first = shot.first_frame(), frame_count = shot.last_frame() - first + 1;
   const int columns = std::min(opt.samples, frame_count);
   for (int i = 0; i < columns; ++i) {
@@ -191,7 +191,7 @@ SheetLayout sheet_layout(const CompareOptions& opt, const scenes::Shot& shot, co
 
 // Renders every cell of `grid` (one row per variant, sized by `l`) and sets its labels.
 void render_sheet(const CompareOptions& opt, ShotInput& in, const std::vector<animation::CameraRig>& rigs, const SheetLayout& l,
-                  renderer::LabelledGrid& grid) {
+                  report::LabelledGrid& grid) {
   const scenes::Shot& shot = in.shot;
   const int rows = static_cast<int>(l.names.size()), columns = static_cast<int>(l.frames.size());
   for (int r = 0; r < rows; ++r) grid.set_row_label(r, l.names[static_cast<std::size_t>(r)]);
@@ -224,12 +224,12 @@ void render_sheet(const CompareOptions& opt, ShotInput& in, const std::vector<an
 
 // Plot: view angular speed and roll over time, one line per variant.
 void write_speed_plot(const fs::path& path, const std::vector<VariantResult>& results) {
-  renderer::PlotPanel speed{"View angular speed", "deg/s", {}}, roll{"Roll against world up (positive: banked right)", "deg", {}};
+  report::PlotPanel speed{"View angular speed", "deg/s", {}}, roll{"Roll against world up (positive: banked right)", "deg", {}};
   for (const VariantResult& r : results) {
     speed.series.push_back({r.variant.name, r.analysis.time, r.analysis.view_speed_deg_s});
     roll.series.push_back(roll_series(r.variant.name, r.analysis.time, r.analysis.roll_deg));
   }
-  renderer::write_plot(path, {speed, roll});
+  report::write_plot(path, {speed, roll});
 }
 
 nlohmann::json variant_json(const VariantResult& r) {
@@ -251,7 +251,7 @@ nlohmann::json variant_json(const VariantResult& r) {
 }
 
 nlohmann::json metrics_json(const CompareOptions& opt, const scenes::Shot& shot, const SheetLayout& l,
-                            const renderer::LabelledGrid& grid, const std::vector<VariantResult>& results) {
+                            const report::LabelledGrid& grid, const std::vector<VariantResult>& results) {
   nlohmann::json j;
   j["shot"] = shot.source;
   j["frames"] = {shot.first_frame(), shot.last_frame()};
@@ -266,8 +266,8 @@ nlohmann::json metrics_json(const CompareOptions& opt, const scenes::Shot& shot,
                         {"columns", l.frames.size()},
                         {"cell", {l.cell_w, l.cell_h}},
                         {"label_width", l.label_w},
-                        {"header_height", renderer::LabelledGrid::kHeaderHeight},
-                        {"gutter", renderer::LabelledGrid::kGutter},
+                        {"header_height", report::LabelledGrid::kHeaderHeight},
+                        {"gutter", report::LabelledGrid::kGutter},
                         {"frames", l.frames},
                         {"integrator", opt.integrator},
                         {"spp", opt.spp}};
@@ -294,7 +294,7 @@ int run_compare(const CompareOptions& opt) {
   std::vector<animation::CameraRig> rigs;
   const std::vector<VariantResult> results = analyse_variants(variants, shot, dir, rigs);
   const SheetLayout layout = sheet_layout(opt, shot, variants);
-  renderer::LabelledGrid grid(static_cast<int>(variants.size()), static_cast<int>(layout.frames.size()), layout.cell_w,
+  report::LabelledGrid grid(static_cast<int>(variants.size()), static_cast<int>(layout.frames.size()), layout.cell_w,
                               layout.cell_h, layout.label_w);
   render_sheet(opt, in, rigs, layout, grid);
   grid.write(dir / "contact_sheet.png");

@@ -6,8 +6,8 @@
 #include "app/shot_input.h"
 #include "portable/math.h"
 #include "renderer/atomic_file.h"
-#include "renderer/contact_sheet.h"
 #include "renderer/error.h"
+#include "report/contact_sheet.h"
 #include "scenes/error.h"
 #include "scenes/morph_lattice.h"
 #include "scenes/shot.h"
@@ -172,7 +172,7 @@ int run_morph(const MorphOptions& opt) {
   fs::create_directories(opt.out_dir, ec);
   if (ec) throw renderer::Error(opt.out_dir.string() + ": cannot create directory: " + ec.message());
 
-  std::optional<renderer::ContactSheet> sheet;
+  std::optional<report::ContactSheet> sheet;
   if (opt.contact_sheet) sheet.emplace(std::min(opt.frames, 6), std::min(a.width, 240));
   Progress progress(opt.frames, opt.quiet);
   const std::size_t row = static_cast<std::size_t>(a.width) * static_cast<std::size_t>(ch);

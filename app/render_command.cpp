@@ -8,10 +8,10 @@
 #include "app/render_job.h"
 #include "app/sequence.h"
 #include "app/shot_input.h"
-#include "renderer/contact_sheet.h"
 #include "renderer/error.h"
 #include "renderer/exr_writer.h"
 #include "renderer/frame_checksum.h"
+#include "report/contact_sheet.h"
 
 #include <unistd.h>
 
@@ -156,7 +156,7 @@ std::string update_note(const renderer::UpdateStats& u, renderer::UpdateStats& s
 // The written files on stdout (frames, manifest, contact sheet, which it writes) and the timing
 // summary on stderr.
 void print_summary(const RenderOptions& opt, const RenderJob& job, const std::vector<int>& plan, const Tally& t, double seconds,
-                   const renderer::ContactSheet& sheet) {
+                   const report::ContactSheet& sheet) {
   const scenes::OutputSpec& out = job.shot.output;
   std::printf("flythrough: wrote %d frame%s (%d-%d) to %s", t.rendered, t.rendered == 1 ? "" : "s", plan.front(), plan.back(),
               (out.dir / out.name).string().c_str());
@@ -273,7 +273,7 @@ int run_render(const RenderOptions& opt) {
   // The contact sheet shows the whole range; off for shards (each process sees only its part).
   const bool sheet_on = opt.contact_sheet && opt.shard.count == 1;
   const std::set<int> on_sheet = sheet_on ? sheet_frames(plan) : std::set<int>{};
-  renderer::ContactSheet sheet(kSheetColumns, kSheetCellWidth);
+  report::ContactSheet sheet(kSheetColumns, kSheetCellWidth);
   Progress progress(static_cast<int>(plan.size()), opt.quiet);
   const Recorder recorder{out.dir, header, host_name(), embree_isa(job.device), cpu_model(), opt.overwrite, renderer, log, job.animator.animated()};
   Tally tally;

@@ -1,4 +1,4 @@
-# flythrough_renderer: Embree scene, camera, integrators, film, EXR and PNG output.
+# flythrough_renderer: Embree scene, camera, integrators, film, EXR output and checksums.
 # Knows nothing about shot files.
 add_library(flythrough_renderer
   ray_scene.cpp
@@ -8,8 +8,6 @@ add_library(flythrough_renderer
   direct_integrator.cpp
   pattern.cpp
   exr_writer.cpp
-  contact_sheet.cpp
-  plot.cpp
   texture.cpp
   mesh_ops.cpp
   shading.cpp

@@ -1,4 +1,4 @@
-#include "renderer/contact_sheet.h"
+#include "report/contact_sheet.h"
 
 #include "renderer/error.h"
 
@@ -10,7 +10,10 @@
 #include <vector>
 #include <unistd.h>
 
-namespace renderer {
+namespace report {
+
+using renderer::Error;
+using renderer::Image;
 namespace {
 
 TEST(ContactSheet, LaysOutCellsInAGridAndWritesPng) {
@@ -102,4 +105,4 @@ TEST(LabelledGrid, HasTheGridSizeAndLabelsInItsBands) {
 }
 
 }  // namespace
-}  // namespace renderer
+}  // namespace report

@@ -1,6 +1,6 @@
-// renderer/contact_sheet.h: a grid of labelled thumbnails of rendered frames, as PNG or EXR.
+// report/contact_sheet.h: a grid of labelled thumbnails of rendered frames, as PNG or EXR.
 //
-//   renderer::ContactSheet sheet(/*columns=*/4, /*cell_width=*/320);
+//   report::ContactSheet sheet(/*columns=*/4, /*cell_width=*/320);
 //   sheet.add("frame 12  t=0.50 s", image);   // keeps a resized copy, not the frame
 //   sheet.write("out/contact_sheet.png");     // throws renderer::Error on failure
 //
@@ -12,7 +12,7 @@
 //
 // LabelledGrid is the same for a table of frames: rows x columns of cells, each row labelled in
 // a band on the left and each column in a band on top (e.g. framing variants x times):
-//   renderer::LabelledGrid grid(2, 6, 240, 135, renderer::LabelledGrid::label_width_for(names));
+//   report::LabelledGrid grid(2, 6, 240, 135, report::LabelledGrid::label_width_for(names));
 //   grid.set_row_label(0, "focus");  grid.set_column_label(3, "t=1.50 s");
 //   grid.set_cell(0, 3, image);  grid.write("out/compare/contact_sheet.png");
 #pragma once
@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-namespace renderer {
+namespace report {
 
 // The label font (DejaVu Sans from fonts-dejavu-core), or an empty path when it is missing.
 std::filesystem::path label_font();
@@ -38,7 +38,7 @@ class ContactSheet {
 
   // Adds a cell (row-major order). frame must be non-empty; its aspect sets the cell height of
   // the first cell, later frames are fitted to the same cell size.
-  void add(const std::string& label, const Image& frame);
+  void add(const std::string& label, const renderer::Image& frame);
   int size() const;
 
   // Writes the sheet; the format follows the extension (.png or .exr). Atomic. Throws
@@ -70,7 +70,7 @@ class LabelledGrid {
   void set_column_label(int column, const std::string& label);
   // Copies `frame` into the cell (resized when its size differs from the cell's). Throws
   // renderer::Error for an index out of range or an empty frame.
-  void set_cell(int row, int column, const Image& frame);
+  void set_cell(int row, int column, const renderer::Image& frame);
 
   // Sheet size: width = label_width + columns (cell_width + kGutter) + kGutter,
   // height = kHeaderHeight + rows (cell_height + kGutter) + kGutter.
@@ -89,4 +89,4 @@ class LabelledGrid {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace renderer
+}  // namespace report

@@ -1,7 +1,7 @@
-// renderer/plot.h: line charts written as PNG, drawn with OpenImageIO (lines, boxes, text).
+// report/plot.h: line charts written as PNG, drawn with OpenImageIO (lines, boxes, text).
 //
-//   renderer::PlotPanel speed{"View angular speed", "deg/s", {{"focus", times, speeds}}};
-//   renderer::write_plot("out/plot.png", {speed, roll});   // throws renderer::Error
+//   report::PlotPanel speed{"View angular speed", "deg/s", {{"focus", times, speeds}}};
+//   report::write_plot("out/plot.png", {speed, roll});   // throws renderer::Error
 //
 // Panels are stacked top to bottom and share the x range (the union of all series' x). Each
 // panel has a frame, "nice" ticks (1, 2 or 5 x 10^k) with grid lines and numbers on both axes,
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-namespace renderer {
+namespace report {
 
 struct PlotSeries {
   std::string name;
@@ -49,4 +49,4 @@ glm::vec3 plot_colour(int i);
 // when lo >= hi or either is not finite.
 std::vector<double> nice_ticks(double lo, double hi, int target);
 
-}  // namespace renderer
+}  // namespace report

@@ -1,7 +1,7 @@
-#include "renderer/plot.h"
+#include "report/plot.h"
 
 #include "renderer/atomic_file.h"
-#include "renderer/contact_sheet.h"
+#include "report/contact_sheet.h"
 #include "renderer/error.h"
 #include "portable/math.h"
 
@@ -12,7 +12,11 @@
 #include <cmath>
 #include <cstdio>
 
-namespace renderer {
+namespace report {
+
+using renderer::Error;
+using renderer::Image;
+using renderer::write_atomically;
 namespace {
 
 constexpr int kLeft = 72, kRight = 200, kTop = 34, kBottom = 44;  // margins of a panel's plot area
@@ -190,4 +194,4 @@ void write_plot(const std::filesystem::path& path, const std::vector<PlotPanel>&
   });
 }
 
-}  // namespace renderer
+}  // namespace report

@@ -1,4 +1,4 @@
-#include "renderer/contact_sheet.h"
+#include "report/contact_sheet.h"
 
 #include "renderer/atomic_file.h"
 #include "renderer/error.h"
@@ -11,7 +11,11 @@
 #include <filesystem>
 #include <vector>
 
-namespace renderer {
+namespace report {
+
+using renderer::Error;
+using renderer::Image;
+using renderer::write_atomically;
 namespace {
 
 constexpr int kGutter = 4;
@@ -124,9 +128,9 @@ void ContactSheet::write(const std::filesystem::path& path) const {
   });
 }
 
-}  // namespace renderer
+}  // namespace report
 
-namespace renderer {
+namespace report {
 
 struct LabelledGrid::Impl {
   int rows = 1, columns = 1, cell_width = 1, cell_height = 1, label_width = 0;
@@ -226,4 +230,4 @@ void LabelledGrid::write(const std::filesystem::path& path) const {
   write_buf(path, out, png);
 }
 
-}  // namespace renderer
+}  // namespace report

@@ -1,6 +1,6 @@
-#include "renderer/plot.h"
+#include "report/plot.h"
 
-#include "renderer/contact_sheet.h"
+#include "report/contact_sheet.h"
 #include "renderer/error.h"
 
 #include <OpenImageIO/imageio.h>
@@ -11,7 +11,10 @@
 #include <unistd.h>
 #include <vector>
 
-namespace renderer {
+namespace report {
+
+using renderer::Error;
+using renderer::Image;
 namespace {
 
 TEST(Plot, NiceTicksAreRoundNumbersInsideTheRange) {
@@ -75,4 +78,4 @@ TEST(Plot, DrawsOneColouredLinePerSeriesInItsPanel) {
 }
 
 }  // namespace
-}  // namespace renderer
+}  // namespace report
