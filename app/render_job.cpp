@@ -20,7 +20,7 @@ namespace {
 // rendered and, for each of the two frames in the output queue, its image and EXR channels.
 double frame_memory_bytes(const scenes::OutputSpec& out) {
   double channels = 4.0;
-  for (const std::string& a : out.aovs) channels += a == "normal" || a == "albedo" ? 3.0 : 1.0;
+  for (const std::string& a : out.aovs) channels += a == "normal" || a == "albedo" ? 3.0 : a == "id" ? 2.0 : 1.0;  // id: object, material
   return static_cast<double>(out.width) * out.height * channels * sizeof(float) * 5.0;
 }
 

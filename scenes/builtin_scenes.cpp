@@ -183,7 +183,7 @@ void add_tower_band(renderer::Mesh& m, float h, float y0, float y1, int across, 
   }
 }
 
-// "tower": a 4 m square, 24 m tall tower of alternating concrete and glass storeys on a paved
+// "tower": a 4 m square, 24.6 m tall tower of alternating concrete and glass storeys on a paved
 // square, finely subdivided so that deformers (twist, taper, bend) curve it smoothly.
 renderer::SceneDesc tower_scene() {
   renderer::SceneDesc d;

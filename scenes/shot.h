@@ -4,44 +4,23 @@
 //   animation::CameraRig rig(shot.camera);
 //   for (int f = shot.first_frame(); f <= shot.last_frame(); ++f) rig.pose(shot.frame_time(f));
 //
-// The keys and their meaning are fixed by docs/shot-format.md. This version accepts:
-//   scene.builtin | scene.gltf (+ gltf_scene) | scene.files [{gltf | builtin, gltf_scene,
-//     translate, rotate_deg, scale, animation}]; scene.animation (all | none | name | index);
-//     scene.use_camera; scene.sky {type analytic | constant | environment, zenith, horizon,
-//     ground, color, file, intensity, sun}; scene.point_size_px, scene.line_width_px;
-//   camera.path {type linear | catmull-rom | kochanek-bartels | bspline | bezier, points, alpha,
-//     tcb, interpolate, closed, arc_length {method newton | table-u | table-s | polyline,
-//     tolerance, table_size}};
-//   camera.timing {duration, ease, ease_in, ease_out} | {key_times} | {speed, duration};
-//   camera.look {mode focus + target | tangent}; camera.up {mode world + vector}; camera.fov_y;
-//     camera.projection perspective | orthographic (+ ortho_height, metres, default 10);
-//     camera.lens {aperture_radius | aperture_f_stop, focus_distance (metres | keys | "target"),
-//     focal_length_mm (instead of fov_y), sensor_height_mm (default 24)};
-//   output {dir, name, fps, resolution, spp, integrator, max_bounces, frames, aovs, shutter,
-//     motion_steps};
-//   deform [{type twist | taper | bend | ffd | blend, target, ...}] (rules in deform_parse.h).
-// Validation rules (each violation is an InputError naming the JSON pointer):
-//   - the document and every block are objects; unknown keys are errors (with a suggestion);
-//     keys that shot-format.md defines but this version does not support yet are errors that
-//     say so, never silently ignored; numbers must be finite;
-//   - points: [x, y, z] each; linear, catmull-rom, kochanek-bartels, interpolating bspline: >= 2;
-//     approximating bspline: >= 4 (closed >= 3); bezier: 3k + 1 (closed 3k), k >= 1;
-//     alpha in [0, 1]; tcb: one [t, c, b] per point, each in [-1, 1];
-//     arc_length.tolerance in [1e-15, 1e-2], table_size in [2, 65536];
-//   - timing, exactly one of: duration > 0 with ease_in, ease_out >= 0, ease_in + ease_out <=
-//     duration; key_times: one per point (bezier: per on-curve point; closed: one more for the
-//     return), finite, >= 0, strictly increasing, not with an approximating bspline; speed: [t, v]
-//     keys, t >= 0 strictly increasing, v >= 0, optional duration > 0;
-//   - fov_y in (0, 180) degrees; up vector non-zero; ortho_height > 0 and only with orthographic;
-//   - output: fps in (0, 1000]; resolution [w, h] each in [1, 16384]; spp in [1, 65536];
-//     name contains one run of '#' and ends in ".exr"; frames [first, last] with first <= last;
-//     integrator preview, direct or path; aovs: distinct names among depth, normal, albedo, id;
-//     shutter 0 or [open, close] frame fractions, -1 <= open <= close <= 1, close - open <= 1;
-//     motion_steps in [2, 129];
-//   - lens: one aperture key (radius >= 0 m, f-number > 0), focus distance > 0 m (required with
-//     an aperture unless look.mode is focus, where it defaults to "target"), not with
-//     orthographic projection; focal_length_mm > 0 and not with fov_y.
-// Relative paths (scene files, output.dir) are relative to the shot file's folder.
+// docs/shot-format.md lists every key with its type, range, default and the keys it excludes;
+// this parser is what that reference describes. The blocks:
+//   scene     builtin | gltf (+ gltf_scene) | files [{gltf | builtin, translate, rotate_deg,
+//             scale, ...}]; animation; use_camera; sky {analytic | constant | environment, sun};
+//             point_size_px, line_width_px;
+//   camera    path {linear | catmull-rom | kochanek-bartels | bspline | bezier, arc_length};
+//             timing {duration + ease} | {key_times} | {speed}; look {focus | secant | tangent |
+//             keys}; up {world | curve | frenet | rmf}; fov_y (keyed), roll_deg, projection,
+//             ortho_height, lens;
+//   output    dir, name, fps, resolution, spp, integrator, max_bounces, frames, max_frames,
+//             aovs, shutter, motion_steps, portable;
+//   deform    [{twist | taper | bend | ffd | blend, ...}] (deform_parse.h).
+// Validation: every violation is an InputError naming the file and the JSON pointer. The
+// document and every block are objects; unknown keys are errors (with a suggestion), repeated
+// keys are errors, numbers must be finite, strings at most 4096 bytes; ranges, counts and the
+// keys that exclude each other are checked as docs/shot-format.md lists them. Relative paths
+// (scene files, output.dir) are relative to the shot file's folder.
 #pragma once
 
 #include "animation/camera_rig.h"

@@ -60,7 +60,7 @@ TEST_F(CliErrors, OverridesThatBreakALimitAreRefusedBeforeRendering) {
   EXPECT_NE(frames.err.find("the frame range 0-1000000 holds 1000001 frames; the limit is 1000000 frames"), std::string::npos) << frames.err;
   const auto memory = run("render --resolution 16384x16384 --aovs depth,normal,albedo,id --frames 0-0 --out o");
   EXPECT_EQ(memory.code, 2) << memory.err;
-  EXPECT_NE(memory.err.find("/output/resolution: 16384x16384 frames with 4 AOVs need about 64.4 GB"), std::string::npos) << memory.err;
+  EXPECT_NE(memory.err.find("/output/resolution: 16384x16384 frames with 4 AOVs need about 69.8 GB"), std::string::npos) << memory.err;
   EXPECT_FALSE(fs::exists(dir_ / "o")) << "nothing written";
 }
 

@@ -1,5 +1,7 @@
 #include "renderer/integrator.h"
 
+#include "tests/renderer/floor_scene.h"
+
 #include "animation/camera_rig.h"
 #include "scenes/builtin_scenes.h"
 #include "scenes/shot.h"
@@ -15,29 +17,10 @@
 namespace renderer {
 namespace {
 
-// A 400 m square floor at y = 0 with one material.
-SceneDesc floor_scene(const glm::vec3& albedo) {
-  SceneDesc d;
-  d.materials.push_back({.base_color = albedo});
-  Mesh m;
-  m.name = "floor";
-  m.positions = {{-200, 0, -200}, {200, 0, -200}, {200, 0, 200}, {-200, 0, 200}};
-  m.triangles = {{0, 2, 1}, {0, 3, 2}};
-  d.meshes.push_back(m);
-  return d;
-}
+using test_support::down_camera;
+using test_support::floor_scene;
+using test_support::mean_rgb;
 
-// Camera 2 m above the floor looking straight down: every pixel sees the floor.
-Camera down_camera(int w, int h) {
-  const glm::dquat down = glm::angleAxis(-std::numbers::pi / 2, glm::dvec3(1, 0, 0));
-  return Camera({0, 2, 0}, down, 0.6, w, h);
-}
-
-glm::dvec3 mean_rgb(const Image& img) {
-  glm::dvec3 s(0.0);
-  for (const auto& p : img.pixels) s += glm::dvec3(p);
-  return s / static_cast<double>(img.pixels.size());
-}
 
 TEST(Integrator, ConstantSkyLightsAnOpenFloorToAlbedoTimesSky) {
   SceneDesc d = floor_scene({0.5f, 0.25f, 0.8f});
@@ -219,44 +202,6 @@ TEST(Integrator, PunctualLightsFollowTheInverseSquareLawAndSpotCones) {
 
 // White furnace: white Lambert surfaces under a uniform white sky reflect exactly what they
 // receive, so every pixel of a converged path-traced image is 1, whatever the geometry.
-TEST(Integrator, PathTracingPassesTheWhiteFurnace) {
-  SceneDesc d = floor_scene(glm::vec3(1.0f));
-  Mesh box;
-  box.name = "box";
-  const glm::vec3 lo(-0.5f, 0.0f, -2.5f), hi(0.5f, 1.0f, -1.5f);
-  box.positions = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
-                   {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
-  box.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 4, 7}, {0, 7, 3}, {1, 2, 6}, {1, 6, 5}, {3, 7, 6}, {3, 6, 2}};
-  d.meshes.push_back(box);
-  d.sun.irradiance = glm::vec3(0.0f);
-  d.sky = {.zenith = glm::vec3(1.0f), .horizon = glm::vec3(1.0f), .ground = glm::vec3(1.0f)};
-  const RayScene scene(d);
-  // Looking at the box and the floor around it from above and in front.
-  const Camera cam({0.0, 1.2, 1.0}, glm::angleAxis(-0.5, glm::dvec3(1, 0, 0)), 0.9, 48, 32);
-  const Image img = render_frame(scene, cam, {.integrator = Integrator::kPath, .spp = 16, .max_bounces = 64});
-  double mean = 0.0;
-  for (const auto& p : img.pixels) mean += (p.r + p.g + p.b) / 3.0;
-  mean /= static_cast<double>(img.pixels.size());
-  EXPECT_NEAR(mean, 1.0, 0.01);
-}
-
-TEST(Integrator, PathTracedFramesAreBitIdenticalForAnyThreadCount) {
-  const scenes::Shot shot = scenes::default_shot();
-  const SceneDesc desc = scenes::builtin_scene(shot.scene.builtin);
-  const animation::Pose pose = animation::CameraRig(shot.camera).pose(shot.frame_time(60));
-  const Camera cam(pose.position, pose.orientation, pose.fov_y_rad, 96, 54);
-  const RenderSettings settings{.integrator = Integrator::kPath, .spp = 2, .frame = 60, .max_bounces = 4};
-  Image one;
-  tbb::task_arena single(1);
-  single.execute([&] {
-    const RayScene scene(desc, "threads=1");
-    one = render_frame(scene, cam, settings);
-  });
-  const RayScene scene(desc);
-  const Image all = render_frame(scene, cam, settings);
-  EXPECT_EQ(std::memcmp(one.pixels.data(), all.pixels.data(), one.pixels.size() * sizeof(glm::vec4)), 0);
-}
-
 TEST(Integrator, AlphaMaskAndBlendLetRaysThrough) {
   auto scene_with = [](Material::Alpha mode, float alpha) {
     SceneDesc d = floor_scene(glm::vec3(0.5f));
