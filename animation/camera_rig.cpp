@@ -215,6 +215,7 @@ void CameraRig::find_cones() {
         cur.t1 = b;
         cur.has1 = true;
         cur.q1 = plain_frame(b);
+        if (cur.has0 && glm::dot(cur.q0, cur.q1) < 0.0) cur.q1 = -cur.q1;  // the short arc (the same frame)
         cones_.push_back(cur);
       }
       inside = d;

@@ -18,9 +18,11 @@
 //         kRmf     o = the rotation-minimising frame's up, started from the world vector
 //   roll  roll keys (radians) rotate about l; positive banks right (up turns towards right)
 // Degenerate cases, never NaN: a view of zero length (target at the camera, a zero secant)
-// falls back to the direction of travel; where the view comes within 2 degrees of the up hint,
-// the up of the frame is interpolated (slerp, the minimal rotation) between the frames at the
-// times the view enters and leaves that cone, found when the rig is built, so the camera turns
+// falls back to the direction of travel; where the view comes within 2 degrees of the up hint's
+// line (along it or against it, or the hint is zero), the frame is interpolated (slerp along the
+// short arc) between the frames at the times the view enters and leaves that cone, found when
+// the rig is built (sampled 960 times a second of the shot, at least 4096 and at most 2^20
+// times), so the camera turns
 // smoothly through the vertical instead of flipping (a cone at the start or end of the shot
 // holds the frame at its one boundary; a view inside the cone for the whole shot carries the
 // up chosen at t = 0 along, projected off each new view direction). Details are in the cpp.

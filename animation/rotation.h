@@ -73,7 +73,7 @@ glm::dquat quat_exp(const glm::dquat& q);
 // the sign rule first for the short arc), constant angular speed, t unclamped.
 glm::dquat slerp(const glm::dquat& a, const glm::dquat& b, double t);
 
-// The lecture's sign rule: walking i = 1 .. n-1, replace q[i] by -q[i] whenever
+// The sign rule for the short arc (Shoemake 1985): walking i = 1 .. n-1, replace q[i] by -q[i] whenever
 // Re(conj(q[i-1]) q[i]) < 0, so that every step is the short arc.
 void make_short_arcs(std::span<glm::dquat> q);
 

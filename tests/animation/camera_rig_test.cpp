@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 namespace animation {
 namespace {
@@ -315,6 +316,51 @@ TEST(CameraRig, LookingAlongTheUpHintForTheWholeShotKeepsAContinuousUp) {
   }
   // The view turns by well under a degree per frame here; so must the up.
   EXPECT_LT(largest_step, 0.5 * std::numbers::pi / 180.0);
+}
+
+}  // namespace
+}  // namespace animation
+
+namespace animation {
+namespace {
+
+// Focus shots that pass right under their target: the view goes through world up, and inside
+// that cone the up turns from the frame before it to the frame after it along the short arc
+// (about 180 degrees of roll in all for a pass under the target; the long arc took up to 360),
+// whatever sign the boundary quaternions happen to have.
+TEST(CameraRig, InsideTheUpConeTheUpTakesTheShortArc) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int crossings = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const double heading = 3.14159 * u(rng), miss = 0.05 * u(rng), height = 10.0 + 5.0 * u(rng);
+    const glm::dvec3 dir(std::cos(heading), 0.0, std::sin(heading)), side(-dir.z, 0.0, dir.x);
+    RigSpec s;
+    s.path.type = PathType::kLinear;
+    s.path.points = {-20.0 * dir + miss * side, 20.0 * dir + miss * side};
+    s.timing = TimingSpec::eased(2.0, Ease::kLinear);
+    s.look.mode = LookSpec::Mode::kFocus;
+    s.look.target = {0.0, height, 0.0};
+    s.up.vector = {0, 1, 0};
+    const CameraRig rig(s);
+      double turned = 0.0;  // degrees the up turns while the view is within 3 degrees of world up
+    glm::dvec3 prev_up = rig.pose(0.0).up();
+    bool near = false;
+    for (int i = 1; i <= 20000; ++i) {
+      const Pose p = rig.pose(2.0 * i / 20000);
+      const double from_vertical = std::acos(std::clamp(p.forward().y, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+      const glm::dvec3 up = p.up();
+      if (from_vertical < 3.0) {
+        turned += std::acos(std::clamp(glm::dot(prev_up, up), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+        near = true;
+      }
+      prev_up = up;
+    }
+    if (!near) continue;
+    ++crossings;
+    EXPECT_LE(turned, 185.0) << "trial " << trial << ": heading " << heading << ", miss " << miss;
+  }
+  EXPECT_GT(crossings, 50);
 }
 
 }  // namespace
