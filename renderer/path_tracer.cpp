@@ -72,6 +72,14 @@ struct NextEventInputs {
 
 float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
 
+// Beer-Lambert transmittance exp(-sigma d) over d metres, per channel. A channel without
+// absorption (sigma 0) transmits 1 at any distance, also d = inf (a ray leaving an open volume),
+// where exp(-0 x inf) would be NaN.
+glm::vec3 beer_lambert(const glm::vec3& sigma, float d) {
+  const glm::vec3 t = portable::exp(-sigma * d);
+  return {sigma.x != 0.0f ? t.x : 1.0f, sigma.y != 0.0f ? t.y : 1.0f, sigma.z != 0.0f ? t.z : 1.0f};
+}
+
 // Next-event estimation at a hit: shadow rays towards the sun (a sample of its disc), each
 // punctual light, a point on an emissive triangle and a cosine sample of the sky, the last two
 // MIS-weighted against BSDF sampling; queued in s with what each brings path `path` if
@@ -89,7 +97,7 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
     if (glm::dot(sp.ng, wi) <= 0.0f) {
       if (refracts) {
         ray.origin = sp.origin_back;
-        if (sigma != glm::vec3(0.0f)) value *= portable::exp(-sigma * tfar);
+        if (sigma != glm::vec3(0.0f)) value *= beer_lambert(sigma, tfar);
       } else if (sp.origin_shadow == sp.origin) {
         return;
       }
@@ -125,10 +133,10 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
 }
 
 // What a ray that left the scene along `dir` brings its path: a camera ray (maybe through thin
-// glass) sees the sky and the sun's disc; a BSDF-sampled ray the sky with its MIS weight (the
+// glass, whose tint its throughput holds) sees the sky and the sun's disc; a BSDF-sampled ray the sky with its MIS weight (the
 // sky was also sampled by next-event estimation).
 glm::vec3 escaped(const SceneDesc& desc, const Path& p, const glm::vec3& dir) {
-  if (p.depth == 0) return background_radiance(desc.sky, desc.sun, dir);
+  if (p.depth == 0) return p.throughput * background_radiance(desc.sky, desc.sun, dir);  // tinted by thin glass passed
   const float pdf_light = std::max(glm::dot(p.prev_normal, dir), 0.0f) / kPi;
   return p.throughput * sky_radiance(desc.sky, desc.sun, dir) * power_heuristic(p.prev_pdf, pdf_light);
 }
@@ -254,7 +262,7 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
           const RayHit& r = s.rays[i];
           const glm::vec3 dir = r.ray.direction;
           const auto pk = static_cast<std::size_t>(p.pixel);
-          if (p.sigma != glm::vec3(0.0f)) p.throughput *= portable::exp(-p.sigma * r.ray.tfar);  // Beer-Lambert inside a volume
+          if (p.sigma != glm::vec3(0.0f)) p.throughput *= beer_lambert(p.sigma, r.ray.tfar);  // inside a volume
           if (r.hit.geom_id == kNoHit) {
             film.sum[pk] += p.radiance + escaped(desc, p, dir);
             continue;

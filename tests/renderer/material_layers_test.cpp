@@ -9,6 +9,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 #include <random>
 
@@ -234,6 +235,52 @@ TEST(MaterialLayers, ATransmissiveSlabShowsTheSkyBehindIt) {
       }
     }
   }
+}
+
+// A pane of glass facing the camera (z = 0, 10 m square) against a uniform sky, no sun.
+SceneDesc pane_scene(const Material& m, const glm::vec3& sky) {
+  SceneDesc d;
+  d.sun.irradiance = glm::vec3(0.0f);
+  d.sky.zenith = d.sky.horizon = d.sky.ground = sky;
+  d.materials.push_back(m);
+  Mesh pane;
+  pane.positions = {{-5, -5, 0}, {5, -5, 0}, {5, 5, 0}, {-5, 5, 0}};
+  pane.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.meshes.push_back(pane);
+  return d;
+}
+
+TEST(MaterialLayers, ThinGlassTintsWhatTheCameraSeesThroughItInEveryIntegrator) {
+  // A red thin pane against a white sky looks red: the pass-through's weight (1 - F) x base
+  // colour applies to the sky behind it (path lost it on camera rays once).
+  Material red = glass(0.0f, 0.0f);
+  red.base_color = glm::vec3(1.0f, 0.1f, 0.1f);
+  const RayScene scene(pane_scene(red, glm::vec3(1.0f)));
+  const float through = 1.0f - dielectric_fresnel(1.0f, 1.5f);
+  for (Integrator integ : {Integrator::kDirect, Integrator::kPath}) {
+    const Image img = render_frame(scene, camera_at_z(2.0f, 8), {.integrator = integ, .spp = 4});
+    const glm::vec4 c = img.pixels[img.pixels.size() / 2 + 4];
+    EXPECT_NEAR(c.g / c.r, 0.1f, 0.05f) << static_cast<int>(integ);
+    EXPECT_GT(c.r, 0.9f * through) << static_cast<int>(integ);
+  }
+}
+
+TEST(MaterialLayers, AVolumeThatDoesNotAbsorbAChannelStaysFiniteAtAnyDistance) {
+  // An open volumetric pane (no back face: rays inside it leave to infinity) whose attenuation
+  // colour is 1 in red: red has no absorption, so exp(-sigma d) must be 1 there even at d = inf
+  // (0 x inf would be NaN), and the sun and sky shadow rays through it stay finite too.
+  Material m = glass(0.0f, 0.1f);
+  m.attenuation_color = glm::vec3(1.0f, 0.5f, 0.5f);
+  m.attenuation_distance = 1.0f;
+  SceneDesc d = pane_scene(m, glm::vec3(0.2f, 0.3f, 0.5f));
+  d.sun = {.direction = glm::normalize(glm::vec3(0.2f, 0.3f, -1.0f)), .irradiance = glm::vec3(3.0f), .angular_radius_rad = 0.01f};
+  const RayScene scene(d);
+  const Image img = render_frame(scene, camera_at_z(2.0f, 8), {.integrator = Integrator::kPath, .spp = 4, .max_bounces = 8});
+  for (const glm::vec4& p : img.pixels) {
+    ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b)) << p.r << " " << p.g << " " << p.b;
+  }
+  const glm::vec4 c = img.pixels[img.pixels.size() / 2 + 4];
+  EXPECT_GT(c.r, 0.0f);  // red passes unabsorbed
 }
 
 TEST(MaterialLayers, ThinGlassLetsShadowRaysThroughTintedAndVolumesAbsorb) {
