@@ -114,7 +114,7 @@ ArcLength::ArcLength(Curve curve, const ArcLengthSpec& spec) : curve_(std::move(
   }
 }
 
-// The lecture's look-up tables over the whole curve (kTableU: l at equidistant u; kTableS: u
+// The look-up tables over the whole curve (kTableU: l at equidistant u; kTableS: u
 // at equidistant l per segment), table_size entries per segment.
 void ArcLength::build_tables(int n) {
   const std::size_t m = static_cast<std::size_t>(spec_.table_size) * static_cast<std::size_t>(n);

@@ -10,16 +10,16 @@
 //             on its halves to tolerance/2, and the 10-point rule agrees with itself on halves to
 //             the interval's share of tolerance/2. u(s) then runs Newton on l(u) - s
 //             (l'(u) = |C'(u)|), kept in its interval by bisection, seeded by cubic Hermite
-//             interpolation of the inverse and found in O(1) through a table of equidistant arc
-//             lengths (the lecture's look-up-table variant 2). Bound: |l(u(s)) - s| and the length
-//             error are within tolerance x length.
-//   kTableU   the lecture's variant 1 alone: l(u_i) at table_size equidistant u_i per segment
+//             interpolation of the inverse, its interval found through a bucket index over
+//             arc length (O(1) on average; docs/techniques.md 2.2). Bound: |l(u(s)) - s| and
+//             the length error are within tolerance x length.
+//   kTableU   look-up table variant 1 alone: l(u_i) at table_size equidistant u_i per segment
 //             (exact to the tolerance), u(s) by binary search and linear interpolation. Fast, less
 //             accurate; max_table_error() measures it.
 //   kTableS   variant 2 alone: u at table_size equidistant arc lengths per segment (found at
 //             build time by the exact inverse), u(s) by a binary search for the segment, one
 //             lookup and linear interpolation.
-//   kPolyline the lecture's reference estimate: polyline length with N = 2^k samples per segment,
+//   kPolyline the reference estimate: polyline length with N = 2^k samples per segment,
 //             doubling N until the gain is below tolerance x length (at most 2^16 per segment and
 //             kMaxTableEntries in all; converged() says whether the tolerance was reached);
 //             u(s) by linear interpolation along that polyline. Always underestimates.
@@ -55,7 +55,8 @@ class ArcLength {
   const Curve& curve() const { return curve_; }
   const ArcLengthSpec& spec() const { return spec_; }
   double length() const { return length_; }
-  // tolerance x length(): the bound of kNewton's length and inverse.
+  // tolerance x the quadrature length: the bound of kNewton's length and inverse (for kPolyline,
+  // length() is the polyline's, slightly shorter).
   double absolute_tolerance() const { return abs_tol_; }
   // False only for kPolyline when kMaxTableEntries samples did not reach the tolerance.
   bool converged() const { return converged_; }
@@ -102,7 +103,7 @@ class ArcLength {
   std::vector<double> u_table_, s_table_;
 };
 
-// The lecture's reference estimate on its own (see kPolyline): polyline length with N = 2^k
+// The reference estimate on its own (see kPolyline): polyline length with N = 2^k
 // samples per segment, doubling N until the gain is below epsilon (absolute) or k reaches max_k.
 double polyline_length(const Curve& curve, double epsilon, int max_k = 24);
 

@@ -6,7 +6,7 @@
 //   animation::apply_blendshapes(base, shapes, wt, out);   // out = B + sum_j w_j (S_j - B)
 //
 // Blendshapes: P = w0 B + sum_j w_j S_j with w0 = 1 - sum_j w_j, so the weights (base
-// included) always sum to 1: an affine combination, the lecture's prototypes example. Morph
+// included) always sum to 1: an affine combination of the prototypes. Morph
 // targets (glTF) store deltas D_j = S_j - B: P = B + sum_j w_j D_j, the same thing. Weights
 // are not clamped: outside [0, 1] they extrapolate (w = 2 doubles the offset S - B, w = -1
 // mirrors it through the base). Normals are combined the same way, then renormalised (a

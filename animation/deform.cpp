@@ -23,7 +23,7 @@ double binomial(int n, int k) {
 template <bool kDerivative>
 inline void bernstein(int n, double s, const double* binom, const double* binom_low, double* b, double* db) {
   const double t = 1.0 - s;
-  if (n == 3) {  // the lecture's cubic lattice, in closed form
+  if (n == 3) {  // the cubic lattice, in closed form
     const double s2 = s * s, t2 = t * t, st = s * t;
     b[0] = t2 * t;
     b[1] = 3.0 * st * t;

@@ -46,7 +46,7 @@ struct Box {
 
 // True when axis `a` (0, 1, 2) of the box is flat in the sense above.
 bool is_flat(const Box& box, int a);
-// The lecture's normalised coordinates u = (2x - (min + max)) / (max - min), -1 at min, +1 at
+// Normalised coordinates u = (2x - (min + max)) / (max - min), -1 at min, +1 at
 // max, extended linearly outside; 0 on a flat axis.
 glm::dvec3 to_normalised(const Box& box, const glm::dvec3& x);
 // Inverse: x = ((1 - u) min + (1 + u) max) / 2 (on a flat axis: min = max, whatever u).
@@ -59,7 +59,7 @@ enum class DeformType : std::uint8_t { kTwist, kTaper, kBend, kFfd };
 
 // Taper profile r(u) along the axis (u normalised, -1 at min, +1 at max).
 enum class TaperProfile : std::uint8_t {
-  kQuadratic,  // r(u) = 1 + amount (1 - u^2): the lecture's 2 - u^2 at amount 1
+  kQuadratic,  // r(u) = 1 + amount (1 - u^2): the classic 2 - u^2 at amount 1
   kLinear,     // r(u) = 1 + (end_scale - 1) (u + 1) / 2: 1 at the min, end_scale at the max
   kKeyed,      // r(u) through profile_points (u, r): ScalarTrack interpolation in u, clamped
 };
@@ -86,7 +86,7 @@ struct DeformSpec {
   // phi(u) = (1 - u)/2 phi_min + (1 + u)/2 phi_max, so the total bend is phi_max - phi_min.
   ScalarTrack angle_min{0.0};
   // bend: normalised coordinate v0 along `toward` of the neutral (unstretched) line; default 0,
-  // the box centre. The radius r(v) = v - v0 is measured from it (the lecture's centre).
+  // the box centre. The radius r(v) = v - v0 is measured from it (the classic bend's centre).
   ScalarTrack neutral{0.0};
 
   TaperProfile profile = TaperProfile::kQuadratic;
@@ -106,7 +106,9 @@ inline constexpr int kMaxFfdDegree = 16;
 // A trivariate Bernstein (Bezier) volume over a box, the Sederberg-Parry form:
 // D(x) = sum_ijk C_ijk B_i^l(s) B_j^m(t) B_k^n(r) with (s, t, r) = ((u, v, w) + 1) / 2 in
 // [0, 1]^3 inside the box. identity() builds C_ijk = ((1 - i/l) min + i/l max, ...), which maps
-// every point to itself (Bernstein linear precision, also outside the box).
+// every point to itself (Bernstein linear precision, also outside the box), except on an axis
+// where the box is flat (max = min): there evaluate() maps onto the plane; Deformation leaves
+// such points where they are.
 struct FfdLattice {
   Box box{};
   std::array<int, 3> degree{3, 3, 3};  // each in [1, kMaxFfdDegree]

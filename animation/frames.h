@@ -17,8 +17,8 @@ namespace animation {
 
 // The Frenet normal N = B x T (towards the centre of curvature), B = C' x C'' / |C' x C''|.
 // Where it is undefined — the curvature k satisfies k L <= 1e-7 (L the path length), e.g. on
-// straight parts — and across sample intervals where N flips sign (an inflection), the lecture's
-// frame interpolation applies: between the defined frames at both ends A and B of the region,
+// straight parts — and across sample intervals where N flips sign (an inflection), frame
+// interpolation applies: between the defined frames at both ends A and B of the region,
 // N(u) is N(A) rotated about the tangent by w phi, w = (u - A) / (B - A), cos phi = N(A).N(B)
 // (both projected perpendicular to the current tangent). So the frame is continuous, also
 // through an inflection, where it turns by 180 degrees within one sample interval. A region

@@ -8,11 +8,13 @@
 //   kSquad               Shoemake's squad with s_i = q_i exp(-(log(q_i^-1 q_{i+1}) + log(q_i^-1 q_{i-1})) / 4)
 //   kSphericalCatmullRom the Catmull-Rom Bezier built with slerp: a_i = bisect(double(q_{i-1}, q_i),
 //                        q_{i+1}), controls slerp(q_i, a_i, 1/3) and slerp(q_i, double(a_i, q_i), 1/3),
-//                        evaluated by spherical de Casteljau (slerp in place of lerp); C1
+//                        evaluated by spherical de Casteljau (slerp in place of lerp); C1 in
+//                        each segment's parameter (with uneven key times the angular speed
+//                        jumps at a key by the ratio of the intervals, as squad's does)
 //   kEuler               linear interpolation of the keys' Euler angles in `order` (for
 //                        comparison: results depend on the representation, gimbal lock included)
-// The quaternion keys first get the sign rule (every step the short arc). End keys use
-// themselves as missing neighbours. Outside the key times the first / last key holds.
+// The quaternion keys first get the sign rule (every step the short arc). For squad, end keys use
+// themselves as missing neighbours; spherical Catmull-Rom reflects the missing neighbour. Outside the key times the first / last key holds.
 #pragma once
 
 #include "animation/rotation.h"

@@ -10,7 +10,7 @@
 //     parabolic f(x) = 2x^2 on [0, 1/2], 1 - 2(1-x)^2 after (constant acceleration, peak 2);
 //   or, with ease_in / ease_out seconds, ramps: accelerate from rest over ease_in, cruise at
 //   constant speed, decelerate to rest over ease_out; speed continuous at the joins, the whole
-//   path covered in exactly `duration`. Ramp speed shapes: sine v ~ sin(pi x / 2) (the lecture's
+//   path covered in exactly `duration`. Ramp speed shapes: sine v ~ sin(pi x / 2) (a
 //   cosine ramp); parabolic and linear v ~ x (constant acceleration). ease_in = ease_out =
 //   duration / 2 reproduces the whole-duration sine / parabolic eases.
 // - kKeyTimes: the camera is at key i (arc length key_distances[i]) at key_times[i]; in between

@@ -1,5 +1,6 @@
 // app/commands.h: the subcommands of the flythrough executable.
-// Each returns the process exit code (see kExit*); errors are printed by main().
+// Each returns the process exit code (see kExit*). Errors they throw are printed by main();
+// `checksum` prints its per-file errors itself.
 #pragma once
 
 #include "app/device_config.h"
@@ -17,6 +18,7 @@ namespace app {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitRuntime = 1;  // rendering or file-system failure
 inline constexpr int kExitInput = 2;    // bad command line, shot file or scene
+// render also returns 128 + the signal number when SIGINT or SIGTERM stopped it (130, 143).
 
 struct RenderOptions {
   // A shot file (.json), or a .gltf / .glb model to fly around; empty: the built-in default shot.

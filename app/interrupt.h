@@ -5,9 +5,10 @@
 //   return 128 + app::pending_interrupt();   // 130 for SIGINT, 143 for SIGTERM
 //
 // The handlers only record the signal (async-signal-safe); frame writes in progress complete,
-// so no partial file ever sits under a final name. They are one-shot: a second SIGINT/SIGTERM
-// takes the default action (terminates at once; a hidden temporary may then be left behind,
-// never a final file).
+// so no partial file ever sits under a final name. They are one-shot per signal: a second signal
+// of the same kind (SIGINT after SIGINT) takes the default action and terminates at once (a
+// hidden temporary may then be left behind, never a final file); a SIGTERM after a SIGINT is
+// only recorded.
 #pragma once
 
 namespace app {

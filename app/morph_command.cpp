@@ -1,5 +1,5 @@
-// flythrough morph: image morphing between two EXR images by a 2D FFD (the lecture's last
-// slide). Reads A and B, the lattice file, writes N in-between frames (EXR) and a contact sheet.
+// flythrough morph: image morphing between two EXR images by a 2D FFD (docs/techniques.md
+// section 5). Reads A and B, the lattice file, writes N in-between frames (EXR) and a contact sheet.
 #include "animation/image_morph.h"
 #include "app/commands.h"
 #include "app/progress.h"

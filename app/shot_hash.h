@@ -6,8 +6,8 @@
 // SHA-256 of the compact JSON text (nlohmann::json::dump(): keys sorted, no spaces) of
 //   {"format": "flythrough-shot-hash", "version": 1,
 //    "shot": the shot file's JSON without its "output" block | "builtin:default" | "model",
-//    "output": {"width", "height", "spp", "integrator", "max_bounces", "fps", "aovs"}  (effective
-//              values, command-line overrides applied),
+//    "output": {"width", "height", "spp", "integrator", "max_bounces", "fps", "aovs", and
+//              "portable": true when set}  (effective values, command-line overrides applied),
 //    "inputs": [SHA-256 of the bytes of every scene input file, in load order]}
 // Inputs: the model file (render MODEL.glb), each scene.files glTF/GLB with the buffers and
 // images a .gltf references by relative URI, and scene.sky's environment map. So output.dir,

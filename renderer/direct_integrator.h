@@ -8,8 +8,8 @@
 // cosine-weighted occlusion rays per sample that take the sky's radiance where they escape).
 // Both: escaping camera rays see the sky and the sun's disc; a transmissive hit also sends the
 // camera ray straight on behind it (no refraction, at most 8 layers), tinted by its base colour
-// and Fresnel transmittance. Per 16x16 tile, camera and shadow rays are coherent batches
-// (rtcIntersect1M / rtcOccluded1M), sky rays one incoherent batch.
+// and Fresnel transmittance. Per tile (settings.tile_size, 16 by default), camera and shadow
+// rays are coherent batches (rtcIntersect1M / rtcOccluded1M), sky rays one incoherent batch.
 #pragma once
 
 #include "renderer/camera.h"

@@ -2,8 +2,8 @@
 // estimation (`direct` and `path`).
 //
 //   const Emitters lights(desc);                       // per frame: positions may have moved
-//   EmitterSample e = lights.sample(p, u0, u1, u2);    // a point on an emitter, seen from p
-//   float pdf = lights.pdf(hit, distance);            // the same density for a BSDF-sampled hit
+//   EmitterSample e = lights.sample(p, time, u_select, u1, u2);  // a point on an emitter, seen from p
+//   float pdf = lights.pdf(hit, dir, distance);       // the same density for a BSDF-sampled hit
 //
 // Every triangle of a triangle mesh (a drawn mesh, or an instance's prototype) whose
 // material's emissive factor is non-zero is a light. A triangle is chosen with probability

@@ -11,7 +11,8 @@
 // was hit), N.X N.Y N.Z (HALF, world space), albedo.R albedo.G albedo.B (HALF), id.object and
 // id.material (FLOAT; 0 = background) — the names Nuke, Blender and OpenImageIO tools expect. Standard attributes: worldToCamera (converted to OpenEXR's left-handed, +z forward
 // camera space by negating camera z), worldToNDC, framesPerSecond (as a rational). Pixel values
-// that are NaN or infinite are written as 0 / the largest half; none occur in our renders.
+// in HALF channels that are NaN or infinite are written as 0 / the largest half (none occur in
+// our renders); FLOAT channels are written as they are (Z is +inf where nothing was hit).
 // The file is written atomically (see atomic_file.h).
 //
 // exr_pixels() is the conversion alone: the channels, types and raw bits write_exr stores, in

@@ -5,7 +5,8 @@
 //                pixel's samples hit, metres; +infinity where no sample hits geometry
 //   normal       world-space unit shading normal, averaged over the samples that hit (0 if none)
 //   albedo       base colour averaged over all samples (misses count as 0)
-//   object_id    1 + mesh index of the nearest hit (the same sample as depth), 0 for background
+//   object_id    1 + the object id of the nearest hit (the same sample as depth): the mesh index,
+//                or meshes.size() + instance index for an instance hit; 0 for background
 //   material_id  1 + material index of that hit, 0 for background
 #pragma once
 

@@ -27,7 +27,7 @@ struct AovSet {
 
 enum class Integrator {
   kPreview,  // headlight shading of the base colour, no secondary rays: checks framing, fast
-  kDirect,   // sun with shadow rays + sky light by occlusion rays (see the top of this file)
+  kDirect,   // sun, punctual lights and emitters by shadow rays, sky by occlusion rays (direct_integrator.h)
   kPath,     // unidirectional path tracing with NEE and MIS (see path_tracer.h)
 };
 

@@ -217,8 +217,8 @@ struct SceneDesc {
     for (const auto& i : instances) n += i.mesh < meshes.size() ? meshes[i.mesh].triangles.size() : 0;
     return n;
   }
-  // The object id a hit reports (AOV id.object minus 1): the mesh index for direct hits,
-  // meshes.size() + instance index for instance hits.
+  // Object ids (AOV id.object minus 1) number the meshes first, then the instances: the mesh
+  // index for direct hits, meshes.size() + instance index for instance hits.
 };
 
 }  // namespace renderer

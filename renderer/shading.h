@@ -62,7 +62,7 @@ struct SurfacePoint {
   float occlusion = 1.0f;                   // ambient occlusion map (1: none)
   const Material* material = nullptr;
   const Mesh* mesh = nullptr;
-  std::uint32_t object = 0;  // object id (see SceneDesc::triangle_count's note)
+  std::uint32_t object = 0;  // object id: mesh index, or meshes.size() + instance index (image.h)
   // The PBR extensions' values at the hit (factors x textures; Material for the rest).
   glm::vec3 origin_back{0.0f};  // p offset against ng: start of rays leaving on the far side
   // Start of shadow rays: origin lifted onto the smooth surface of the vertex normals (Hanika

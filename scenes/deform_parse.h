@@ -13,11 +13,11 @@
 //              bounds). Default: the target's world bounds at rest.
 //   twist      axis (x | y | z, default y), angle_deg (required).
 //   taper      axis (default y), profile: quadratic (default; amount, default 1: r = 1 + amount
-//              (1 - u^2), the lecture's 2 - u^2) | linear (end_scale, required) | keyed (extension:
+//              (1 - u^2), the classic 2 - u^2) | linear (end_scale, required) | keyed (extension:
 //              points [[u, r], ...], >= 2, u strictly increasing).
 //   bend       axis (default y), toward (default x, or y when axis is x; not the axis),
 //              angle_deg (total bend, the min end fixed) or angle_range_deg [phi_min, phi_max]
-//              (extension: the lecture's angle range), neutral (extension: normalised
+//              (extension: the angle range of the classic bend), neutral (extension: normalised
 //              coordinate of the neutral line along toward, default 0 = the box centre).
 //   ffd        degree [l, m, n] (integers in [1, 16], default [3, 3, 3]), offsets [{index
 //              [i, j, k] (0 <= i <= l, ...; distinct), delta [dx, dy, dz] (world units; each

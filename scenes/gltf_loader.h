@@ -2,7 +2,7 @@
 //
 //   scenes::GltfOptions opt;                      // default scene, no extra transform
 //   scenes::GltfScene g = scenes::load_gltf("DamagedHelmet.glb", opt);   // throws InputError
-//   desc.meshes.insert(..., g.desc.meshes ...);   // or use append_gltf()
+//   desc.meshes.insert(..., g.desc.meshes ...);   // or use append_scene()
 //
 // Geometry: every mesh primitive of mode TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN, indexed or
 // not (any index component type), attributes of any component type (normalised integers
