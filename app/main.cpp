@@ -82,16 +82,22 @@ const CLI::Validator kFinite(
     },
     "FINITE");
 
-// --frames TEXT into `out` (left alone when TEXT is empty); false, with the message, when malformed.
-bool frames_option(const std::string& text, std::optional<std::pair<int, int>>& out) {
-  if (text.empty()) return true;
+// The scenes::InputError of a malformed option value: "OPTION: expected WHAT, got "TEXT"" (the
+// text clipped as in every message).
+[[noreturn]] void bad_option(const std::string& option, const std::string& expected, const std::string& text) {
+  throw scenes::InputError(option, "", "expected " + expected + ", got \"" + scenes::clip_for_message(text) + "\"");
+}
+
+// --frames TEXT into `out` (left alone when TEXT is empty); an InputError when malformed.
+void frames_option(const std::string& text, std::optional<std::pair<int, int>>& out) {
+  if (text.empty()) return;
   out = app::parse_frame_range(text);
-  if (!out) std::fprintf(stderr, "flythrough: --frames: expected A-B or A with 0 <= A <= B <= 9999999, got \"%s\"\n", text.c_str());
-  return out.has_value();
+  if (!out) bad_option("--frames", "A-B or A with 0 <= A <= B <= 9999999", text);
 }
 
 // One subcommand: its CLI11 app, and what runs it once parsed (turning the option texts into
-// the command's options first; a malformed one is a message and kExitInput).
+// the command's options first; a malformed one throws scenes::InputError, which run_parsed
+// prints as one line with kExitInput).
 struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;
@@ -149,8 +155,7 @@ int run_render_command(RenderTexts& t) {
   if (!t.shot.empty()) o.shot = t.shot;
   if (!t.out.empty()) o.out_dir = t.out;
   if (!t.resolution.empty() && !(o.resolution = app::parse_resolution(t.resolution))) {
-    std::fprintf(stderr, "flythrough: --resolution: expected WxH with 1 <= W, H <= 16384, got \"%s\"\n", t.resolution.c_str());
-    return app::kExitInput;
+    bad_option("--resolution", "WxH with 1 <= W, H <= 16384", t.resolution);
   }
   if (t.spp > 0) o.spp = t.spp;
   if (t.fps > 0.0) o.fps = t.fps;
@@ -158,14 +163,11 @@ int run_render_command(RenderTexts& t) {
   if (!t.aovs.empty()) o.aovs = t.aovs;
   if (!t.shard.empty()) {
     const auto shard = app::parse_shard(t.shard);
-    if (!shard) {
-      std::fprintf(stderr, "flythrough: --shard: expected I/N with 0 <= I < N, got \"%s\"\n", t.shard.c_str());
-      return app::kExitInput;
-    }
+    if (!shard) bad_option("--shard", "I/N with 0 <= I < N", t.shard);
     o.shard = *shard;
   }
   if (!t.log_json.empty()) o.log_json = t.log_json;
-  if (!frames_option(t.frames, o.frames)) return app::kExitInput;
+  frames_option(t.frames, o.frames);
   return app::run_render(o);
 }
 
@@ -216,10 +218,7 @@ int run_verify_command(VerifyTexts& t) {
   if (!t.against.empty()) o.against = t.against;
   if (!t.junit.empty()) o.junit = t.junit;
   if (!t.log_json.empty()) o.log_json = t.log_json;
-  if (o.files && o.against) {
-    std::fprintf(stderr, "flythrough: verify: --files and --against exclude each other\n");
-    return app::kExitInput;
-  }
+  if (o.files && o.against) throw scenes::InputError("verify", "", "--files and --against exclude each other");
   return app::run_verify(o);
 }
 
@@ -271,7 +270,7 @@ Command add_compare(CLI::App& cli) {
   return {cmp, [t] {
             if (!t->shot.empty()) t->o.shot = t->shot;
             if (!t->out.empty()) t->o.out_dir = t->out;
-            if (!frames_option(t->frames, t->o.frames)) return app::kExitInput;
+            frames_option(t->frames, t->o.frames);
             return app::run_compare(t->o);
           }};
 }

@@ -49,10 +49,7 @@ RenderJob prepare_job(const RenderOptions& opt) {
   if (opt.resolution) std::tie(shot.output.width, shot.output.height) = *opt.resolution;
   if (opt.spp) shot.output.spp = *opt.spp;
   if (opt.fps) shot.output.fps = *opt.fps;
-  if (opt.aovs) {
-    std::string error;
-    if (!scenes::parse_aov_names(*opt.aovs, shot.output.aovs, error)) throw scenes::InputError("--aovs", "", error);
-  }
+  if (opt.aovs) shot.output.aovs = scenes::parse_aov_names(*opt.aovs, "--aovs", "");
   if (opt.integrator) {
     integrator_named(*opt.integrator, "--integrator");  // checks the name
     shot.output.integrator = *opt.integrator;

@@ -102,6 +102,15 @@ bool within(const Tolerance& t, const Measure& m, std::string& why) {
   return why.empty();
 }
 
+// What reading a frame file gave. A missing or unreadable file is an ordinary outcome of a check
+// (the frame is reported missing or unreadable), so it is a result, not an exception: no pixels
+// and no error when the file does not exist; no pixels and the reader's reason when it cannot
+// be read.
+struct FileRead {
+  std::optional<renderer::FramePixels> pixels;
+  std::string error;
+};
+
 // Checks frames one by one; loads the shot (and builds its BVH) only when a frame must be rendered.
 class Verifier {
  public:
@@ -111,7 +120,7 @@ class Verifier {
 
  private:
   renderer::FramePixels render(int frame);
-  std::optional<renderer::FramePixels> read(const fs::path& file, std::string& error) const;
+  FileRead read(const fs::path& file) const;
   std::optional<Measure> measure(const renderer::FramePixels& checked, const renderer::FramePixels* image, const std::string& reference,
                                  const ManifestFrame& entry, std::string& line);
 
@@ -152,15 +161,13 @@ renderer::FramePixels Verifier::render(int f) {
   return p;
 }
 
-// The file's pixels; nullopt when it does not exist (error empty) or cannot be read (error set).
-std::optional<renderer::FramePixels> Verifier::read(const fs::path& file, std::string& error) const {
+FileRead Verifier::read(const fs::path& file) const {
   std::error_code ec;
-  if (!fs::exists(file, ec)) return std::nullopt;
+  if (!fs::exists(file, ec)) return {};
   try {
-    return renderer::read_frame_pixels(file);
+    return {renderer::read_frame_pixels(file), ""};
   } catch (const renderer::Error& e) {
-    error = e.what();
-    return std::nullopt;
+    return {std::nullopt, e.what()};
   }
 }
 
@@ -213,20 +220,20 @@ Verdict Verifier::check(int f, const ManifestFrame& entry) {
   v.expected = entry.checksum;
   const fs::path beside = dir_ / entry.file;  // the manifest's own copy, when present
   v.file = opt_.against ? *opt_.against / entry.file : beside;
-  std::string error, beside_error;
   std::optional<renderer::FramePixels> checked, image;
-  std::string problem, reference;
+  std::string problem, reference, read_error;  // read_error: why the checked or beside file is unreadable
   if (opt_.against || opt_.files) {
-    checked = read(v.file, error);
-    if (!checked && error.empty()) {
+    FileRead file = read(v.file);
+    checked = std::move(file.pixels);
+    read_error = file.error;
+    if (!checked && file.error.empty()) {
       v.status = Verdict::Status::kMissing;
       return v;
     }
-    if (!checked) problem = "file unreadable: " + error;
+    if (!checked) problem = "file unreadable: " + file.error;
     else if ((v.actual = renderer::frame_checksum(*checked)) != entry.checksum) problem = "file != manifest";
     if (checked && !problem.empty()) {
-      std::string golden_error;  // an unreadable golden image is only not used
-      if (opt_.against) image = read(beside, golden_error), reference = "golden image";
+      if (opt_.against) image = read(beside).pixels, reference = "golden image";  // an unreadable one is only not used
       if (image && renderer::frame_checksum(*image) != entry.checksum) image.reset();  // not the golden one
       if (opt_.files) {
         try {
@@ -239,8 +246,10 @@ Verdict Verifier::check(int f, const ManifestFrame& entry) {
   } else {
     checked = render(f);
     if ((v.actual = renderer::frame_checksum(*checked)) != entry.checksum) problem = "render != manifest";
-    image = read(beside, beside_error), reference = "file";
-    if (!beside_error.empty()) problem += std::string(problem.empty() ? "" : "; ") + "file unreadable: " + beside_error;
+    FileRead file = read(beside);
+    image = std::move(file.pixels), reference = "file";
+    read_error = file.error;
+    if (!file.error.empty()) problem += std::string(problem.empty() ? "" : "; ") + "file unreadable: " + file.error;
     else if (image && renderer::frame_checksum(*image) != entry.checksum) problem += std::string(problem.empty() ? "" : "; ") + "file != manifest";
     if (problem.empty()) image.reset();
   }
@@ -249,7 +258,7 @@ Verdict Verifier::check(int f, const ManifestFrame& entry) {
   std::string line = problem;
   if (checked) v.measure = measure(*checked, image ? &*image : nullptr, reference, entry, line);
   std::string why;
-  const bool tolerated = opt_.tolerance.any() && checked && v.measure && error.empty() && beside_error.empty() && within(opt_.tolerance, *v.measure, why);
+  const bool tolerated = opt_.tolerance.any() && checked && v.measure && read_error.empty() && within(opt_.tolerance, *v.measure, why);
   v.status = tolerated ? Verdict::Status::kWithin : Verdict::Status::kMismatch;
   if (opt_.tolerance.any() && v.measure && !tolerated && !why.empty()) line += "; outside the tolerance: " + why;
   v.detail = line;

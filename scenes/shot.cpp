@@ -556,8 +556,7 @@ OutputSpec parse_output(const JsonObject& o, const std::filesystem::path& base_d
       if (!a[i].is_string()) throw InputError(o.file(), json_pointer(o.at("aovs"), i), "expected an AOV name");
       names.push_back(a[i].get<std::string>());
     }
-    std::string error;
-    if (!parse_aov_names(names, out.aovs, error)) o.fail("aovs", error);
+    out.aovs = parse_aov_names(names, o.file(), o.at("aovs"));
   }
   o.finish();
   return out;
@@ -854,21 +853,17 @@ std::function<renderer::Camera(float)> shutter_camera(const Shot& shot, const an
   return [&rig, open, close, width, height](float s) { return pose_camera(rig.pose(open + static_cast<double>(s) * (close - open)), width, height); };
 }
 
-bool parse_aov_names(const std::vector<std::string>& names, std::vector<std::string>& out, std::string& error) {
+std::vector<std::string> parse_aov_names(const std::vector<std::string>& names, const std::string& file, const std::string& where) {
   static const std::vector<std::string> kNames = {"depth", "normal", "albedo", "id"};
-  out.clear();
+  std::vector<std::string> out;
   for (const std::string& n : names) {
     if (std::find(kNames.begin(), kNames.end(), n) == kNames.end()) {
-      error = "unknown AOV \"" + n + "\"; expected some of depth, normal, albedo, id";
-      return false;
+      throw InputError(file, where, "unknown AOV \"" + n + "\"; expected some of depth, normal, albedo, id");
     }
-    if (std::find(out.begin(), out.end(), n) != out.end()) {
-      error = "AOV \"" + n + "\" given twice";
-      return false;
-    }
+    if (std::find(out.begin(), out.end(), n) != out.end()) throw InputError(file, where, "AOV \"" + n + "\" given twice");
     out.push_back(n);
   }
-  return true;
+  return out;
 }
 
 Shot model_shot(const std::filesystem::path& model, const glm::dvec3& lo, const glm::dvec3& hi) {

@@ -109,9 +109,9 @@ struct OutputSpec {
   int max_frames = kDefaultMaxFrames;
 };
 
-// Parses an AOV list ("depth,normal" on the command line); false and a message when a name is
-// unknown or repeated.
-bool parse_aov_names(const std::vector<std::string>& names, std::vector<std::string>& out, std::string& error);
+// Checks an AOV list (output.aovs, or --aovs depth,normal): the names in order. Throws
+// InputError naming `file` and `where` when a name is unknown or repeated.
+std::vector<std::string> parse_aov_names(const std::vector<std::string>& names, const std::string& file, const std::string& where);
 
 struct Shot {
   std::string source;  // file the shot came from, or "<builtin:default>"
