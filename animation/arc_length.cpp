@@ -295,3 +295,14 @@ double polyline_length(const Curve& curve, double epsilon, int max_k) {
 }
 
 }  // namespace animation
+
+namespace animation {
+
+SpecProblems ArcLengthSpec::validate() const {
+  SpecProblems p;
+  if (!(tolerance >= 1e-15 && tolerance <= 1e-2)) p.push_back({"/tolerance", "expected a relative tolerance in [1e-15, 1e-2]"});
+  if (table_size < 2 || table_size > 65536) p.push_back({"/table_size", "expected table entries per segment in [2, 65536]"});
+  return p;
+}
+
+}  // namespace animation

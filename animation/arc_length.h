@@ -27,6 +27,7 @@
 #pragma once
 
 #include "animation/curve.h"
+#include "animation/spec_problem.h"
 
 #include <cstddef>
 #include <vector>
@@ -46,6 +47,9 @@ struct ArcLengthSpec {
   double tolerance = 1e-10;  // relative to the path length, clamped to [1e-15, 1e-2]
   int table_size = 32;       // kTableU / kTableS entries per segment, clamped to [2, 65536] and
                              // to kMaxTableEntries / segments
+
+  // The rules: tolerance in [1e-15, 1e-2] ("/tolerance"), table_size in [2, 65536] ("/table_size").
+  SpecProblems validate() const;
 };
 
 class ArcLength {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace animation {
 namespace {
@@ -299,6 +300,100 @@ void CameraRig::lens(Pose& p) const {
     focus = focus_.value(p.time);
   }
   p.focus_distance = std::max(focus, 1e-6);
+}
+
+}  // namespace animation
+
+namespace animation {
+namespace {
+
+std::string point_rule(const PathSpec& s) {
+  const std::size_t n = s.points.size();
+  switch (s.type) {
+    case PathType::kBSpline:
+      if (!s.interpolate) {
+        if (s.closed ? n >= 3 : n >= 4) return "";
+        return s.closed ? "at least 3 de Boor points" : "at least 4 de Boor points";
+      }
+      return n >= 2 ? "" : "at least 2 points";
+    case PathType::kBezier:
+      if (s.closed) return n >= 3 && n % 3 == 0 ? "" : "3k control points (k >= 1; the last segment returns to point 0)";
+      return n >= 4 && n % 3 == 1 ? "" : "3k + 1 control points (k >= 1)";
+    default: return n >= 2 ? "" : "at least 2 points";
+  }
+}
+
+void validate_tcb(const PathSpec& s, SpecProblems& p) {
+  if (s.type != PathType::kKochanekBartels || s.tcb.empty()) return;
+  if (s.tcb.size() != s.points.size()) {
+    p.push_back({"/tcb", "expected one [tension, continuity, bias] per point (" + std::to_string(s.points.size()) + "), got " +
+                             std::to_string(s.tcb.size())});
+    return;
+  }
+  for (std::size_t i = 0; i < s.tcb.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (!(std::abs(s.tcb[i][k]) <= 1.0)) p.push_back({"/tcb/" + std::to_string(i) + "/" + std::to_string(k), "expected a value in [-1, 1]"});
+    }
+  }
+}
+
+// A second path moving with the camera's timing: its own rules, and with key_times the camera
+// path's key count on a path through its points.
+void validate_companion(const PathSpec& path, const std::string& at, const RigSpec& rig, SpecProblems& p) {
+  for (SpecProblem q : path.validate()) p.push_back({at + q.where, q.what});
+  if (rig.timing.mode != TimingSpec::Mode::kKeyTimes) return;
+  if (!passes_through_points(path)) p.push_back({at, "with key_times this path must pass through its points"});
+  else if (key_count(path) != key_count(rig.path)) {
+    p.push_back({at + "/points", "with key_times this path needs as many keys as the camera path (" + std::to_string(key_count(rig.path)) + ")"});
+  }
+}
+
+}  // namespace
+
+const char* path_type_name(PathType type) {
+  switch (type) {
+    case PathType::kLinear: return "linear";
+    case PathType::kCatmullRom: return "catmull-rom";
+    case PathType::kKochanekBartels: return "kochanek-bartels";
+    case PathType::kBSpline: return "bspline";
+    case PathType::kBezier: return "bezier";
+  }
+  return "catmull-rom";
+}
+
+SpecProblems PathSpec::validate() const {
+  SpecProblems p;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    // Path lengths and arc-length maths must stay finite.
+    const glm::dvec3& x = points[i];
+    if (!(std::max({std::abs(x.x), std::abs(x.y), std::abs(x.z)}) <= 1e12)) {
+      p.push_back({"/points/" + std::to_string(i), "expected coordinates within +-1e12 m"});
+    }
+  }
+  if (const std::string need = point_rule(*this); !need.empty()) {
+    p.push_back({"/points", std::string("a ") + (closed ? "closed " : "") + path_type_name(type) + " path needs " + need + ", got " +
+                                std::to_string(points.size())});
+  }
+  if (type == PathType::kCatmullRom && !(alpha >= 0.0 && alpha <= 1.0)) {
+    p.push_back({"/alpha", "expected a number in [0, 1] (0 uniform, 0.5 centripetal, 1 chordal)"});
+  }
+  validate_tcb(*this, p);
+  for (SpecProblem q : arc_length.validate()) p.push_back({"/arc_length" + q.where, q.what});
+  return p;
+}
+
+SpecProblems RigSpec::validate() const {
+  SpecProblems p;
+  if (!samples) {
+    for (SpecProblem q : path.validate()) p.push_back({"/path" + q.where, q.what});
+    for (SpecProblem q : timing.validate(key_count(path))) p.push_back({"/timing" + q.where, q.what});
+  }
+  if (look.mode == LookSpec::Mode::kFocus && look.target_path) validate_companion(*look.target_path, "/look/target_path", *this, p);
+  if (look.mode == LookSpec::Mode::kSecant && !(look.ahead > 0.0)) p.push_back({"/look/ahead", "expected metres > 0"});
+  if (up.mode == UpSpec::Mode::kCurve && up.path) validate_companion(*up.path, "/up/path", *this, p);
+  if (fov_keys.empty() && !(fov_y_rad > 0.0 && fov_y_rad < constants::kPi)) p.push_back({"/fov_y", "expected a field of view in (0, 180) degrees"});
+  if (!(ortho_height >= 0.0)) p.push_back({"/ortho_height", "expected metres > 0"});
+  return p;
 }
 
 }  // namespace animation

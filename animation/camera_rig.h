@@ -56,7 +56,18 @@ struct PathSpec {
   bool interpolate = true;         // kBSpline: through the points (true) or over them as de Boor points
   bool closed = false;
   ArcLengthSpec arc_length;        // how distance along the path is measured and inverted
+
+  // The rules (pointers relative to the path block): every coordinate within +-1e12 m
+  // ("/points/i"); points ("/points"): linear, catmull-rom, kochanek-bartels and interpolating
+  // bspline >= 2, approximating bspline >= 4 (closed >= 3), bezier 3k + 1 (closed 3k), k >= 1;
+  // alpha in [0, 1]; tcb empty or one per point, each value in [-1, 1] ("/tcb/i/k"); and
+  // arc_length's rules ("/arc_length/...").
+  SpecProblems validate() const;
 };
+
+// The shot-file name of a path type: "linear", "catmull-rom", "kochanek-bartels", "bspline",
+// "bezier".
+const char* path_type_name(PathType type);
 
 // Builds the curve a path spec describes.
 Curve make_curve(const PathSpec& spec);
@@ -123,6 +134,14 @@ struct RigSpec {
   };
   std::optional<Samples> samples;
   LensSpec lens;
+
+  // The rules of the whole rig (pointers as in a shot file's camera block): path's and
+  // timing's (timing with key_count(path) keys); a focus target_path and an up path follow
+  // PathSpec's rules and, with key_times, pass through their points and have the camera path's
+  // key count ("/look/target_path/points", "/up/path/points"); secant ahead > 0; a fov_y
+  // without keys in (0, pi) radians; ortho_height >= 0. Samples, when set, replace path and
+  // timing, which are then not checked.
+  SpecProblems validate() const;
 };
 
 // Camera state at one instant. orientation is camera-to-world; the camera looks down its -z.

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <limits>
 #include <numbers>
 
@@ -249,6 +251,63 @@ double Timing::acceleration(double t) const {
     }
   }
   return 0.0;
+}
+
+}  // namespace animation
+
+namespace animation {
+namespace {
+
+// "expected key_times to increase by at least 1e-06 s ..., got a step of G s" for a step below kMinKeyGap.
+std::string gap_problem(const char* what, double step) {
+  char gap[64];
+  std::snprintf(gap, sizeof gap, "%.3g", step);
+  return std::string("expected ") + what + " to increase by at least 1e-06 s (a microsecond), got a step of " + gap + " s";
+}
+
+void validate_key_times(const std::vector<double>& times, std::size_t key_count, SpecProblems& p) {
+  if (times.size() != key_count) {
+    p.push_back({"/key_times", "expected " + std::to_string(key_count) + " times in seconds, got " + std::to_string(times.size())});
+    return;
+  }
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const std::string at = "/key_times/" + std::to_string(i);
+    if (!std::isfinite(times[i])) p.push_back({at, "expected a finite number of seconds"});
+    else if (times[i] < 0.0) p.push_back({at, "expected a time >= 0"});
+    else if (i > 0 && !(times[i] - times[i - 1] >= kMinKeyGap)) p.push_back({at, gap_problem("key_times", times[i] - times[i - 1])});
+  }
+}
+
+void validate_speed(const TimingSpec& s, SpecProblems& p) {
+  if (s.duration != 0.0 && !(s.duration > 0.0)) p.push_back({"/duration", "expected a duration in seconds > 0"});
+  if (s.speed.empty()) p.push_back({"/speed", "expected a non-empty array of [t, metres per second] keys"});
+  for (std::size_t i = 0; i < s.speed.size(); ++i) {
+    const std::string at = "/speed/" + std::to_string(i);
+    const glm::dvec2 k = s.speed[i];
+    if (!std::isfinite(k.x) || !std::isfinite(k.y)) p.push_back({at, "expected finite numbers"});
+    else if (k.x < 0.0) p.push_back({at + "/0", "expected a finite time >= 0"});
+    else if (i > 0 && !(k.x > s.speed[i - 1].x)) p.push_back({at + "/0", "expected key times to increase strictly"});
+    else if (k.y < 0.0) p.push_back({at + "/1", "expected a speed >= 0 (the camera never moves backwards)"});
+  }
+}
+
+}  // namespace
+
+SpecProblems TimingSpec::validate(std::size_t key_count) const {
+  SpecProblems p;
+  switch (mode) {
+    case Mode::kEase:
+      if (!(duration > 0.0)) p.push_back({"/duration", "expected a duration in seconds > 0"});
+      if (!(ease_in >= 0.0)) p.push_back({"/ease_in", "expected seconds >= 0"});
+      if (!(ease_out >= 0.0)) p.push_back({"/ease_out", "expected seconds >= 0"});
+      if (p.empty() && ease_in + ease_out > duration) {
+        p.push_back({ease_out > 0.0 ? "/ease_out" : "/ease_in", "expected ease_in + ease_out <= duration"});
+      }
+      break;
+    case Mode::kKeyTimes: validate_key_times(key_times, key_count, p); break;
+    case Mode::kSpeed: validate_speed(*this, p); break;
+  }
+  return p;
 }
 
 }  // namespace animation

@@ -22,6 +22,8 @@
 //   given (> 0), else the time the end is reached (or the last key time if it never is).
 #pragma once
 
+#include "animation/spec_problem.h"
+
 #include <glm/vec2.hpp>
 
 #include <span>
@@ -30,6 +32,10 @@
 namespace animation {
 
 enum class Ease { kLinear, kSine, kParabolic };
+
+// The smallest step between consecutive key times, seconds (a microsecond): closer keys would
+// make speeds and their interpolation numerically meaningless.
+inline constexpr double kMinKeyGap = 1e-6;
 
 struct TimingSpec {
   enum class Mode { kEase, kKeyTimes, kSpeed };
@@ -40,6 +46,15 @@ struct TimingSpec {
   double ease_out = 0.0;  // seconds, >= 0, ease_in + ease_out <= duration
   std::vector<double> key_times;  // kKeyTimes: strictly increasing, one per key distance
   std::vector<glm::dvec2> speed;  // kSpeed: (t, metres per second >= 0), t strictly increasing
+
+  // The rules, by mode (pointers relative to the timing block):
+  //   kEase: duration > 0 ("/duration"); ease_in, ease_out >= 0; ease_in + ease_out <= duration
+  //     (at "/ease_out" when ease_out > 0, else "/ease_in");
+  //   kKeyTimes: `key_count` times ("/key_times"; key_count(PathSpec)), each finite and >= 0 and
+  //     at least kMinKeyGap after the one before ("/key_times/i");
+  //   kSpeed: keys ("/speed/i") with t finite, >= 0 and strictly increasing, v finite and >= 0;
+  //     duration > 0 when given (0: until the end is reached).
+  SpecProblems validate(std::size_t key_count) const;
 
   // A kEase spec: `duration` seconds with `ease`, optional ramps.
   static TimingSpec eased(double duration, Ease ease, double ease_in = 0.0, double ease_out = 0.0) {

@@ -28,9 +28,13 @@ constexpr double kMaxScenePlacement = 1e9;  // |translate| components and the sc
 
 // Key times increase by at least a microsecond (a 1000 fps frame is 1 ms): closer keys make the
 // timing's divisions overflow to infinities and NaN.
-constexpr double kMinKeyGap = 1e-6;
+// The first problem a spec's validate() found, as an InputError at the spec's place `o`.
+void raise_first(const JsonObject& o, const animation::SpecProblems& problems) {
+  if (!problems.empty()) throw InputError(o.file(), o.pointer() + problems.front().where, problems.front().what);
+}
+
 void check_key_gap(const JsonObject& o, const std::string& at, const std::vector<double>& before, double x) {
-  if (before.empty() || x - before.back() >= kMinKeyGap) return;
+  if (before.empty() || x - before.back() >= animation::kMinKeyGap) return;
   char gap[64];
   std::snprintf(gap, sizeof gap, "%.3g", x - before.back());
   throw InputError(o.file(), at, std::string("expected key_times to increase by at least 1e-06 s (a microsecond), got a step of ") + gap + " s");
@@ -161,9 +165,8 @@ animation::ArcLengthSpec parse_arc_length(const JsonObject& o) {
              : method == "polyline" ? animation::ArcLengthMethod::kPolyline
                                     : animation::ArcLengthMethod::kNewton;
   a.tolerance = o.number("tolerance", a.tolerance);
-  if (!(a.tolerance >= 1e-15 && a.tolerance <= 1e-2)) o.fail("tolerance", "expected a relative tolerance in [1e-15, 1e-2]");
   a.table_size = o.integer("table_size", a.table_size);
-  if (a.table_size < 2 || a.table_size > 65536) o.fail("table_size", "expected table entries per segment in [2, 65536]");
+  raise_first(o, a.validate());
   o.finish();
   return a;
 }
@@ -174,49 +177,22 @@ animation::PathSpec parse_path(const JsonObject& o) {
       o.choice("type", {"linear", "catmull-rom", "kochanek-bartels", "bspline", "bezier"}, "catmull-rom");
   p.closed = o.boolean("closed", false);
   p.points = o.vec3_list("points", 0);
-  const std::size_t n = p.points.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    // Path lengths and arc-length maths must stay finite.
-    if (!(std::max({std::abs(p.points[i].x), std::abs(p.points[i].y), std::abs(p.points[i].z)}) <= 1e12)) {
-      throw InputError(o.file(), json_pointer(o.at("points"), i), "expected coordinates within +-1e12 m");
-    }
-  }
-  auto need = [&](bool ok, const std::string& what) {
-    if (!ok) o.fail("points", "a " + std::string(p.closed ? "closed " : "") + type + " path needs " + what + ", got " + std::to_string(n));
-  };
   if (type == "linear") {
     p.type = animation::PathType::kLinear;
-    need(n >= 2, "at least 2 points");
   } else if (type == "catmull-rom") {
     p.type = animation::PathType::kCatmullRom;
     p.alpha = o.number("alpha", 0.5);
-    if (p.alpha < 0.0 || p.alpha > 1.0) o.fail("alpha", "expected a number in [0, 1] (0 uniform, 0.5 centripetal, 1 chordal)");
-    need(n >= 2, "at least 2 points");
   } else if (type == "kochanek-bartels") {
     p.type = animation::PathType::kKochanekBartels;
-    need(n >= 2, "at least 2 points");
-    if (o.has("tcb")) {
-      p.tcb = o.vec3_list("tcb", 0);
-      if (p.tcb.size() != n) o.fail("tcb", "expected one [tension, continuity, bias] per point (" + std::to_string(n) + "), got " + std::to_string(p.tcb.size()));
-      for (std::size_t i = 0; i < n; ++i) {
-        for (int k = 0; k < 3; ++k) {
-          if (std::abs(p.tcb[i][k]) > 1.0) {
-            throw InputError(o.file(), json_pointer(json_pointer(o.at("tcb"), i), static_cast<std::size_t>(k)), "expected a value in [-1, 1]");
-          }
-        }
-      }
-    }
+    if (o.has("tcb")) p.tcb = o.vec3_list("tcb", 0);
   } else if (type == "bspline") {
     p.type = animation::PathType::kBSpline;
     p.interpolate = o.boolean("interpolate", true);
-    if (p.interpolate) need(n >= 2, "at least 2 points");
-    else need(n >= (p.closed ? 3u : 4u), p.closed ? "at least 3 de Boor points" : "at least 4 de Boor points");
   } else {
     p.type = animation::PathType::kBezier;
-    if (p.closed) need(n >= 3 && n % 3 == 0, "3k control points (k >= 1; the last segment returns to point 0)");
-    else need(n >= 4 && n % 3 == 1, "3k + 1 control points (k >= 1)");
   }
   if (auto arc = o.optional_object("arc_length")) p.arc_length = parse_arc_length(*arc);
+  raise_first(o, p.validate());  // the rules are PathSpec's (animation/camera_rig.h)
   o.finish();
   return p;
 }
@@ -264,11 +240,8 @@ animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpe
     }
     for (std::size_t i = 0; i < v.size(); ++i) {
       const std::string at = json_pointer(o.at("key_times"), i);
-      if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) throw InputError(o.file(), at, "expected a finite number of seconds");
-      const double x = v[i].get<double>();
-      if (x < 0.0) throw InputError(o.file(), at, "expected a time >= 0");
-      check_key_gap(o, at, t.key_times, x);
-      t.key_times.push_back(x);
+      if (!v[i].is_number()) throw InputError(o.file(), at, "expected a finite number of seconds");
+      t.key_times.push_back(v[i].get<double>());
     }
   } else if (speed) {
     for (const char* k : {"ease", "ease_in", "ease_out"}) {
@@ -277,22 +250,15 @@ animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpe
     t.mode = animation::TimingSpec::Mode::kSpeed;
     t.duration = o.number("duration", 0.0);
     if (o.has("duration") && !(t.duration > 0.0)) o.fail("duration", "expected a duration in seconds > 0");
-    for (const glm::dvec2& k : parse_time_keys(o, "speed", "metres per second", [](double v) {
-           return v >= 0.0 ? std::string() : std::string("expected a speed >= 0 (the camera never moves backwards)");
-         })) {
-      t.speed.push_back(k);
-    }
+    t.speed = parse_time_keys(o, "speed", "metres per second", [](double) { return std::string(); });
   } else {
     t.duration = o.number("duration");
-    if (!(t.duration > 0.0)) o.fail("duration", "expected a duration in seconds > 0");
     const std::string ease = o.choice("ease", {"linear", "sine", "parabolic"}, "linear");
     t.ease = ease == "sine" ? animation::Ease::kSine : ease == "parabolic" ? animation::Ease::kParabolic : animation::Ease::kLinear;
     t.ease_in = o.number("ease_in", 0.0);
     t.ease_out = o.number("ease_out", 0.0);
-    if (t.ease_in < 0.0) o.fail("ease_in", "expected seconds >= 0");
-    if (t.ease_out < 0.0) o.fail("ease_out", "expected seconds >= 0");
-    if (t.ease_in + t.ease_out > t.duration) o.fail(o.has("ease_out") ? "ease_out" : "ease_in", "expected ease_in + ease_out <= duration");
   }
+  raise_first(o, t.validate(animation::key_count(path)));
   o.finish();
   return t;
 }

@@ -365,3 +365,73 @@ TEST(CameraRig, InsideTheUpConeTheUpTakesTheShortArc) {
 
 }  // namespace
 }  // namespace animation
+
+namespace animation {
+namespace {
+
+std::string first_where(const SpecProblems& p) { return p.empty() ? "" : p.front().where; }
+
+TEST(PathSpecValidate, PointCountsRangesAndTheArcLengthBlock) {
+  PathSpec p;
+  p.type = PathType::kBezier;
+  p.points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
+  EXPECT_EQ(first_where(p.validate()), "");
+  p.points.pop_back();
+  ASSERT_EQ(first_where(p.validate()), "/points");
+  EXPECT_EQ(p.validate().front().what, "a bezier path needs 3k + 1 control points (k >= 1), got 3");
+  p.closed = true;
+  EXPECT_EQ(first_where(p.validate()), "");  // 3k for a closed chain
+  PathSpec kb;
+  kb.type = PathType::kKochanekBartels;
+  kb.points = {{0, 0, 0}, {1, 0, 0}};
+  kb.tcb = {{0, 0, 0}, {0, 1.5, 0}};
+  EXPECT_EQ(first_where(kb.validate()), "/tcb/1/1");
+  kb.tcb = {{0, 0, 0}};
+  EXPECT_EQ(first_where(kb.validate()), "/tcb");
+  PathSpec far;
+  far.points = {{0, 0, 0}, {2e12, 0, 0}};
+  EXPECT_EQ(first_where(far.validate()), "/points/1");
+  PathSpec cr;
+  cr.points = {{0, 0, 0}, {1, 0, 0}};
+  cr.alpha = 1.5;
+  EXPECT_EQ(first_where(cr.validate()), "/alpha");
+  cr.alpha = 0.5;
+  cr.arc_length.table_size = 1;
+  EXPECT_EQ(first_where(cr.validate()), "/arc_length/table_size");
+  PathSpec deboor;
+  deboor.type = PathType::kBSpline;
+  deboor.interpolate = false;
+  deboor.points = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  EXPECT_EQ(first_where(deboor.validate()), "/points");
+}
+
+TEST(RigSpecValidate, LocatesProblemsAsInAShotFilesCameraBlock) {
+  RigSpec r = focus_rig();
+  EXPECT_EQ(first_where(r.validate()), "");
+  r.timing = TimingSpec::eased(-1.0, Ease::kLinear);
+  EXPECT_EQ(first_where(r.validate()), "/timing/duration");
+  r = focus_rig();
+  r.path.points.resize(1);
+  EXPECT_EQ(first_where(r.validate()), "/path/points");
+  r = focus_rig();
+  r.look.target_path = r.path;
+  r.look.target_path->points.resize(1);
+  EXPECT_EQ(first_where(r.validate()), "/look/target_path/points");
+  r = focus_rig();
+  r.timing.mode = TimingSpec::Mode::kKeyTimes;
+  r.timing.key_times = {0.0, 1.0, 2.0, 3.0};
+  r.up.mode = UpSpec::Mode::kCurve;
+  r.up.path = PathSpec{};
+  r.up.path->points = {{0, 5, 0}, {1, 5, 0}};
+  EXPECT_EQ(first_where(r.validate()), "/up/path/points");  // 2 keys against the camera path's 4
+  r = focus_rig();
+  r.fov_y_rad = 0.0;
+  EXPECT_EQ(first_where(r.validate()), "/fov_y");
+  r = focus_rig();
+  r.look.mode = LookSpec::Mode::kSecant;
+  r.look.ahead = 0.0;
+  EXPECT_EQ(first_where(r.validate()), "/look/ahead");
+}
+
+}  // namespace
+}  // namespace animation

@@ -142,3 +142,40 @@ TEST(Timing, DegenerateSpecsNeverGiveNaN) {
 
 }  // namespace
 }  // namespace animation
+
+namespace animation {
+namespace {
+
+// The first problem's pointer, or "" when the spec is valid.
+std::string first_problem(const SpecProblems& p) { return p.empty() ? "" : p.front().where; }
+
+TEST(TimingSpecValidate, NamesEachBrokenRuleByItsPointer) {
+  EXPECT_EQ(first_problem(TimingSpec::eased(2.0, Ease::kSine, 0.5, 0.5).validate(0)), "");
+  EXPECT_EQ(first_problem(TimingSpec::eased(0.0, Ease::kLinear).validate(0)), "/duration");
+  EXPECT_EQ(first_problem(TimingSpec::eased(1.0, Ease::kLinear, -0.1).validate(0)), "/ease_in");
+  EXPECT_EQ(first_problem(TimingSpec::eased(1.0, Ease::kLinear, 0.6, 0.6).validate(0)), "/ease_out");
+  EXPECT_EQ(first_problem(TimingSpec::eased(1.0, Ease::kLinear, 1.5).validate(0)), "/ease_in");
+  TimingSpec keys;
+  keys.mode = TimingSpec::Mode::kKeyTimes;
+  keys.key_times = {0.0, 1.0, 1.0 + 0.5 * kMinKeyGap};
+  EXPECT_EQ(first_problem(keys.validate(3)), "/key_times/2");
+  EXPECT_EQ(first_problem(keys.validate(4)), "/key_times");
+  keys.key_times = {-1.0, 1.0, 2.0};
+  EXPECT_EQ(first_problem(keys.validate(3)), "/key_times/0");
+  keys.key_times = {0.0, 1.0, 2.0};
+  EXPECT_EQ(first_problem(keys.validate(3)), "");
+  TimingSpec speed;
+  speed.mode = TimingSpec::Mode::kSpeed;
+  speed.duration = 0.0;  // until the end is reached
+  speed.speed = {{0.0, 2.0}, {1.0, -1.0}};
+  EXPECT_EQ(first_problem(speed.validate(0)), "/speed/1/1");
+  speed.speed = {{0.0, 2.0}, {0.0, 1.0}};
+  EXPECT_EQ(first_problem(speed.validate(0)), "/speed/1/0");
+  speed.speed = {{0.0, 2.0}, {1.0, 1.0}};
+  EXPECT_EQ(first_problem(speed.validate(0)), "");
+  speed.duration = -1.0;
+  EXPECT_EQ(first_problem(speed.validate(0)), "/duration");
+}
+
+}  // namespace
+}  // namespace animation
