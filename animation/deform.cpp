@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace animation {
 namespace {
@@ -476,6 +477,54 @@ void DeformStack::apply(std::span<glm::vec3> positions, std::span<glm::vec3> nor
   if (steps_.size() == 1) return steps_[0].apply(positions, normals);
   if (normals.size() == positions.size() && !normals.empty()) apply_batch<true>(positions, normals);
   else apply_batch<false>(positions, {});
+}
+
+}  // namespace animation
+
+namespace animation {
+namespace {
+
+void validate_ffd(const DeformSpec& s, SpecProblems& p) {
+  for (int k = 0; k < 3; ++k) {
+    if (s.degree[k] < 1 || s.degree[k] > kMaxFfdDegree) p.push_back({"/degree/" + std::to_string(k), "expected an integer degree in [1, 16]"});
+  }
+  if (!p.empty()) return;
+  for (std::size_t n = 0; n < s.offsets.size(); ++n) {
+    const std::string at = "/offsets/" + std::to_string(n) + "/index";
+    const std::array<int, 3>& ix = s.offsets[n].index;
+    for (int k = 0; k < 3; ++k) {
+      if (ix[k] < 0 || ix[k] > s.degree[k]) {
+        p.push_back({at + "/" + std::to_string(k), "expected an integer in [0, " + std::to_string(s.degree[k]) + "] (the degree along " +
+                                                       std::string(1, "xyz"[k]) + ")"});
+      }
+    }
+    for (std::size_t m = 0; m < n; ++m) {
+      if (s.offsets[m].index == ix) {
+        p.push_back({at, "this control point is already moved by an earlier offset"});
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+SpecProblems DeformSpec::validate() const {
+  SpecProblems p;
+  if (box) {
+    for (int k = 0; k < 3; ++k) {
+      if (box->min[k] > box->max[k]) p.push_back({"/box/1/" + std::to_string(k), "expected max >= min on every axis (equal for a flat box)"});
+    }
+  }
+  if (type == DeformType::kBend && toward == axis) p.push_back({"/toward", "expected an axis other than the bend axis"});
+  if (type == DeformType::kTaper && profile == TaperProfile::kKeyed) {
+    if (profile_points.size() < 2) p.push_back({"/points", "expected at least 2 profile points [[u, r], ...] (u: -1 at the box min, +1 at its max)"});
+    for (std::size_t i = 1; i < profile_points.size(); ++i) {
+      if (!(profile_points[i].x > profile_points[i - 1].x)) p.push_back({"/points/" + std::to_string(i) + "/0", "expected u to increase strictly"});
+    }
+  }
+  if (type == DeformType::kFfd) validate_ffd(*this, p);
+  return p;
 }
 
 }  // namespace animation

@@ -21,6 +21,7 @@
 #pragma once
 
 #include "animation/scalar_track.h"
+#include "animation/spec_problem.h"
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
@@ -99,6 +100,13 @@ struct DeformSpec {
 
   // True when some parameter has more than one key (the deformation changes over time).
   bool animated() const;
+
+  // The rules (pointers relative to the shot file's deform entry): box max >= min on every
+  // axis ("/box/1/k"); bend: toward != axis ("/toward"); keyed taper: at least 2 profile points
+  // with u strictly increasing ("/points/i/0"); ffd: each degree in [1, kMaxFfdDegree]
+  // ("/degree/k"), each offset index in [0, degree] ("/offsets/n/index/k") and no control point
+  // moved twice ("/offsets/n/index").
+  SpecProblems validate() const;
 };
 
 inline constexpr int kMaxFfdDegree = 16;

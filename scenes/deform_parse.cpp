@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <set>
 
 namespace scenes {
 namespace {
@@ -82,13 +81,7 @@ std::optional<animation::Box> parse_box(const JsonObject& o, bool& per_node) {
       (c == 0 ? b.min : b.max)[static_cast<int>(k)] = finite_number(v[c][k], o.file(), k_at, "a number");
     }
   }
-  for (int k = 0; k < 3; ++k) {
-    if (b.min[k] > b.max[k]) {
-      throw InputError(o.file(), json_pointer(json_pointer(at, 1), static_cast<std::size_t>(k)),
-                       "expected max >= min on every axis (equal for a flat box)");
-    }
-  }
-  return b;
+  return b;  // max >= min is DeformSpec's rule
 }
 
 void parse_taper(const JsonObject& o, animation::DeformSpec& s) {
@@ -115,9 +108,6 @@ void parse_taper(const JsonObject& o, animation::DeformSpec& s) {
       if (!v[i].is_array() || v[i].size() != 2) throw InputError(o.file(), at, "expected a profile point [u, r]");
       const double u = finite_number(v[i][0], o.file(), json_pointer(at, 0), "a normalised coordinate u");
       const double r = finite_number(v[i][1], o.file(), json_pointer(at, 1), "a scale r");
-      if (!s.profile_points.empty() && !(u > s.profile_points.back().x)) {
-        throw InputError(o.file(), json_pointer(at, 0), "expected u to increase strictly");
-      }
       s.profile_points.push_back({u, r});
     }
   }
@@ -126,7 +116,6 @@ void parse_taper(const JsonObject& o, animation::DeformSpec& s) {
 void parse_bend(const JsonObject& o, animation::DeformSpec& s) {
   s.axis = axis(o, "axis", "y");
   s.toward = axis(o, "toward", s.axis == animation::Axis::kX ? "y" : "x");
-  if (s.toward == s.axis) o.fail("toward", "expected an axis other than the bend axis");
   if (o.has("angle_deg") == o.has("angle_range_deg")) {
     o.fail("angle_deg", "expected exactly one of 'angle_deg' (total bend) or 'angle_range_deg' [phi_min, phi_max]");
   }
@@ -156,7 +145,6 @@ void parse_ffd(const JsonObject& o, animation::DeformSpec& s) {
   if (!o.has("offsets")) return;
   const nlohmann::json& list = o.raw("offsets");
   if (!list.is_array()) o.fail("offsets", "expected an array of {\"index\": [i, j, k], \"delta\": [dx, dy, dz]}");
-  std::set<std::array<int, 3>> seen;
   for (std::size_t n = 0; n < list.size(); ++n) {
     const JsonObject e(list[n], json_pointer(o.at("offsets"), n), o.file());
     animation::FfdOffset off;
@@ -170,7 +158,6 @@ void parse_ffd(const JsonObject& o, animation::DeformSpec& s) {
       }
       off.index[k] = static_cast<int>(ix[k].get<long long>());
     }
-    if (!seen.insert(off.index).second) e.fail("index", "this control point is already moved by an earlier offset");
     const nlohmann::json& d = e.raw("delta");
     const std::string d_at = e.at("delta");
     // Either [dx, dy, dz] (each a number or keys) or keys of vectors [[t, [dx, dy, dz]], ...].
@@ -268,6 +255,9 @@ DeformEntry parse_entry(const JsonObject& o) {
   } else {
     s.type = animation::DeformType::kFfd;
     parse_ffd(o, s);
+  }
+  if (const animation::SpecProblems p = s.validate(); !p.empty()) {  // the rules are DeformSpec's (animation/deform.h)
+    throw InputError(o.file(), o.pointer() + p.front().where, p.front().what);
   }
   o.finish();
   return e;

@@ -441,3 +441,49 @@ TEST(DeformBatch, ChunkingDoesNotChangeResults) {
 
 }  // namespace
 }  // namespace animation
+
+namespace animation {
+namespace {
+
+std::string first_problem_at(const DeformSpec& s) {
+  const SpecProblems p = s.validate();
+  return p.empty() ? "" : p.front().where;
+}
+
+TEST(DeformSpecValidate, NamesEachBrokenRuleByItsPointer) {
+  DeformSpec bend;
+  bend.type = DeformType::kBend;
+  bend.axis = Axis::kY;
+  bend.toward = Axis::kX;
+  EXPECT_EQ(first_problem_at(bend), "");
+  bend.toward = Axis::kY;
+  EXPECT_EQ(first_problem_at(bend), "/toward");
+  DeformSpec box;
+  box.box = Box{{0, 0, 0}, {1, -1, 1}};
+  EXPECT_EQ(first_problem_at(box), "/box/1/1");
+  box.box = Box{{0, 0, 0}, {1, 0, 1}};  // flat is fine
+  EXPECT_EQ(first_problem_at(box), "");
+  DeformSpec taper;
+  taper.type = DeformType::kTaper;
+  taper.profile = TaperProfile::kKeyed;
+  taper.profile_points = {{-1, 1}, {0.5, 2}, {0.5, 1}};
+  EXPECT_EQ(first_problem_at(taper), "/points/2/0");
+  taper.profile_points = {{-1, 1}};
+  EXPECT_EQ(first_problem_at(taper), "/points");
+  DeformSpec ffd;
+  ffd.type = DeformType::kFfd;
+  ffd.degree = {2, 17, 2};
+  EXPECT_EQ(first_problem_at(ffd), "/degree/1");
+  ffd.degree = {2, 2, 2};
+  ffd.offsets.resize(2);
+  ffd.offsets[0].index = {1, 1, 1};
+  ffd.offsets[1].index = {1, 1, 1};
+  EXPECT_EQ(first_problem_at(ffd), "/offsets/1/index");
+  ffd.offsets[1].index = {0, 3, 0};
+  EXPECT_EQ(first_problem_at(ffd), "/offsets/1/index/1");
+  ffd.offsets[1].index = {0, 2, 0};
+  EXPECT_EQ(first_problem_at(ffd), "");
+}
+
+}  // namespace
+}  // namespace animation
