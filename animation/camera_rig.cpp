@@ -337,18 +337,23 @@ void validate_tcb(const PathSpec& s, SpecProblems& p) {
   }
 }
 
-// A second path moving with the camera's timing: its own rules, and with key_times the camera
-// path's key count on a path through its points.
 void validate_companion(const PathSpec& path, const std::string& at, const RigSpec& rig, SpecProblems& p) {
   for (SpecProblem q : path.validate()) p.push_back({at + q.where, q.what});
-  if (rig.timing.mode != TimingSpec::Mode::kKeyTimes) return;
-  if (!passes_through_points(path)) p.push_back({at, "with key_times this path must pass through its points"});
-  else if (key_count(path) != key_count(rig.path)) {
-    p.push_back({at + "/points", "with key_times this path needs as many keys as the camera path (" + std::to_string(key_count(rig.path)) + ")"});
-  }
+  for (SpecProblem q : validate_companion_path(path, rig.timing, rig.path)) p.push_back({at + q.where, q.what});
 }
 
 }  // namespace
+
+SpecProblems validate_companion_path(const PathSpec& path, const TimingSpec& timing, const PathSpec& camera_path) {
+  SpecProblems p;
+  if (timing.mode != TimingSpec::Mode::kKeyTimes) return p;
+  if (!passes_through_points(path)) p.push_back({"", "with key_times this path must pass through its points"});
+  if (key_count(path) != key_count(camera_path)) {
+    p.push_back({"/points", "with key_times this path moves key by key with the camera: expected " + std::to_string(key_count(camera_path)) +
+                                " keys like the camera path, got " + std::to_string(key_count(path))});
+  }
+  return p;
+}
 
 const char* path_type_name(PathType type) {
   switch (type) {

@@ -78,6 +78,11 @@ bool passes_through_points(const PathSpec& spec);
 // the return to the start (closed); bezier counts its on-curve points 0, 3, 6, ... only.
 std::size_t key_count(const PathSpec& spec);
 
+// The rules of a second path that moves with the camera's timing (a focus target_path, an up
+// path), relative to that path: with key_times it passes through its points ("") and has the
+// camera path's key count ("/points"). Its own PathSpec rules are checked by its validate().
+SpecProblems validate_companion_path(const PathSpec& path, const TimingSpec& timing, const PathSpec& camera_path);
+
 struct LookSpec {
   enum class Mode { kFocus, kSecant, kTangent, kKeys } mode = Mode::kTangent;
   glm::dvec3 target{0.0};               // kFocus, when no target_path

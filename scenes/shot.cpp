@@ -267,16 +267,9 @@ animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpe
 // same number of keys on it.
 animation::PathSpec parse_companion_path(const JsonObject& o, const std::string& key, const animation::TimingSpec& timing,
                                          const animation::PathSpec& camera_path) {
-  animation::PathSpec p = parse_path(o.object(key));
-  if (timing.mode == animation::TimingSpec::Mode::kKeyTimes) {
-    if (!animation::passes_through_points(p)) o.fail(key, "with key_times this path must pass through its points");
-    if (animation::key_count(p) != animation::key_count(camera_path)) {
-      throw InputError(o.file(), json_pointer(o.at(key), "points"),
-                       "with key_times this path moves key by key with the camera: expected " +
-                           std::to_string(animation::key_count(camera_path)) + " keys like the camera path, got " +
-                           std::to_string(animation::key_count(p)));
-    }
-  }
+  const JsonObject block = o.object(key);
+  animation::PathSpec p = parse_path(block);
+  raise_first(block, animation::validate_companion_path(p, timing, camera_path));  // the rules are animation's
   return p;
 }
 
