@@ -226,100 +226,150 @@ RenderRecipe recipe_of(const RenderJob& job, const fs::path& manifest_dir) {
   return r;
 }
 
-int run_render(const RenderOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RenderJob job = prepare_job(opt);
-  const scenes::Shot& shot = job.shot;
-  const scenes::OutputSpec& out = shot.output;
+namespace {
 
-  const std::vector<int> plan = select_frames(shot.first_frame(), shot.last_frame(), opt.step, opt.shard);
+// The frames this process renders (range, step and shard); warns about frames past the shot's
+// end and creates the output directory.
+std::vector<int> plan_frames(const RenderOptions& opt, const scenes::Shot& shot) {
   if (const int end = shot.frame_count() - 1; shot.last_frame() > end) {
     // Rendered as asked (a held last frame can be wanted), but never without a word.
     std::fprintf(stderr, "flythrough: warning: frames %d-%d lie past the shot's end (its last frame is %d, at %.6g s): the camera holds its last pose there\n",
                  std::max(end + 1, shot.first_frame()), shot.last_frame(), end, shot.frame_time(end));
   }
   std::error_code ec;
-  fs::create_directories(out.dir, ec);
-  if (ec) throw renderer::Error(out.dir.string() + ": cannot create output directory: " + ec.message());
+  fs::create_directories(shot.output.dir, ec);
+  if (ec) throw renderer::Error(shot.output.dir.string() + ": cannot create output directory: " + ec.message());
+  return select_frames(shot.first_frame(), shot.last_frame(), opt.step, opt.shard);
+}
+
+// What the manifest records about the whole sequence: program, shot hash, recipe, and every
+// shard's planned frames.
+Manifest manifest_header(const RenderOptions& opt, const RenderJob& job) {
+  const scenes::Shot& shot = job.shot;
+  Manifest header;
+  header.program = std::string("flythrough ") + FLYTHROUGH_VERSION;
+  header.shot_hash = job.hash;
+  header.recipe = recipe_of(job, shot.output.dir);
+  for (int f : select_frames(shot.first_frame(), shot.last_frame(), opt.step, Shard{})) header.planned.insert(f);
+  return header;
+}
+
+void print_loaded(const RenderOptions& opt, const scenes::Shot& shot, const FrameRenderer& renderer, double build_s) {
+  if (opt.quiet) return;
+  const std::string scene_name = shot.scene.files.empty() ? shot.scene.builtin : shot.scene.files.front().path.filename().string();
+  std::fprintf(stderr, "flythrough: %s, scene \"%s\" (%zu triangles) loaded and built in %.2f s; path %.2f m over %.2f s\n",
+               shot.source.c_str(), scene_name.c_str(), renderer.desc().triangle_count(), build_s, renderer.rig().path_length(),
+               renderer.rig().duration());
+}
+
+// One process's frames in order: each kept (--resume, when complete and matching) or rendered,
+// then recorded on the output worker while the next one renders.
+class Sequence {
+ public:
+  Sequence(const RenderOptions& opt, const RenderJob& job, FrameRenderer& renderer, const std::vector<int>& plan)
+      : opt_(opt), job_(job), renderer_(renderer), plan_(plan),
+        // The contact sheet shows the whole range; off for shards (each process sees only its part).
+        on_sheet_(opt.contact_sheet && opt.shard.count == 1 ? sheet_frames(plan) : std::set<int>{}),
+        progress_(static_cast<int>(plan.size()), opt.quiet) {}
+
+  // Until every frame is done or a signal arrives; on return every frame rendered is on disk
+  // and recorded.
+  void run(const Recorder& recorder, FrameLog& log, const std::optional<Manifest>& previous) {
+    OrderedWorker output(kQueuedFrames);  // frame N is encoded, written and recorded while N + 1 renders
+    for (const int f : plan_) {
+      if (pending_interrupt() != 0) break;
+      const std::string name = scenes::frame_file_name(job_.shot.output.name, f);
+      const fs::path path = job_.shot.output.dir / name;
+      if (!(opt_.resume && previous && keep(f, name, path, *previous, log, output))) render(f, name, path, recorder, output);
+    }
+    output.finish();
+  }
+
+  const Tally& tally() const { return tally_; }
+  const report::ContactSheet& sheet() const { return sheet_; }
+  Progress& progress() { return progress_; }
+
+ private:
+  std::string label(int f) const {
+    char text[64];
+    std::snprintf(text, sizeof text, "frame %d  t=%.3f s", f, job_.shot.frame_time(f));
+    return text;
+  }
+
+  // A complete frame of an earlier run with the same recipe is kept; false when there is none.
+  bool keep(int f, const std::string& name, const fs::path& path, const Manifest& previous, FrameLog& log, OrderedWorker& output) {
+    const std::optional<renderer::FramePixels> kept = kept_frame(previous, f, name, path);
+    if (!kept) return false;
+    ++tally_.skipped;
+    ++tally_.done;
+    if (on_sheet_.count(f)) sheet_.add(label(f), beauty_of(*kept));
+    output.submit([&log, f, name, sum = previous.frames.at(f).checksum] {
+      log.line({{"frame", f}, {"file", name}, {"status", "skipped"}, {"checksum", sum}});
+    });
+    progress_.update(tally_.done, f, tally_.samples);
+    return true;
+  }
+
+  void render(int f, const std::string& name, const fs::path& path, const Recorder& recorder, OrderedWorker& output) {
+    auto r = std::make_shared<RenderedFrame>(renderer_.render(f));
+    if (on_sheet_.count(f)) sheet_.add(label(f), r->image);
+    tally_.samples += r->samples;
+    ++tally_.rendered;
+    ++tally_.done;
+    const std::string note = job_.animator.animated() ? update_note(r->update, tally_.updates) : "";
+    output.submit([&recorder, r, name, path] { recorder.output(*r, name, path); });
+    progress_.update(tally_.done, f, tally_.samples, note);
+  }
+
+  const RenderOptions& opt_;
+  const RenderJob& job_;
+  FrameRenderer& renderer_;
+  const std::vector<int>& plan_;
+  const std::set<int> on_sheet_;
+  report::ContactSheet sheet_{kSheetColumns, kSheetCellWidth};
+  Progress progress_;
+  Tally tally_{};
+};
+
+}  // namespace
+
+int run_render(const RenderOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RenderJob job = prepare_job(opt);
+  const scenes::Shot& shot = job.shot;
+  const std::vector<int> plan = plan_frames(opt, shot);
   if (plan.empty()) {
     std::printf("flythrough: no frames to render in shard %d/%d of frames %d-%d step %d\n", opt.shard.index, opt.shard.count,
                 shot.first_frame(), shot.last_frame(), opt.step);
     return kExitOk;
   }
-  Manifest header;
-  header.program = std::string("flythrough ") + FLYTHROUGH_VERSION;
-  header.shot_hash = job.hash;
-  header.recipe = recipe_of(job, out.dir);
-  for (int f : select_frames(shot.first_frame(), shot.last_frame(), opt.step, Shard{})) header.planned.insert(f);  // every shard's
+  const Manifest header = manifest_header(opt, job);
   // Claims the directory before any frame is written (and before the BVH build): fails early on
   // a read-only directory or another shot's frames.
-  const std::optional<Manifest> previous = claim_manifest(out.dir, header, opt.overwrite);
+  const std::optional<Manifest> previous = claim_manifest(shot.output.dir, header, opt.overwrite);
   FrameLog log(opt.log_json);
-
   const ThreadLimit thread_limit(opt.threads);
   install_interrupt_handlers();
   // The output worker's compression spreads over OpenEXR's own pool, so it keeps up with
   // renders on many cores.
   renderer::set_exr_threads(thread_limit.threads());
   FrameRenderer renderer(job, opt.threads, opt.tile_size);
-  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!opt.quiet) {
-    const std::string scene_name = shot.scene.files.empty() ? shot.scene.builtin : shot.scene.files.front().path.filename().string();
-    std::fprintf(stderr, "flythrough: %s, scene \"%s\" (%zu triangles) loaded and built in %.2f s; path %.2f m over %.2f s\n",
-                 shot.source.c_str(), scene_name.c_str(), renderer.desc().triangle_count(), build_s, renderer.rig().path_length(),
-                 renderer.rig().duration());
-  }
+  print_loaded(opt, shot, renderer, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 
-  // The contact sheet shows the whole range; off for shards (each process sees only its part).
-  const bool sheet_on = opt.contact_sheet && opt.shard.count == 1;
-  const std::set<int> on_sheet = sheet_on ? sheet_frames(plan) : std::set<int>{};
-  report::ContactSheet sheet(kSheetColumns, kSheetCellWidth);
-  Progress progress(static_cast<int>(plan.size()), opt.quiet);
-  const Recorder recorder{out.dir, header, host_name(), embree_isa(job.device), cpu_model(), opt.overwrite, renderer, log, job.animator.animated()};
-  Tally tally;
-  {
-    // Frame N is encoded, written, checksummed and recorded on the worker while N + 1 renders.
-    OrderedWorker output(kQueuedFrames);
-    for (const int f : plan) {
-      if (pending_interrupt() != 0) break;
-      const std::string name = scenes::frame_file_name(out.name, f);
-      const fs::path path = out.dir / name;
-      char label[64];
-      std::snprintf(label, sizeof label, "frame %d  t=%.3f s", f, shot.frame_time(f));
-      if (opt.resume && previous) {
-        if (std::optional<renderer::FramePixels> kept = kept_frame(*previous, f, name, path)) {
-          ++tally.skipped;
-          ++tally.done;
-          if (on_sheet.count(f)) sheet.add(label, beauty_of(*kept));
-          output.submit([&log, f, name, sum = previous->frames.at(f).checksum] {
-            log.line({{"frame", f}, {"file", name}, {"status", "skipped"}, {"checksum", sum}});
-          });
-          progress.update(tally.done, f, tally.samples);
-          continue;
-        }
-      }
-      auto r = std::make_shared<RenderedFrame>(renderer.render(f));
-      if (on_sheet.count(f)) sheet.add(label, r->image);
-      tally.samples += r->samples;
-      ++tally.rendered;
-      ++tally.done;
-      const std::string note = job.animator.animated() ? update_note(r->update, tally.updates) : "";
-      output.submit([&recorder, r, name, path] { recorder.output(*r, name, path); });
-      progress.update(tally.done, f, tally.samples, note);
-    }
-    output.finish();  // every frame rendered is on disk and recorded before the summary
-  }
-  merge_journal(out.dir);
-  const double seconds = progress.finish();
-
+  Sequence sequence(opt, job, renderer, plan);
+  const Recorder recorder{shot.output.dir, header, host_name(), embree_isa(job.device), cpu_model(), opt.overwrite, renderer, log,
+                          job.animator.animated()};
+  sequence.run(recorder, log, previous);
+  merge_journal(shot.output.dir);
+  const double seconds = sequence.progress().finish();
   if (const int sig = pending_interrupt(); sig != 0) {
     std::fprintf(stderr,
                  "flythrough: interrupted by %s after %d of %zu frames; every frame file written is complete "
                  "(continue with --resume)\n",
-                 sig == SIGINT ? "SIGINT" : "SIGTERM", tally.done, plan.size());
+                 sig == SIGINT ? "SIGINT" : "SIGTERM", sequence.tally().done, plan.size());
     return 128 + sig;
   }
-  print_summary(opt, job, plan, tally, seconds, sheet);
+  print_summary(opt, job, plan, sequence.tally(), seconds, sequence.sheet());
   return kExitOk;
 }
 
