@@ -208,95 +208,115 @@ void settle(const RayScene& scene, Scratch& s, const std::vector<RayHit>& next_r
   s.rays.swap(alive_rays);
 }
 
+// What the path integrator's steps share for one frame.
+struct PathFrame {
+  const SceneDesc& desc;
+  const Camera& camera;
+  const RenderSettings& settings;
+  const FrameConstants& fc;
+  const Emitters* nee_emitters;  // null: no emissive triangles to sample
+  int max_bounces;
+};
+
+// The sampler's pair at dimensions (dim, dim + 1) for path p's pixel and camera sample si (dim even).
+SamplePair pair_of(const PathFrame& f, const TileFilm& film, const Path& p, std::uint32_t si, std::uint32_t dim) {
+  const glm::ivec2 px = film.pixels[static_cast<std::size_t>(p.pixel)];
+  return sample_pair(f.settings.frame, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, dim);
+}
+
+// One path per pixel of the tile, with its jittered camera ray.
+void start_paths(const PathFrame& f, std::uint32_t si, Scratch& s) {
+  const TileFilm& film = s.film;
+  const auto n = film.pixels.size();
+  s.paths.assign(n, Path{});
+  s.rays.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Path& p = s.paths[k];
+    p.pixel = static_cast<int>(k);
+    RayHit& r = s.rays[k];
+    r = RayHit{};
+    const SamplePair jitter = pair_of(f, film, p, si, 0);
+    const float cx = static_cast<float>(film.pixels[k].x) + jitter.u0, cy = static_cast<float>(film.pixels[k].y) + jitter.u1;
+    const glm::ivec2 px = film.pixels[k];
+    r.ray = camera_ray(f.camera, f.settings, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, cx, cy);
+  }
+}
+
+// Shades this bounce's hits: escaped paths go to their pixels; at each hit, emission (MIS-
+// weighted against next-event estimation), the primary-hit AOVs (bounce 0), next-event rays
+// and the continuation (s.next, with its ray in next_rays; a finished path is marked by a
+// negative pixel).
+void shade_bounce(const PathFrame& f, int bounce, std::uint32_t si, Scratch& s, std::vector<RayHit>& next_rays) {
+  TileFilm& film = s.film;
+  const std::uint32_t dim = 2 + kDimsPerBounce * static_cast<std::uint32_t>(bounce);
+  for (std::size_t i = 0; i < s.paths.size(); ++i) {
+    Path& p = s.paths[i];
+    const RayHit& r = s.rays[i];
+    const glm::vec3 dir = r.ray.direction;
+    const auto pk = static_cast<std::size_t>(p.pixel);
+    if (p.sigma != glm::vec3(0.0f)) p.throughput *= beer_lambert(p.sigma, r.ray.tfar);  // inside a volume
+    if (r.hit.geom_id == kNoHit) {
+      film.sum[pk] += p.radiance + escaped(f.desc, p, dir);
+      continue;
+    }
+    const SurfacePoint sp = surface_at(f.desc, r, f.fc.pixel_angle, p.travelled, f.fc.pixel_size);
+    if (sp.emission != glm::vec3(0.0f)) {
+      // Emissive triangles were also sampled by next-event estimation from the last vertex.
+      const float pdf_light = p.depth > 0 && f.nee_emitters ? f.nee_emitters->pdf(sp, dir, p.from_vertex + r.ray.tfar) : 0.0f;
+      p.radiance += p.throughput * sp.emission * (pdf_light > 0.0f ? power_heuristic(p.prev_pdf, pdf_light) : 1.0f);
+    }
+    if (bounce == 0) film.primary_hit(pk, r.ray.tfar * glm::dot(dir, f.fc.forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
+    const Bsdf bsdf(sp, -dir);
+    auto pair = [&](std::uint32_t d) { return pair_of(f, film, p, si, d); };
+    const SamplePair a = pair(dim), b = pair(dim + 2), c = pair(dim + 4), d = pair(dim + 6), e = pair(dim + 8);
+    const NextEventInputs in{f.desc, f.fc, f.nee_emitters, r.ray.time, {a.u0, a.u1, b.u0, b.u1, e.u0, e.u1, pair(dim + 10).u0}};
+    next_event(in, sp, bsdf, p.throughput, static_cast<int>(i), s);
+    Path q = p;
+    RayHit nr{};
+    if (extend(sp, bsdf, r, {bounce, f.max_bounces}, {c.u0, c.u1, d.u0, d.u1}, q, nr)) {
+      next_rays.push_back(nr);
+      s.next.push_back(q);
+    } else {
+      // Finished: its radiance goes to the pixel once this bounce's NEE is settled.
+      s.next.push_back(q);
+      s.next.back().pixel = -1 - p.pixel;
+      next_rays.push_back(RayHit{});
+    }
+  }
+}
+
 }  // namespace
 
 Image render_path(const RayScene& scene, const Camera& camera, const RenderSettings& settings, FrameStats* stats) {
   const SceneDesc& desc = scene.desc();
   const int width = camera.width(), height = camera.height();
   const int spp = std::max(settings.spp, 1);
-  const int max_bounces = std::clamp(settings.max_bounces, 0, 1024);
   const FrameConstants fc = frame_constants(desc, camera);
-  const float pixel_angle = fc.pixel_angle, pixel_size = fc.pixel_size;
-  const glm::vec3 forward = fc.forward;
-  const AovSet& aovs = settings.aovs;
   std::optional<Emitters> emitters;
   if (settings.sample_emitters) emitters.emplace(desc);
-  const Emitters* nee_emitters = emitters && !emitters->empty() ? &*emitters : nullptr;
-
-  Image image = make_image(width, height, aovs);
+  const PathFrame f{desc, camera, settings, fc, emitters && !emitters->empty() ? &*emitters : nullptr,
+                    std::clamp(settings.max_bounces, 0, 1024)};
+  Image image = make_image(width, height, settings.aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::combinable<FrameStats> counts;
 
   for_each_tile(width, height, settings.tile_size, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
-    TileFilm& film = s.film;
-    film.begin(x0, y0, settings.tile_size, width, height);
-    const auto n = film.pixels.size();
+    s.film.begin(x0, y0, settings.tile_size, width, height);
     for (int sample = 0; sample < spp; ++sample) {
       const auto si = static_cast<std::uint32_t>(sample);
-      auto pair = [&](const Path& p, std::uint32_t dim) {  // dim even
-        const glm::ivec2 px = film.pixels[static_cast<std::size_t>(p.pixel)];
-        return sample_pair(settings.frame, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, dim);
-      };
-      s.paths.assign(n, Path{});
-      s.rays.resize(n);
-      for (std::size_t k = 0; k < n; ++k) {
-        Path& p = s.paths[k];
-        p.pixel = static_cast<int>(k);
-        RayHit& r = s.rays[k];
-        r = RayHit{};
-        const SamplePair jitter = pair(p, 0);
-        const float cx = static_cast<float>(film.pixels[k].x) + jitter.u0, cy = static_cast<float>(film.pixels[k].y) + jitter.u1;
-        const glm::ivec2 px = film.pixels[k];
-        r.ray = camera_ray(camera, settings, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, cx, cy);
-      }
+      start_paths(f, si, s);
       for (int bounce = 0; !s.paths.empty(); ++bounce) {
         trace(scene, s.rays, /*coherent=*/bounce == 0, bounce == 0 ? kCameraRays : kBounceRays, count);
         s.shadow.clear();
         s.pending.clear();
         s.next.clear();
-        const std::uint32_t dim = 2 + kDimsPerBounce * static_cast<std::uint32_t>(bounce);
         std::vector<RayHit> next_rays;
         next_rays.reserve(s.rays.size());
-        for (std::size_t i = 0; i < s.paths.size(); ++i) {
-          Path& p = s.paths[i];
-          const RayHit& r = s.rays[i];
-          const glm::vec3 dir = r.ray.direction;
-          const auto pk = static_cast<std::size_t>(p.pixel);
-          if (p.sigma != glm::vec3(0.0f)) p.throughput *= beer_lambert(p.sigma, r.ray.tfar);  // inside a volume
-          if (r.hit.geom_id == kNoHit) {
-            film.sum[pk] += p.radiance + escaped(desc, p, dir);
-            continue;
-          }
-          const SurfacePoint sp = surface_at(desc, r, pixel_angle, p.travelled, pixel_size);
-          if (sp.emission != glm::vec3(0.0f)) {
-            // Emissive triangles were also sampled by next-event estimation from the last vertex.
-            const float pdf_light = p.depth > 0 && nee_emitters ? nee_emitters->pdf(sp, dir, p.from_vertex + r.ray.tfar) : 0.0f;
-            p.radiance += p.throughput * sp.emission * (pdf_light > 0.0f ? power_heuristic(p.prev_pdf, pdf_light) : 1.0f);
-          }
-          if (bounce == 0) {
-            film.primary_hit(pk, r.ray.tfar * glm::dot(dir, forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
-          }
-          const Bsdf bsdf(sp, -dir);
-          const SamplePair a = pair(p, dim), b = pair(p, dim + 2), c = pair(p, dim + 4), d = pair(p, dim + 6), e = pair(p, dim + 8);
-          const NextEventInputs in{desc, fc, nee_emitters, r.ray.time, {a.u0, a.u1, b.u0, b.u1, e.u0, e.u1, pair(p, dim + 10).u0}};
-          next_event(in, sp, bsdf, p.throughput, static_cast<int>(i), s);
-          Path q = p;
-          RayHit nr{};
-          if (extend(sp, bsdf, r, {bounce, max_bounces}, {c.u0, c.u1, d.u0, d.u1}, q, nr)) {
-            next_rays.push_back(nr);
-            s.next.push_back(q);
-          } else {
-            // Finished: its radiance goes to the pixel once this bounce's NEE is settled.
-            s.next.push_back(q);
-            s.next.back().pixel = -1 - p.pixel;
-            next_rays.push_back(RayHit{});
-          }
-        }
-        settle(scene, s, next_rays, film, count);
+        shade_bounce(f, bounce, si, s, next_rays);
+        settle(scene, s, next_rays, s.film, count);
       }
     }
-
-    film.write(image, spp, aovs);
+    s.film.write(image, spp, settings.aovs);
   });
   combine_stats(counts, stats);
   return image;
