@@ -15,6 +15,7 @@
 #include "renderer/ray_scene.h"
 #include "report/contact_sheet.h"
 #include "report/plot.h"
+#include "scenes/error.h"
 #include "scenes/framing_variant.h"
 #include "scenes/shot.h"
 
@@ -135,6 +136,12 @@ void print_table(const std::vector<VariantResult>& results) {
 // from the scene), with the variants that aim at the scene's centre aimed.
 std::vector<scenes::FramingVariant> read_variants(const CompareOptions& opt, ShotInput& in) {
   apply_scene_camera(in);
+  if (in.shot.camera.samples) {  // poses sampled from the file: look and up are not used
+    throw scenes::InputError(in.shot.source, "/scene/use_camera",
+                             "the glTF camera \"" + in.shot.scene.use_camera.value_or("") +
+                                 "\" is animated: its poses come from the file, so framing variants (look and up) cannot change "
+                                 "them; compare a shot with its own camera path");
+  }
   if (opt.frames) in.shot.output.frames = opt.frames;
   std::vector<scenes::FramingVariant> variants = scenes::parse_framing_list(opt.framing, in.shot);
   load_scene(in);

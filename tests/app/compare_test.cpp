@@ -171,4 +171,17 @@ TEST_F(Compare, BadVariantIsOneClearMessageWithCode2AndWritesNothing) {
   EXPECT_EQ(run("compare '" + shot_.string() + "' --framing focus --samples 0").code, 2);
 }
 
+TEST_F(Compare, AnAnimatedGltfCameraIsRefusedBecauseVariantsCannotChangeIt) {
+  // Its poses come from the file (sampled per frame): every variant would be the same camera.
+  const fs::path dolly = fs::path(FLYTHROUGH_SOURCE_DIR) / ".." / "shared" / "gltf" / "SimpleDolly" / "simple-dolly.gltf";
+  const fs::path shot = dir_ / "dolly.json";
+  std::ofstream(shot) << R"({"scene": {"gltf": ")" << dolly.string() << R"(", "use_camera": "Camera"},
+                            "camera": {"timing": {"duration": 1}}, "output": {"fps": 4, "resolution": [40, 24]}})";
+  const fs::path out = dir_ / "cmp";
+  const Result r = run("compare '" + shot.string() + "' --framing focus,tangent --out '" + out.string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("/scene/use_camera: the glTF camera \"Camera\" is animated"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "contact_sheet.png"));
+}
+
 }  // namespace
