@@ -20,6 +20,7 @@ flythrough_test(renderer_tests
   SOURCES renderer/camera_test.cpp renderer/sampler_test.cpp renderer/portable_math_test.cpp renderer/integrator_test.cpp
           renderer/exr_writer_test.cpp renderer/texture_test.cpp renderer/shading_test.cpp renderer/sky_test.cpp
           renderer/mesh_ops_test.cpp renderer/frame_checksum_test.cpp renderer/ray_scene_test.cpp renderer/path_tracer_test.cpp
+          renderer/atomic_file_test.cpp renderer/sha256_test.cpp renderer/pattern_test.cpp
           renderer/surface_features_test.cpp renderer/material_layers_test.cpp renderer/ray_origin_test.cpp renderer/emitters_test.cpp
           renderer/normal_map_sphere_test.cpp renderer/lens_test.cpp renderer/motion_blur_test.cpp
   LIBS flythrough::renderer flythrough::scenes flythrough::animation OpenImageIO::OpenImageIO OpenEXR::OpenEXR TBB::tbb)
@@ -30,7 +31,7 @@ flythrough_test(report_tests
   LIBS flythrough::report flythrough::renderer OpenImageIO::OpenImageIO)
 
 flythrough_test(scenes_tests
-  SOURCES scenes/shot_test.cpp scenes/json_reader_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
+  SOURCES scenes/shot_test.cpp scenes/json_reader_test.cpp scenes/error_test.cpp scenes/builtin_scenes_test.cpp scenes/gltf_loader_test.cpp
           scenes/framing_variant_test.cpp scenes/gltf_animation_test.cpp scenes/deform_parse_test.cpp
           scenes/gltf_writer_test.cpp scenes/morph_lattice_test.cpp scenes/scene_deform_test.cpp scenes/gltf_primitives_test.cpp
           scenes/gltf_hostile_test.cpp scenes/gltf_skin_test.cpp scenes/gltf_coverage_test.cpp scenes/gltf_compression_test.cpp
@@ -51,7 +52,7 @@ target_compile_definitions(app_tests PRIVATE FLYTHROUGH_EXE="$<TARGET_FILE:flyth
                                              FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 flythrough_test(app_core_tests
-  SOURCES app/manifest_test.cpp app/sequence_test.cpp app/shot_input_test.cpp app/ordered_worker_test.cpp app/device_config_test.cpp
+  SOURCES app/manifest_test.cpp app/shot_hash_test.cpp app/sequence_test.cpp app/shot_input_test.cpp app/ordered_worker_test.cpp app/device_config_test.cpp
           app/frame_summary_test.cpp
   LIBS flythrough_app_core)
 target_compile_definitions(app_core_tests PRIVATE FLYTHROUGH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -84,16 +84,6 @@ void put_u32(std::string& s, std::uint32_t v) {
 
 }  // namespace
 
-TEST(Sha256, KnownVectors) {
-  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  const fs::path d = fresh_dir("sha_file");
-  std::ofstream(d / "abc.txt") << "abc";
-  EXPECT_EQ(sha256_file(d / "abc.txt"), sha256_hex("abc"));
-  EXPECT_THROW(sha256_file(d / "missing"), Error);
-  fs::remove_all(d);
-}
-
 // The byte stream documented in frame_checksum.h, built here by hand from the file's pixels.
 TEST(FrameChecksum, IsTheSha256OfTheDocumentedByteStream) {
   const fs::path d = fresh_dir("ck_stream");
@@ -203,24 +193,6 @@ TEST(FrameChecksum, UnreadableFilesAreErrorsNamingTheFile) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     }
   }
-  fs::remove_all(d);
-}
-
-// Write failures surface as errors: a full device, through the helper every small file uses.
-TEST(AtomicFile, AFullDiskIsAClearError) {
-  try {
-    write_whole_file("/dev/full", "some bytes");
-    ADD_FAILURE() << "writing /dev/full did not throw";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(std::strerror(ENOSPC)), std::string::npos) << e.what();
-  }
-  const fs::path d = fresh_dir("atomic_text");
-  write_file_atomically(d / "m.json", "{}\n");
-  std::ifstream in(d / "m.json");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(text, "{}\n");
-  EXPECT_THROW(write_file_atomically(d / "no" / "dir" / "m.json", "{}"), Error);
   fs::remove_all(d);
 }
 

@@ -530,17 +530,5 @@ TEST(ShotLimits, SceneFilePlacementBeyondFloatRangeIsRefused) {
   EXPECT_NO_THROW(parse_shot(placed(R"({"builtin": "city", "scale": 0.001, "translate": [1e6, 0, 0]})"), "shot.json", "/shots"));
 }
 
-TEST(InputErrorText, LongPartsAreClippedInTheMiddleAndKeptWholeInTheAccessors) {
-  const std::string key(100000, 'q');
-  const InputError e("shot.json", "/" + key, "unknown key '" + key + "'");
-  EXPECT_LT(std::string(e.what()).size(), 1000u);
-  EXPECT_NE(std::string(e.what()).find("(99761 bytes left out)"), std::string::npos) << e.what();
-  EXPECT_EQ(e.where().size(), key.size() + 1);
-  EXPECT_EQ(clip_for_message("short"), "short");
-  // The edit distance does not run |a| x |b| steps for hostile names, and reports them as far apart.
-  EXPECT_EQ(edit_distance(key, "camera"), key.size());
-  EXPECT_EQ(edit_distance("camrea", "camera"), 2u);
-}
-
 }  // namespace
 }  // namespace scenes
