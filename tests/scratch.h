@@ -8,7 +8,9 @@
 
 #include <unistd.h>
 
+#include <cstddef>
 #include <filesystem>
+#include <iterator>
 #include <string>
 
 namespace test_support {
@@ -19,6 +21,11 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
+}
+
+// The number of entries in directory d (hidden temporaries included).
+inline std::size_t file_count(const std::filesystem::path& d) {
+  return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(d), std::filesystem::directory_iterator()));
 }
 
 // A fixture whose dir_ is a fresh directory per test (PREFIX_TESTNAME), removed afterwards.

@@ -21,11 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using test_support::file_count;
 using test_support::fresh_dir;
-
-std::size_t file_count(const fs::path& d) {
-  return static_cast<std::size_t>(std::distance(fs::directory_iterator(d), fs::directory_iterator()));
-}
 
 // #17: kill -9 leaves a render's temporary behind; the next render into the directory removes
 // this host's temporaries of processes that no longer run, and nothing else.

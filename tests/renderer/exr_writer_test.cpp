@@ -22,11 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using test_support::file_count;
 using test_support::fresh_dir;
-
-std::size_t file_count(const fs::path& d) {
-  return static_cast<std::size_t>(std::distance(fs::directory_iterator(d), fs::directory_iterator()));
-}
 
 TEST(ExrWriter, WritesRgbaHalfZipWithStandardAttributes) {
   const fs::path dir = fresh_dir("exr");
