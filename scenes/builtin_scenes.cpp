@@ -37,91 +37,133 @@ renderer::Mesh named_mesh(const std::string& name, std::uint32_t material) {
   return m;
 }
 
+// Builds "city" step by step; each step adds its materials and meshes in scene order.
 class CityBuilder {
  public:
   renderer::SceneDesc build() {
-    // Ground: asphalt with pale lane lines along the street centres.
+    add_ground();
+    add_pavements();
+    add_buildings();
+    add_street_trees();
+    add_plaza();
+    d_.sun = renderer::Sun{.direction = {0.55f, 0.62f, 0.42f},
+                           .irradiance = {3.1f, 2.8f, 2.35f},
+                           .angular_radius_rad = 0.00465f};
+    d_.sky = renderer::Sky{.zenith = {0.22f, 0.42f, 0.85f}, .horizon = {0.78f, 0.84f, 0.92f}, .ground = {0.3f, 0.28f, 0.26f}};
+    return std::move(d_);
+  }
+
+ private:
+  std::uint32_t material(const renderer::Material& m) {
+    d_.materials.push_back(m);
+    return static_cast<std::uint32_t>(d_.materials.size() - 1);
+  }
+
+  // Calls f(bx, bz, centre) for every block, bx then bz from -kBlocks to kBlocks.
+  template <typename F>
+  static void for_each_block(F&& f) {
+    for (int bx = -kBlocks; bx <= kBlocks; ++bx) {
+      for (int bz = -kBlocks; bz <= kBlocks; ++bz) {
+        f(bx, bz, glm::vec3(static_cast<float>(bx) * kPeriod, 0.0f, static_cast<float>(bz) * kPeriod));
+      }
+    }
+  }
+
+  // Ground: asphalt with pale lane lines along the street centres.
+  void add_ground() {
     const auto asphalt = material({.base_color = {0.09f, 0.09f, 0.10f},
                                    .pattern = renderer::Pattern::kGrid,
                                    .secondary_color = {0.75f, 0.72f, 0.60f},
                                    .scale = kPeriod,
                                    .line_width = 0.25f,
                                    .offset = kPeriod / 2});
-    const auto pavement = material({.base_color = {0.50f, 0.49f, 0.46f}});
-    const std::array<glm::vec3, 6> facade = {glm::vec3{0.62f, 0.58f, 0.52f}, glm::vec3{0.74f, 0.64f, 0.49f},
-                                             glm::vec3{0.55f, 0.31f, 0.23f}, glm::vec3{0.80f, 0.79f, 0.76f},
-                                             glm::vec3{0.46f, 0.51f, 0.57f}, glm::vec3{0.71f, 0.46f, 0.33f}};
-    std::array<std::uint32_t, 6> facade_mat{};
-    for (std::size_t i = 0; i < facade.size(); ++i) {
-      facade_mat[i] = material({.base_color = facade[i],
-                                .pattern = renderer::Pattern::kWindows,
-                                .secondary_color = {0.10f, 0.13f, 0.18f},
-                                .scale = 2.6f,
-                                .scale_y = 3.4f,
-                                .line_width = 0.55f});
-    }
-    const auto leaves = material({.base_color = {0.16f, 0.33f, 0.10f}});
-    const auto bark = material({.base_color = {0.30f, 0.22f, 0.15f}});
-    const auto marble = material({.base_color = {0.86f, 0.85f, 0.81f}});
-    const auto gold = material({.base_color = {0.83f, 0.62f, 0.26f}});
-    const auto stone = material({.base_color = {0.66f, 0.63f, 0.58f}});
-
     renderer::Mesh ground = named_mesh("ground", asphalt);
     const float extent = kPeriod * (kBlocks + 6);
     add_box(ground, {-extent, -1.0f, -extent}, {extent, 0.0f, extent});
+    d_.meshes.push_back(std::move(ground));
+  }
 
-    renderer::Mesh pave = named_mesh("pavements", pavement);
+  void add_pavements() {
+    renderer::Mesh pave = named_mesh("pavements", material({.base_color = {0.50f, 0.49f, 0.46f}}));
+    for_each_block([&](int, int, const glm::vec3& c) {
+      add_box(pave, c + glm::vec3(-kHalfBlock, 0.0f, -kHalfBlock), c + glm::vec3(kHalfBlock, kKerb, kHalfBlock));
+    });
+    d_.meshes.push_back(std::move(pave));
+  }
+
+  // Six facade colours, one mesh each; every block but the plaza has buildings.
+  void add_buildings() {
+    const std::array<glm::vec3, 6> facade = {glm::vec3{0.62f, 0.58f, 0.52f}, glm::vec3{0.74f, 0.64f, 0.49f},
+                                             glm::vec3{0.55f, 0.31f, 0.23f}, glm::vec3{0.80f, 0.79f, 0.76f},
+                                             glm::vec3{0.46f, 0.51f, 0.57f}, glm::vec3{0.71f, 0.46f, 0.33f}};
     std::array<renderer::Mesh, 6> buildings;
     for (std::size_t i = 0; i < buildings.size(); ++i) {
       buildings[i].name = "buildings_" + std::to_string(i);
-      buildings[i].material = facade_mat[i];
+      buildings[i].material = material({.base_color = facade[i],
+                                        .pattern = renderer::Pattern::kWindows,
+                                        .secondary_color = {0.10f, 0.13f, 0.18f},
+                                        .scale = 2.6f,
+                                        .scale_y = 3.4f,
+                                        .line_width = 0.55f});
     }
-    renderer::Mesh canopy = named_mesh("tree_canopies", leaves);
-    renderer::Mesh trunks = named_mesh("tree_trunks", bark);
+    for_each_block([&](int bx, int bz, const glm::vec3& c) {
+      if (bx == 0 && bz == 0) return;  // the plaza
+      add_block_buildings(buildings, bx, bz, c);
+    });
+    for (auto& b : buildings) d_.meshes.push_back(std::move(b));
+  }
 
-    for (int bx = -kBlocks; bx <= kBlocks; ++bx) {
-      for (int bz = -kBlocks; bz <= kBlocks; ++bz) {
-        const glm::vec3 c(static_cast<float>(bx) * kPeriod, 0.0f, static_cast<float>(bz) * kPeriod);
-        add_box(pave, c + glm::vec3(-kHalfBlock, 0.0f, -kHalfBlock), c + glm::vec3(kHalfBlock, kKerb, kHalfBlock));
-        // Street trees along the block edges (two per side, skipping the corners).
-        for (int side = 0; side < 4; ++side) {
-          for (int k = 0; k < 2; ++k) {
-            const float along = (k == 0 ? -4.5f : 4.5f);
-            const float edge = kHalfBlock - 1.3f;
-            const glm::vec3 off = side == 0 ? glm::vec3(along, 0, edge)
-                                  : side == 1 ? glm::vec3(along, 0, -edge)
-                                  : side == 2 ? glm::vec3(edge, 0, along)
-                                              : glm::vec3(-edge, 0, along);
-            const float h = 3.2f + 1.6f * unit_hash(bx * 8 + side, bz * 8 + k, 7);
-            const glm::vec3 base = c + off + glm::vec3(0, kKerb, 0);
-            add_cylinder(trunks, base, 0.18f, h, 8);
-            add_icosphere(canopy, base + glm::vec3(0, h + 0.6f, 0), 1.5f + 0.5f * unit_hash(bx, bz, side * 2 + k), 2);
-          }
-        }
-        if (bx == 0 && bz == 0) continue;  // the plaza
-        // Four lots per block; each building has up to three setback tiers. Buildings grow
-        // taller towards the centre (a downtown) with hashed variation.
-        const float dist = std::sqrt(static_cast<float>(bx * bx + bz * bz));
-        for (int lot = 0; lot < 4; ++lot) {
-          const float sx = (lot & 1) ? 1.0f : -1.0f, sz = (lot & 2) ? 1.0f : -1.0f;
-          const glm::vec3 lc = c + glm::vec3(sx * kLotHalf / 2, kKerb, sz * kLotHalf / 2);
-          const float r1 = unit_hash(bx, bz, lot), r2 = unit_hash(bz, bx, lot + 11);
-          float height = (10.0f + 42.0f * r1 * r1) * (1.25f - 0.12f * dist) + 6.0f;
-          float half = kLotHalf / 2 - 0.4f - 0.8f * r2;
-          const auto style = static_cast<std::size_t>(unit_hash(bx + 5, bz - 3, lot) * 6.0f) % 6;
-          float y = kKerb;
-          const int tiers = 1 + static_cast<int>(r2 * 2.99f);
-          for (int t = 0; t < tiers; ++t) {
-            const float top = y + height * (t == 0 ? (tiers == 1 ? 1.0f : 0.6f) : 0.4f / static_cast<float>(tiers - 1));
-            add_box(buildings[style], glm::vec3(lc.x - half, y, lc.z - half), glm::vec3(lc.x + half, top, lc.z + half));
-            y = top;
-            half *= 0.72f;
-          }
-        }
+  // Four lots per block; each building has up to three setback tiers. Buildings grow
+  // taller towards the centre (a downtown) with hashed variation.
+  static void add_block_buildings(std::array<renderer::Mesh, 6>& buildings, int bx, int bz, const glm::vec3& c) {
+    const float dist = std::sqrt(static_cast<float>(bx * bx + bz * bz));
+    for (int lot = 0; lot < 4; ++lot) {
+      const float sx = (lot & 1) ? 1.0f : -1.0f, sz = (lot & 2) ? 1.0f : -1.0f;
+      const glm::vec3 lc = c + glm::vec3(sx * kLotHalf / 2, kKerb, sz * kLotHalf / 2);
+      const float r1 = unit_hash(bx, bz, lot), r2 = unit_hash(bz, bx, lot + 11);
+      float height = (10.0f + 42.0f * r1 * r1) * (1.25f - 0.12f * dist) + 6.0f;
+      float half = kLotHalf / 2 - 0.4f - 0.8f * r2;
+      const auto style = static_cast<std::size_t>(unit_hash(bx + 5, bz - 3, lot) * 6.0f) % 6;
+      float y = kKerb;
+      const int tiers = 1 + static_cast<int>(r2 * 2.99f);
+      for (int t = 0; t < tiers; ++t) {
+        const float top = y + height * (t == 0 ? (tiers == 1 ? 1.0f : 0.6f) : 0.4f / static_cast<float>(tiers - 1));
+        add_box(buildings[style], glm::vec3(lc.x - half, y, lc.z - half), glm::vec3(lc.x + half, top, lc.z + half));
+        y = top;
+        half *= 0.72f;
       }
     }
+  }
 
-    // The plaza: a dome on a plinth in a ring of columns, four spheres on pedestals.
+  // Street trees along the block edges (two per side, skipping the corners).
+  void add_street_trees() {
+    renderer::Mesh canopy = named_mesh("tree_canopies", material({.base_color = {0.16f, 0.33f, 0.10f}}));
+    renderer::Mesh trunks = named_mesh("tree_trunks", material({.base_color = {0.30f, 0.22f, 0.15f}}));
+    for_each_block([&](int bx, int bz, const glm::vec3& c) {
+      for (int side = 0; side < 4; ++side) {
+        for (int k = 0; k < 2; ++k) {
+          const float along = (k == 0 ? -4.5f : 4.5f);
+          const float edge = kHalfBlock - 1.3f;
+          const glm::vec3 off = side == 0 ? glm::vec3(along, 0, edge)
+                                : side == 1 ? glm::vec3(along, 0, -edge)
+                                : side == 2 ? glm::vec3(edge, 0, along)
+                                            : glm::vec3(-edge, 0, along);
+          const float h = 3.2f + 1.6f * unit_hash(bx * 8 + side, bz * 8 + k, 7);
+          const glm::vec3 base = c + off + glm::vec3(0, kKerb, 0);
+          add_cylinder(trunks, base, 0.18f, h, 8);
+          add_icosphere(canopy, base + glm::vec3(0, h + 0.6f, 0), 1.5f + 0.5f * unit_hash(bx, bz, side * 2 + k), 2);
+        }
+      }
+    });
+    d_.meshes.push_back(std::move(trunks));
+    d_.meshes.push_back(std::move(canopy));
+  }
+
+  // The plaza: a dome on a plinth in a ring of columns, four spheres on pedestals.
+  void add_plaza() {
+    const auto marble = material({.base_color = {0.86f, 0.85f, 0.81f}});
+    const auto gold = material({.base_color = {0.83f, 0.62f, 0.26f}});
+    const auto stone = material({.base_color = {0.66f, 0.63f, 0.58f}});
     renderer::Mesh dome = named_mesh("dome", marble);
     add_cylinder(dome, {0.0f, kKerb, 0.0f}, 6.2f, 1.6f, 96);
     add_sphere(dome, {0.0f, kCityDomeY, 0.0f}, 7.0f, 192, 96);
@@ -138,22 +180,7 @@ class CityBuilder {
       add_box(columns, {x - 0.8f, kKerb, z - 0.8f}, {x + 0.8f, kKerb + 1.2f, z + 0.8f});
       add_sphere(spheres, {x, kKerb + 1.2f + 1.1f, z}, 1.1f, 128, 64);
     }
-
-    for (renderer::Mesh* m : {&ground, &pave}) d_.meshes.push_back(std::move(*m));
-    for (auto& b : buildings) d_.meshes.push_back(std::move(b));
-    for (renderer::Mesh* m : {&trunks, &canopy, &dome, &columns, &spheres}) d_.meshes.push_back(std::move(*m));
-
-    d_.sun = renderer::Sun{.direction = {0.55f, 0.62f, 0.42f},
-                           .irradiance = {3.1f, 2.8f, 2.35f},
-                           .angular_radius_rad = 0.00465f};
-    d_.sky = renderer::Sky{.zenith = {0.22f, 0.42f, 0.85f}, .horizon = {0.78f, 0.84f, 0.92f}, .ground = {0.3f, 0.28f, 0.26f}};
-    return std::move(d_);
-  }
-
- private:
-  std::uint32_t material(const renderer::Material& m) {
-    d_.materials.push_back(m);
-    return static_cast<std::uint32_t>(d_.materials.size() - 1);
+    for (renderer::Mesh* m : {&dome, &columns, &spheres}) d_.meshes.push_back(std::move(*m));
   }
 
   renderer::SceneDesc d_;

@@ -94,106 +94,163 @@ bool matches(const renderer::Mesh& m, const std::string& target) {
   return m.name.size() > target.size() && m.name.compare(0, target.size(), target) == 0 && m.name[target.size()] == '/';
 }
 
+// Per rest mesh, from the files' motion: its static morph targets (for blends) and its skin.
+struct RestMotion {
+  std::vector<const GltfMotion::Morph*> morph_of{};
+  std::vector<char> skinned{};  // 1 posed by a skin at rest, 2 by an animated one
+
+  explicit RestMotion(std::size_t meshes) : morph_of(meshes, nullptr), skinned(meshes, 0) {}
+  void add(const GltfMotion& motion) {
+    for (const GltfMotion::Morph& m : motion.morphs)
+      if (!m.animated && m.mesh < morph_of.size()) morph_of[m.mesh] = &m;
+    for (const GltfMotion::Skin& k : motion.skins)
+      if (k.mesh < skinned.size()) skinned[k.mesh] = k.animated ? 2 : 1;
+  }
+};
+
+using MeshBoxes = std::map<std::pair<std::size_t, std::size_t>, animation::Box>;  // (entry, mesh) -> box
+
+// Why entry d matched no mesh it can deform: points or lines, instanced or animated meshes, or no such name.
+[[noreturn]] void throw_no_target(const DeformEntry& d, const renderer::SceneDesc& rest, bool strands, bool instanced,
+                                  const std::string& file) {
+  if (strands && d.target != "*") {
+    throw InputError(file, d.where + "/target",
+                     "\"" + d.target + "\" draws points or lines; deformers and blends apply to triangle meshes");
+  }
+  if (instanced) {
+    throw InputError(file, d.where + "/target",
+                     "\"" + d.target + "\" is an instanced or animated mesh; deformers and blends apply to meshes baked in world "
+                     "space (static nodes used once)");
+  }
+  std::string names;
+  std::size_t listed = 0;
+  for (const renderer::Mesh& m : rest.meshes) {
+    if (m.prototype || listed >= 12) continue;
+    names += (names.empty() ? "" : ", ") + m.name + (m.node.empty() ? "" : " (node " + m.node + ")");
+    ++listed;
+  }
+  throw InputError(file, d.where + "/target",
+                   "no node or mesh named \"" + d.target + "\"; the scene has: " + (names.empty() ? "none" : names));
+}
+
+// The triangle meshes baked in world space that entry d targets, in mesh order; a warning when "*"
+// passes over instanced or animated meshes. Throws when there are none.
+std::vector<std::size_t> target_meshes(const DeformEntry& d, const renderer::SceneDesc& rest, const std::vector<char>& skinned,
+                                       const std::string& file, std::vector<std::string>& warnings) {
+  std::vector<std::size_t> hit;
+  bool instanced = false, strands = false;
+  std::size_t skipped = 0;
+  for (std::size_t i = 0; i < rest.meshes.size(); ++i) {
+    if (!matches(rest.meshes[i], d.target)) continue;
+    if (rest.meshes[i].kind != renderer::Mesh::Kind::kTriangles) {
+      strands = true;
+      continue;
+    }
+    if (rest.meshes[i].prototype || (rest.meshes[i].dynamic && !skinned[i])) {
+      instanced |= d.target != "*";
+      ++skipped;
+      continue;
+    }
+    hit.push_back(i);
+  }
+  if (d.target == "*" && skipped > 0) {
+    warnings.push_back(file + ": " + d.where + ": \"*\" leaves " + std::to_string(skipped) +
+                       " instanced or animated mesh(es) undeformed (deformers apply to meshes baked in world space)");
+  }
+  if (hit.empty()) throw_no_target(d, rest, strands, instanced, file);
+  return hit;
+}
+
+// A blend's meshes: not skinned, and with every shape it names among their morph targets.
+void check_blend(const DeformEntry& d, const std::vector<std::size_t>& hit, const renderer::SceneDesc& rest,
+                 const RestMotion& motion, const std::string& file) {
+  for (std::size_t i : hit) {
+    if (motion.skinned[i]) {
+      throw InputError(file, d.where + "/target", "mesh \"" + rest.meshes[i].name + "\" is skinned; blend its morph targets "
+                                                  "through the glTF file's weights (deformers do apply after skinning)");
+    }
+    const GltfMotion::Morph* m = motion.morph_of[i];
+    int max_shape = -1;
+    for (int sh : d.shapes) max_shape = std::max(max_shape, sh);
+    if (!m || static_cast<int>(m->position_deltas.size()) <= max_shape) {
+      throw InputError(file, d.where + "/shapes",
+                       "mesh \"" + rest.meshes[i].name + "\" has " + std::to_string(m ? m->position_deltas.size() : 0) +
+                           " morph targets; shape " + std::to_string(max_shape) + " does not exist");
+    }
+  }
+}
+
+// The box: given, or the target's world bounds at rest (all its meshes together, or with
+// "per-node" each node's own meshes).
+void set_boxes(std::size_t e, const DeformEntry& d, const std::vector<std::size_t>& hit, const renderer::SceneDesc& rest,
+               MeshBoxes& mesh_box) {
+  auto bounds = [&](const std::vector<std::size_t>& meshes) {
+    std::vector<glm::vec3> pts;
+    for (std::size_t i : meshes) pts.insert(pts.end(), rest.meshes[i].positions.begin(), rest.meshes[i].positions.end());
+    return animation::bounds_of(std::span<const glm::vec3>(pts));
+  };
+  if (d.spec.box) {
+    for (std::size_t i : hit) mesh_box[{e, i}] = *d.spec.box;
+  } else if (d.spec.per_node_box) {
+    for (std::size_t i : hit) {
+      std::vector<std::size_t> same_node;
+      for (std::size_t j : hit)
+        if (rest.meshes[j].node == rest.meshes[i].node) same_node.push_back(j);
+      mesh_box[{e, i}] = bounds(same_node);
+    }
+  } else {
+    const animation::Box b = bounds(hit);
+    for (std::size_t i : hit) mesh_box[{e, i}] = b;
+  }
+}
+
+// Whether any of the entries `used` (indices into entries) changes over time.
+bool any_animated(const std::vector<DeformEntry>& entries, const std::vector<std::size_t>& used) {
+  bool animated = false;
+  for (std::size_t e : used) animated |= entries[e].is_blend ? entries[e].weights.animated() : entries[e].spec.animated();
+  return animated;
+}
+
+// The entries resolved against rest, in order: per mesh the entries that apply, and their boxes.
+struct Resolved {
+  MeshBoxes mesh_box{};
+  std::vector<std::vector<std::size_t>> per_mesh{};  // entry indices, in order
+};
+
+Resolved resolve_entries(const std::vector<DeformEntry>& entries, const renderer::SceneDesc& rest, const RestMotion& motion,
+                         const std::string& file, std::vector<std::string>& warnings) {
+  Resolved r;
+  r.per_mesh.resize(rest.meshes.size());
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    const std::vector<std::size_t> hit = target_meshes(entries[e], rest, motion.skinned, file, warnings);
+    if (entries[e].is_blend) check_blend(entries[e], hit, rest, motion, file);
+    set_boxes(e, entries[e], hit, rest, r.mesh_box);
+    for (std::size_t i : hit) r.per_mesh[i].push_back(e);
+  }
+  return r;
+}
+
 }  // namespace
 
-std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest, const std::string& file) {
+std::vector<std::string> SceneAnimator::set_deformers(const std::vector<DeformEntry>& entries, renderer::SceneDesc& rest,
+                                                      const std::string& file) {
   std::vector<std::string> warnings;
   deformed_.clear();
   entries_ = entries;
-  std::map<std::pair<std::size_t, std::size_t>, animation::Box> mesh_box;  // (entry, mesh) -> box
-  std::vector<std::vector<std::size_t>> per_mesh(rest.meshes.size());  // entry indices, in order
-  std::vector<const GltfMotion::Morph*> morph_of(rest.meshes.size(), nullptr);
-  std::vector<char> skinned(rest.meshes.size(), 0);  // 1 posed by a skin at rest, 2 by an animated one
-  for (const Part& p : parts_) {
-    for (const GltfMotion::Morph& m : p.motion.morphs)
-      if (!m.animated && m.mesh < morph_of.size()) morph_of[m.mesh] = &m;
-    for (const GltfMotion::Skin& k : p.motion.skins)
-      if (k.mesh < skinned.size()) skinned[k.mesh] = k.animated ? 2 : 1;
-  }
-  for (std::size_t e = 0; e < entries.size(); ++e) {
-    const DeformEntry& d = entries[e];
-    std::vector<std::size_t> hit;
-    bool instanced = false, strands = false;
-    std::size_t skipped = 0;
-    for (std::size_t i = 0; i < rest.meshes.size(); ++i) {
-      if (!matches(rest.meshes[i], d.target)) continue;
-      if (rest.meshes[i].kind != renderer::Mesh::Kind::kTriangles) {
-        strands = true;
-        continue;
-      }
-      if (rest.meshes[i].prototype || (rest.meshes[i].dynamic && !skinned[i])) {
-        instanced |= d.target != "*";
-        ++skipped;
-        continue;
-      }
-      hit.push_back(i);
-    }
-    if (d.target == "*" && skipped > 0) {
-      warnings.push_back(file + ": " + d.where + ": \"*\" leaves " + std::to_string(skipped) +
-                         " instanced or animated mesh(es) undeformed (deformers apply to meshes baked in world space)");
-    }
-    if (hit.empty()) {
-      if (strands && d.target != "*") throw InputError(file, d.where + "/target", "\"" + d.target + "\" draws points or lines; deformers and blends apply to triangle meshes");
-      if (instanced) {
-        throw InputError(file, d.where + "/target", "\"" + d.target + "\" is an instanced or animated mesh; deformers and blends apply to meshes baked in world space (static nodes used once)");
-      }
-      std::string names;
-      std::size_t listed = 0;
-      for (const renderer::Mesh& m : rest.meshes) {
-        if (m.prototype || listed >= 12) continue;
-        names += (names.empty() ? "" : ", ") + m.name + (m.node.empty() ? "" : " (node " + m.node + ")");
-        ++listed;
-      }
-      throw InputError(file, d.where + "/target", "no node or mesh named \"" + d.target + "\"; the scene has: " + (names.empty() ? "none" : names));
-    }
-    if (d.is_blend) {
-      for (std::size_t i : hit) {
-        if (skinned[i]) {
-          throw InputError(file, d.where + "/target", "mesh \"" + rest.meshes[i].name + "\" is skinned; blend its morph targets through the glTF file's weights (deformers do apply after skinning)");
-        }
-        const GltfMotion::Morph* m = morph_of[i];
-        int max_shape = -1;
-        for (int sh : d.shapes) max_shape = std::max(max_shape, sh);
-        if (!m || static_cast<int>(m->position_deltas.size()) <= max_shape) {
-          throw InputError(file, d.where + "/shapes", "mesh \"" + rest.meshes[i].name + "\" has " + std::to_string(m ? m->position_deltas.size() : 0) +
-                                                        " morph targets; shape " + std::to_string(max_shape) + " does not exist");
-        }
-      }
-    }
-    // The box: given, or the target's world bounds at rest (all its meshes together, or with
-    // "per-node" each node's own meshes).
-    auto bounds = [&](const std::vector<std::size_t>& meshes) {
-      std::vector<glm::vec3> pts;
-      for (std::size_t i : meshes) pts.insert(pts.end(), rest.meshes[i].positions.begin(), rest.meshes[i].positions.end());
-      return animation::bounds_of(std::span<const glm::vec3>(pts));
-    };
-    if (d.spec.box) {
-      for (std::size_t i : hit) mesh_box[{e, i}] = *d.spec.box;
-    } else if (d.spec.per_node_box) {
-      for (std::size_t i : hit) {
-        std::vector<std::size_t> same_node;
-        for (std::size_t j : hit)
-          if (rest.meshes[j].node == rest.meshes[i].node) same_node.push_back(j);
-        mesh_box[{e, i}] = bounds(same_node);
-      }
-    } else {
-      const animation::Box b = bounds(hit);
-      for (std::size_t i : hit) mesh_box[{e, i}] = b;
-    }
-    for (std::size_t i : hit) per_mesh[i].push_back(e);
-  }
+  RestMotion motion(rest.meshes.size());
+  for (const Part& p : parts_) motion.add(p.motion);
+  Resolved r = resolve_entries(entries, rest, motion, file, warnings);
   for (std::size_t i = 0; i < rest.meshes.size(); ++i) {
-    if (per_mesh[i].empty()) continue;
+    if (r.per_mesh[i].empty()) continue;
     Deformed d;
     d.mesh = i;
-    d.entries = per_mesh[i];
-    for (std::size_t e : d.entries) d.boxes.push_back(mesh_box[{e, i}]);
+    d.entries = r.per_mesh[i];
+    for (std::size_t e : d.entries) d.boxes.push_back(r.mesh_box[{e, i}]);
     d.rest_positions = rest.meshes[i].positions;
     d.rest_normals = rest.meshes[i].normals;
-    if (morph_of[i]) d.morph = std::make_shared<const GltfMotion::Morph>(*morph_of[i]);
-    bool animated = false;
-    for (std::size_t e : d.entries) animated |= entries_[e].is_blend ? entries_[e].weights.animated() : entries_[e].spec.animated();
-    if (animated || skinned[i] == 2) {  // an animated skin poses it every frame: deformed after that
+    if (motion.morph_of[i]) d.morph = std::make_shared<const GltfMotion::Morph>(*motion.morph_of[i]);
+    const bool animated = any_animated(entries_, d.entries);
+    if (animated || motion.skinned[i] == 2) {  // an animated skin poses it every frame: deformed after that
       rest.meshes[i].dynamic = true;
       deformed_.push_back(std::move(d));
     } else {
