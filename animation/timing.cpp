@@ -29,6 +29,104 @@ std::size_t interval(const std::vector<double>& keys, double t) {
   return static_cast<std::size_t>(std::upper_bound(keys.begin(), keys.end(), t) - keys.begin()) - 1;
 }
 
+// kEase: a positive duration, and ramps that fit in it.
+void clamp_ease(TimingSpec& spec) {
+  spec.duration = finite_or(spec.duration, 1.0) > 0.0 ? spec.duration : 1.0;
+  spec.ease_in = std::clamp(finite_or(spec.ease_in, 0.0), 0.0, spec.duration);
+  spec.ease_out = std::clamp(finite_or(spec.ease_out, 0.0), 0.0, spec.duration - spec.ease_in);
+}
+
+// kKeyTimes: the usable keys (times kt, distances ks), at least one.
+void collect_keys(const std::vector<double>& key_times, std::span<const double> key_distances, double length,
+                  std::vector<double>& kt, std::vector<double>& ks) {
+  const std::size_t n = std::min(key_times.size(), key_distances.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = finite_or(key_times[i], 0.0);
+    const double s = std::clamp(finite_or(key_distances[i], 0.0), ks.empty() ? 0.0 : ks.back(), length);
+    if (!kt.empty() && !(t > kt.back())) continue;  // not strictly increasing: skip
+    kt.push_back(t);
+    ks.push_back(s);
+  }
+  if (kt.empty()) {
+    kt = {0.0};
+    ks = {0.0};
+  }
+}
+
+// Fritsch-Carlson slopes; the ends are at rest so speed is continuous with the waits.
+std::vector<double> key_slopes(const std::vector<double>& kt, const std::vector<double>& ks) {
+  const std::size_t m = kt.size();
+  std::vector<double> km(m, 0.0);
+  std::vector<double> delta(m > 1 ? m - 1 : 0);
+  for (std::size_t i = 0; i + 1 < m; ++i) delta[i] = (ks[i + 1] - ks[i]) / (kt[i + 1] - kt[i]);
+  for (std::size_t i = 1; i + 1 < m; ++i) {
+    km[i] = delta[i - 1] > 0.0 && delta[i] > 0.0 ? 0.5 * (delta[i - 1] + delta[i]) : 0.0;
+  }
+  for (std::size_t i = 0; i + 1 < m; ++i) {
+    if (delta[i] == 0.0) {
+      km[i] = km[i + 1] = 0.0;
+      continue;
+    }
+    const double a = km[i] / delta[i], b = km[i + 1] / delta[i];
+    const double r = a * a + b * b;
+    if (r > 9.0) {
+      const double tau = 3.0 / std::sqrt(r);
+      km[i] = tau * a * delta[i];
+      km[i + 1] = tau * b * delta[i];
+    }
+  }
+  return km;
+}
+
+// kSpeed: the usable (time, speed) keys, at least one.
+void collect_speeds(const std::vector<glm::dvec2>& speed, std::vector<double>& sp_t, std::vector<double>& sp_v) {
+  for (const glm::dvec2& k : speed) {
+    const double t = std::max(finite_or(k.x, 0.0), 0.0), v = std::max(finite_or(k.y, 0.0), 0.0);
+    if (!sp_t.empty() && !(t > sp_t.back())) continue;
+    sp_t.push_back(t);
+    sp_v.push_back(v);
+  }
+  if (sp_t.empty()) {
+    sp_t = {0.0};
+    sp_v = {0.0};
+  }
+}
+
+// kSpeed: the distance travelled at each key (constant speed before the first, linear between).
+std::vector<double> speed_distances(const std::vector<double>& sp_t, const std::vector<double>& sp_v) {
+  std::vector<double> sp_s(sp_t.size(), 0.0);
+  sp_s[0] = sp_v[0] * sp_t[0];
+  for (std::size_t j = 1; j < sp_t.size(); ++j) {
+    sp_s[j] = sp_s[j - 1] + 0.5 * (sp_v[j - 1] + sp_v[j]) * (sp_t[j] - sp_t[j - 1]);
+  }
+  return sp_s;
+}
+
+// kSpeed: when is the end reached? Solve s(t) = L on the first piece that crosses it (inf if never).
+double speed_end_time(const std::vector<double>& sp_t, const std::vector<double>& sp_v, const std::vector<double>& sp_s,
+                      double length) {
+  double end_time = std::numeric_limits<double>::infinity();
+  if (length <= 0.0) {
+    end_time = 0.0;
+  } else if (sp_s[0] >= length) {
+    end_time = length / sp_v[0];
+  } else {
+    for (std::size_t j = 0; j + 1 < sp_t.size() && !std::isfinite(end_time); ++j) {
+      if (sp_s[j + 1] < length) continue;
+      const double h = sp_t[j + 1] - sp_t[j], a = 0.5 * (sp_v[j + 1] - sp_v[j]) / h, b = sp_v[j];
+      const double c = sp_s[j] - length;  // a x^2 + b x + c = 0, x in [0, h]
+      double x;
+      if (std::abs(a) < 1e-300) x = -c / b;
+      else x = (-b + std::sqrt(std::max(b * b - 4 * a * c, 0.0))) / (2 * a);
+      end_time = sp_t[j] + std::clamp(x, 0.0, h);
+    }
+    if (!std::isfinite(end_time) && sp_v.back() > 0.0) {
+      end_time = sp_t.back() + (length - sp_s.back()) / sp_v.back();
+    }
+  }
+  return end_time;
+}
+
 }  // namespace
 
 double ease(Ease e, double x) {
@@ -45,9 +143,7 @@ Timing::Timing(const TimingSpec& spec, double path_length, std::span<const doubl
     : spec_(spec), length_(std::max(finite_or(path_length, 0.0), 0.0)) {
   switch (spec_.mode) {
     case TimingSpec::Mode::kEase: {
-      spec_.duration = finite_or(spec_.duration, 1.0) > 0.0 ? spec_.duration : 1.0;
-      spec_.ease_in = std::clamp(finite_or(spec_.ease_in, 0.0), 0.0, spec_.duration);
-      spec_.ease_out = std::clamp(finite_or(spec_.ease_out, 0.0), 0.0, spec_.duration - spec_.ease_in);
+      clamp_ease(spec_);
       duration_ = spec_.duration;
       ramps_ = spec_.ease_in > 0.0 || spec_.ease_out > 0.0;
       if (ramps_) {
@@ -57,78 +153,15 @@ Timing::Timing(const TimingSpec& spec, double path_length, std::span<const doubl
       break;
     }
     case TimingSpec::Mode::kKeyTimes: {
-      const std::size_t n = std::min(spec_.key_times.size(), key_distances.size());
-      for (std::size_t i = 0; i < n; ++i) {
-        const double t = finite_or(spec_.key_times[i], 0.0);
-        const double s = std::clamp(finite_or(key_distances[i], 0.0), ks_.empty() ? 0.0 : ks_.back(), length_);
-        if (!kt_.empty() && !(t > kt_.back())) continue;  // not strictly increasing: skip
-        kt_.push_back(t);
-        ks_.push_back(s);
-      }
-      if (kt_.empty()) {
-        kt_ = {0.0};
-        ks_ = {0.0};
-      }
-      // Fritsch-Carlson slopes; the ends are at rest so speed is continuous with the waits.
-      const std::size_t m = kt_.size();
-      km_.assign(m, 0.0);
-      std::vector<double> delta(m > 1 ? m - 1 : 0);
-      for (std::size_t i = 0; i + 1 < m; ++i) delta[i] = (ks_[i + 1] - ks_[i]) / (kt_[i + 1] - kt_[i]);
-      for (std::size_t i = 1; i + 1 < m; ++i) {
-        km_[i] = delta[i - 1] > 0.0 && delta[i] > 0.0 ? 0.5 * (delta[i - 1] + delta[i]) : 0.0;
-      }
-      for (std::size_t i = 0; i + 1 < m; ++i) {
-        if (delta[i] == 0.0) {
-          km_[i] = km_[i + 1] = 0.0;
-          continue;
-        }
-        const double a = km_[i] / delta[i], b = km_[i + 1] / delta[i];
-        const double r = a * a + b * b;
-        if (r > 9.0) {
-          const double tau = 3.0 / std::sqrt(r);
-          km_[i] = tau * a * delta[i];
-          km_[i + 1] = tau * b * delta[i];
-        }
-      }
+      collect_keys(spec_.key_times, key_distances, length_, kt_, ks_);
+      km_ = key_slopes(kt_, ks_);
       duration_ = kt_.back();
       break;
     }
     case TimingSpec::Mode::kSpeed: {
-      for (const glm::dvec2& k : spec_.speed) {
-        const double t = std::max(finite_or(k.x, 0.0), 0.0), v = std::max(finite_or(k.y, 0.0), 0.0);
-        if (!sp_t_.empty() && !(t > sp_t_.back())) continue;
-        sp_t_.push_back(t);
-        sp_v_.push_back(v);
-      }
-      if (sp_t_.empty()) {
-        sp_t_ = {0.0};
-        sp_v_ = {0.0};
-      }
-      sp_s_.assign(sp_t_.size(), 0.0);
-      sp_s_[0] = sp_v_[0] * sp_t_[0];
-      for (std::size_t j = 1; j < sp_t_.size(); ++j) {
-        sp_s_[j] = sp_s_[j - 1] + 0.5 * (sp_v_[j - 1] + sp_v_[j]) * (sp_t_[j] - sp_t_[j - 1]);
-      }
-      // When is the end reached? Solve s(t) = L on the first piece that crosses it.
-      end_time_ = std::numeric_limits<double>::infinity();
-      if (length_ <= 0.0) {
-        end_time_ = 0.0;
-      } else if (sp_s_[0] >= length_) {
-        end_time_ = length_ / sp_v_[0];
-      } else {
-        for (std::size_t j = 0; j + 1 < sp_t_.size() && !std::isfinite(end_time_); ++j) {
-          if (sp_s_[j + 1] < length_) continue;
-          const double h = sp_t_[j + 1] - sp_t_[j], a = 0.5 * (sp_v_[j + 1] - sp_v_[j]) / h, b = sp_v_[j];
-          const double c = sp_s_[j] - length_;  // a x^2 + b x + c = 0, x in [0, h]
-          double x;
-          if (std::abs(a) < 1e-300) x = -c / b;
-          else x = (-b + std::sqrt(std::max(b * b - 4 * a * c, 0.0))) / (2 * a);
-          end_time_ = sp_t_[j] + std::clamp(x, 0.0, h);
-        }
-        if (!std::isfinite(end_time_) && sp_v_.back() > 0.0) {
-          end_time_ = sp_t_.back() + (length_ - sp_s_.back()) / sp_v_.back();
-        }
-      }
+      collect_speeds(spec_.speed, sp_t_, sp_v_);
+      sp_s_ = speed_distances(sp_t_, sp_v_);
+      end_time_ = speed_end_time(sp_t_, sp_v_, sp_s_, length_);
       const double d = finite_or(spec_.duration, 0.0);
       duration_ = d > 0.0 ? d : (std::isfinite(end_time_) ? end_time_ : sp_t_.back());
       break;

@@ -125,29 +125,41 @@ renderer::Image preview(const std::vector<std::string>& names, int width, int he
   return img;
 }
 
-}  // namespace
-
-int run_morph(const MorphOptions& opt) {
+// Checks --frames, --name and --ease; prints why and returns false when one is wrong.
+bool options_ok(const MorphOptions& opt) {
   if (opt.frames < 2) {
     std::fprintf(stderr, "flythrough: --frames: expected at least 2 frames (A and B), got %d\n", opt.frames);
-    return kExitInput;
+    return false;
   }
   if (!valid_pattern(opt.name)) {
     std::fprintf(stderr, "flythrough: --name: expected a file name with one run of '#' for the frame number, ending in .exr "
                          "(e.g. \"morph.####.exr\"), got \"%s\"\n", opt.name.c_str());
-    return kExitInput;
+    return false;
   }
   if (opt.ease != "linear" && opt.ease != "sine") {
     std::fprintf(stderr, "flythrough: --ease: expected linear or sine, got \"%s\"\n", opt.ease.c_str());
-    return kExitInput;
+    return false;
   }
-  const InputImage a = read_image(opt.a), b = read_image(opt.b);
+  return true;
+}
+
+// The output channels' names and formats, as written.
+struct Channels {
+  std::vector<std::string> names{};
+  std::vector<OIIO::TypeDesc> formats{};
+};
+
+// The channels A and B share (A's order, each once; FLOAT where A stores 32 bits, else HALF),
+// plus "A" when they share no alpha. Throws when the sizes differ, nothing is shared or more
+// than 64 channels are.
+Channels shared_channels(const InputImage& a, const InputImage& b) {
   if (a.width != b.width || a.height != b.height) {
     throw scenes::InputError(b.file, "", "is " + std::to_string(b.width) + "x" + std::to_string(b.height) + " but " + a.file + " is " +
                                              std::to_string(a.width) + "x" + std::to_string(a.height) + ": the images must have the same size");
   }
-  std::vector<std::string> names;
-  std::vector<OIIO::TypeDesc> formats;
+  Channels out;
+  std::vector<std::string>& names = out.names;
+  std::vector<OIIO::TypeDesc>& formats = out.formats;
   for (std::size_t c = 0; c < a.names.size(); ++c) {
     if (std::find(b.names.begin(), b.names.end(), a.names[c]) == b.names.end()) continue;
     if (std::find(names.begin(), names.end(), a.names[c]) != names.end()) continue;
@@ -160,6 +172,74 @@ int run_morph(const MorphOptions& opt) {
     formats.push_back(OIIO::TypeDesc::HALF);
   }
   if (names.size() > 64) throw scenes::InputError(a.file, "", "more than 64 shared channels");
+  return out;
+}
+
+// Frame f's morph parameter: f / (frames - 1), through the --ease curve.
+double morph_t(const MorphOptions& opt, int f) {
+  const double u = static_cast<double>(f) / (opt.frames - 1);
+  return opt.ease == "sine" ? (f == opt.frames - 1 ? 1.0 : 0.5 - 0.5 * portable::cos(std::numbers::pi * u)) : u;
+}
+
+// Output pixels the in-between lattices did not cover, over all frames, and the frame with most.
+struct MorphFailures {
+  long long total{0};
+  int worst_frame{-1};
+  int worst{0};
+};
+
+// Renders and writes every frame (and adds it to the contact sheet when there is one).
+MorphFailures write_frames(const MorphOptions& opt, const Channels& channels, const animation::ImageMorph& morph,
+                           const animation::ImageView& va, const animation::ImageView& vb,
+                           std::optional<report::ContactSheet>& sheet, Progress& progress) {
+  const std::vector<std::string>& names = channels.names;
+  const std::size_t row = static_cast<std::size_t>(va.width) * static_cast<std::size_t>(va.channels);
+  std::vector<float> frame(row * static_cast<std::size_t>(va.height));
+  std::vector<animation::MorphRowStats> rows(static_cast<std::size_t>(va.height));
+  MorphFailures failures;
+  for (int f = 0; f < opt.frames; ++f) {
+    const double t = morph_t(opt, f);
+    const animation::Ffd2d lattice = morph.lattice_at(t);
+    tbb::parallel_for(0, va.height, [&](int y) {
+      rows[static_cast<std::size_t>(y)] =
+          morph.render_row(lattice, t, y, va, vb, std::span<float>(frame).subspan(static_cast<std::size_t>(y) * row, row));
+    });
+    int failed = 0;
+    for (const auto& s : rows) failed += s.failed;
+    failures.total += failed;
+    if (failed > failures.worst) failures.worst = failed, failures.worst_frame = f;
+    write_frame(opt.out_dir / scenes::frame_file_name(opt.name, f), names, channels.formats, va.width, va.height, frame, t, f);
+    if (sheet) {
+      char label[48];
+      std::snprintf(label, sizeof label, "%d  t=%.3f", f, t);
+      sheet->add(label, preview(names, va.width, va.height, frame));
+    }
+    const auto pixels = static_cast<std::uint64_t>(va.width) * static_cast<std::uint64_t>(va.height);
+    progress.update(f + 1, f, pixels * static_cast<std::uint64_t>(f + 1));
+  }
+  return failures;
+}
+
+// The closing report on stderr (not with --quiet).
+void print_summary(const MorphOptions& opt, const InputImage& a, const Channels& channels, double seconds,
+                   const MorphFailures& failures) {
+  std::string list;
+  for (const auto& n : channels.names) list += (list.empty() ? "" : ",") + n;
+  std::fprintf(stderr, "morph: %d frames of %dx%d (channels %s) in %s, %s\n", opt.frames, a.width, a.height, list.c_str(),
+               opt.out_dir.string().c_str(), format_duration(seconds).c_str());
+  if (failures.total > 0) {
+    std::fprintf(stderr, "morph: %lld output pixels not covered by the in-between lattice (written as 0, alpha 0); most in frame %d: %d\n",
+                 failures.total, failures.worst_frame, failures.worst);
+  }
+}
+
+}  // namespace
+
+int run_morph(const MorphOptions& opt) {
+  if (!options_ok(opt)) return kExitInput;
+  const InputImage a = read_image(opt.a), b = read_image(opt.b);
+  const Channels channels = shared_channels(a, b);
+  const std::vector<std::string>& names = channels.names;
   const scenes::MorphLattices lattices = scenes::load_morph_lattices(opt.lattice, a.width, a.height);
 
   const std::vector<float> pa = select_channels(a, names), pb = select_channels(b, names);
@@ -175,43 +255,10 @@ int run_morph(const MorphOptions& opt) {
   std::optional<report::ContactSheet> sheet;
   if (opt.contact_sheet) sheet.emplace(std::min(opt.frames, 6), std::min(a.width, 240));
   Progress progress(opt.frames, opt.quiet);
-  const std::size_t row = static_cast<std::size_t>(a.width) * static_cast<std::size_t>(ch);
-  std::vector<float> frame(row * static_cast<std::size_t>(a.height));
-  std::vector<animation::MorphRowStats> rows(static_cast<std::size_t>(a.height));
-  long long failed_total = 0;
-  int worst_frame = -1, worst = 0;
-  for (int f = 0; f < opt.frames; ++f) {
-    const double u = static_cast<double>(f) / (opt.frames - 1);
-    const double t = opt.ease == "sine" ? (f == opt.frames - 1 ? 1.0 : 0.5 - 0.5 * portable::cos(std::numbers::pi * u)) : u;
-    const animation::Ffd2d lattice = morph.lattice_at(t);
-    tbb::parallel_for(0, a.height, [&](int y) {
-      rows[static_cast<std::size_t>(y)] =
-          morph.render_row(lattice, t, y, va, vb, std::span<float>(frame).subspan(static_cast<std::size_t>(y) * row, row));
-    });
-    int failed = 0;
-    for (const auto& s : rows) failed += s.failed;
-    failed_total += failed;
-    if (failed > worst) worst = failed, worst_frame = f;
-    write_frame(opt.out_dir / scenes::frame_file_name(opt.name, f), names, formats, a.width, a.height, frame, t, f);
-    if (sheet) {
-      char label[48];
-      std::snprintf(label, sizeof label, "%d  t=%.3f", f, t);
-      sheet->add(label, preview(names, a.width, a.height, frame));
-    }
-    progress.update(f + 1, f, static_cast<std::uint64_t>(a.width) * static_cast<std::uint64_t>(a.height) * static_cast<std::uint64_t>(f + 1));
-  }
+  const MorphFailures failures = write_frames(opt, channels, morph, va, vb, sheet, progress);
   if (sheet) sheet->write(opt.out_dir / "contact_sheet.png");
   const double seconds = progress.finish();
-  if (!opt.quiet) {
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
-    std::fprintf(stderr, "morph: %d frames of %dx%d (channels %s) in %s, %s\n", opt.frames, a.width, a.height, list.c_str(),
-                 opt.out_dir.string().c_str(), format_duration(seconds).c_str());
-    if (failed_total > 0) {
-      std::fprintf(stderr, "morph: %lld output pixels not covered by the in-between lattice (written as 0, alpha 0); most in frame %d: %d\n",
-                   failed_total, worst_frame, worst);
-    }
-  }
+  if (!opt.quiet) print_summary(opt, a, channels, seconds, failures);
   return kExitOk;
 }
 

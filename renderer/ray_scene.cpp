@@ -183,13 +183,27 @@ struct RayScene::Impl {
 RayScene::RayScene(SceneDesc desc, const std::string& device_config, BvhQuality quality)
     : impl_(std::make_unique<Impl>()), desc_(std::move(desc)) {
   impl_->quality = quality == BvhQuality::kMedium ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_HIGH;
+  open_device(device_config);
+  open_scene();
+  impl_->alpha.reserve(desc_.meshes.size());
+  for (std::size_t i = 0; i < desc_.meshes.size(); ++i) add_mesh(i);
+  for (std::size_t k = 0; k < desc_.instances.size(); ++k) add_instance(k);
+  rtcCommitScene(impl_->scene);
+  impl_->check("rtcCommitScene");
+}
+
+// The Embree device, its errors recorded by Impl::on_error.
+void RayScene::open_device(const std::string& device_config) {
   impl_->device = rtcNewDevice(device_config.empty() ? nullptr : device_config.c_str());
   if (!impl_->device) {
     throw Error("rtcNewDevice(\"" + device_config + "\") failed: Embree error " +
                 std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))));
   }
   rtcSetDeviceErrorFunction(impl_->device, &Impl::on_error, impl_.get());
+}
 
+// The top-level scene (two-level when anything is dynamic or not triangles) and the per-mesh state.
+void RayScene::open_scene() {
   for (const Mesh& m : desc_.meshes) impl_->two_level |= m.dynamic || m.kind != Mesh::Kind::kTriangles;
   for (const Instance& i : desc_.instances) impl_->two_level |= i.dynamic;
   impl_->scene = rtcNewScene(impl_->device);
@@ -204,81 +218,97 @@ RayScene::RayScene(SceneDesc desc, const std::string& device_config, BvhQuality 
   if (desc_.motion_steps < 1 || desc_.motion_steps > 129) {
     throw Error("motion_steps " + std::to_string(desc_.motion_steps) + ": expected 1 to 129 time steps");
   }
+}
 
-  impl_->alpha.reserve(desc_.meshes.size());
-  for (std::size_t i = 0; i < desc_.meshes.size(); ++i) {
-    const Mesh& m = desc_.meshes[i];
-    if (m.kind != Mesh::Kind::kTriangles) {
-      add_strand(i);
-      continue;
-    }
-    if (m.positions.empty() || m.triangles.empty()) continue;
-    RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    const bool moving = m.dynamic && desc_.motion_steps > 1;
-    if (moving) add_time_steps(i, g);
-    // rtcSetNewGeometryBuffer pads the allocation so 16-byte loads past the end are safe.
-    auto* v = moving ? impl_->step_buffers[i][0]
-                     : static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                                   3 * sizeof(float), m.positions.size()));
-    auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                             3 * sizeof(unsigned), m.triangles.size()));
-    impl_->check("rtcSetNewGeometryBuffer");
-    std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(glm::vec3));
-    std::memcpy(t, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
-    rtcSetGeometryBuildQuality(g, moving ? RTC_BUILD_QUALITY_LOW : m.dynamic ? RTC_BUILD_QUALITY_REFIT : impl_->quality);
-    if (m.dynamic) {
-      rtcRetainGeometry(g);
-      impl_->geometries[i] = g;
-      impl_->vertex_buffers[i] = v;
-      impl_->reference[i] = m.positions;
-      glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-      for (const glm::vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-      impl_->reference_diagonal[i] = glm::length(hi - lo);
-    }
-    const Material* mat = m.material < desc_.materials.size() ? &desc_.materials[m.material] : nullptr;
-    const bool alpha = mat && mat->alpha_mode != Material::Alpha::kOpaque, cull = mat && !mat->double_sided;
-    if (alpha || cull) {
-      const int tex = mat->base_color_map.texture;
-      const bool textured = tex >= 0 && static_cast<std::size_t>(tex) < desc_.textures.size();
-      impl_->alpha.push_back({&m, mat, textured ? &desc_.textures[static_cast<std::size_t>(tex)] : nullptr, cull, alpha});
-      rtcSetGeometryUserData(g, &impl_->alpha.back());
-      rtcSetGeometryIntersectFilterFunction(g, &alpha_filter);
-      rtcSetGeometryOccludedFilterFunction(g, &alpha_filter);
-    }
-    rtcCommitGeometry(g);
-    if (m.prototype) {
-      // Its own scene, instanced below.
-      impl_->prototypes.resize(desc_.meshes.size(), nullptr);
-      RTCScene proto = rtcNewScene(impl_->device);
-      rtcSetSceneBuildQuality(proto, m.dynamic ? RTC_BUILD_QUALITY_LOW : impl_->quality);  // LOW: per-geometry quality (refit)
-      rtcAttachGeometryByID(proto, g, 0);
-      rtcCommitScene(proto);
-      impl_->prototypes[i] = proto;
-    } else {
-      rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(i));
-    }
-    rtcReleaseGeometry(g);
-    impl_->check(("geometry of mesh '" + m.name + "'").c_str());
+// Mesh i's Embree geometry (geometry id i), or its strand; nothing for an empty triangle mesh.
+void RayScene::add_mesh(std::size_t i) {
+  const Mesh& m = desc_.meshes[i];
+  if (m.kind != Mesh::Kind::kTriangles) {
+    add_strand(i);
+    return;
   }
-  for (std::size_t k = 0; k < desc_.instances.size(); ++k) {
-    const Instance& inst = desc_.instances[k];
-    if (inst.mesh >= impl_->prototypes.size() || !impl_->prototypes[inst.mesh]) {
-      throw Error("instance " + std::to_string(k) + ": mesh " + std::to_string(inst.mesh) + " is not a prototype with triangles");
-    }
-    RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(g, impl_->prototypes[inst.mesh]);
-    if (inst.dynamic && desc_.motion_steps > 1) {
-      rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(desc_.motion_steps));
-      desc_.instances[k].step_transforms.assign(static_cast<std::size_t>(desc_.motion_steps), inst.transform);
-    }
-    upload_transforms(g, inst);
-    rtcCommitGeometry(g);
-    rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(desc_.meshes.size() + k));
-    rtcReleaseGeometry(g);
-    impl_->check("instance geometry");
+  if (m.positions.empty() || m.triangles.empty()) return;
+  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  const bool moving = m.dynamic && desc_.motion_steps > 1;
+  if (moving) add_time_steps(i, g);
+  // rtcSetNewGeometryBuffer pads the allocation so 16-byte loads past the end are safe.
+  auto* v = moving ? impl_->step_buffers[i][0]
+                   : static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                 3 * sizeof(float), m.positions.size()));
+  auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                           3 * sizeof(unsigned), m.triangles.size()));
+  impl_->check("rtcSetNewGeometryBuffer");
+  std::memcpy(v, m.positions.data(), m.positions.size() * sizeof(glm::vec3));
+  std::memcpy(t, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
+  rtcSetGeometryBuildQuality(g, moving ? RTC_BUILD_QUALITY_LOW : m.dynamic ? RTC_BUILD_QUALITY_REFIT : impl_->quality);
+  if (m.dynamic) keep_dynamic(i, g, v);
+  add_filters(i, g);
+  rtcCommitGeometry(g);
+  attach_mesh(i, g);
+  rtcReleaseGeometry(g);
+  impl_->check(("geometry of mesh '" + m.name + "'").c_str());
+}
+
+// Dynamic mesh i: keeps its geometry and vertex buffer, and the reference of the refit rule.
+void RayScene::keep_dynamic(std::size_t i, RTCGeometry g, float* v) {
+  const Mesh& m = desc_.meshes[i];
+  rtcRetainGeometry(g);
+  impl_->geometries[i] = g;
+  impl_->vertex_buffers[i] = v;
+  impl_->reference[i] = m.positions;
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const glm::vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  impl_->reference_diagonal[i] = glm::length(hi - lo);
+}
+
+// Alpha and back-face filters for mesh i when its material needs them.
+void RayScene::add_filters(std::size_t i, RTCGeometry g) {
+  const Mesh& m = desc_.meshes[i];
+  const Material* mat = m.material < desc_.materials.size() ? &desc_.materials[m.material] : nullptr;
+  const bool alpha = mat && mat->alpha_mode != Material::Alpha::kOpaque, cull = mat && !mat->double_sided;
+  if (alpha || cull) {
+    const int tex = mat->base_color_map.texture;
+    const bool textured = tex >= 0 && static_cast<std::size_t>(tex) < desc_.textures.size();
+    impl_->alpha.push_back({&m, mat, textured ? &desc_.textures[static_cast<std::size_t>(tex)] : nullptr, cull, alpha});
+    rtcSetGeometryUserData(g, &impl_->alpha.back());
+    rtcSetGeometryIntersectFilterFunction(g, &alpha_filter);
+    rtcSetGeometryOccludedFilterFunction(g, &alpha_filter);
   }
-  rtcCommitScene(impl_->scene);
-  impl_->check("rtcCommitScene");
+}
+
+// Mesh i's committed geometry into the top-level scene, or into its own scene for a prototype.
+void RayScene::attach_mesh(std::size_t i, RTCGeometry g) {
+  const Mesh& m = desc_.meshes[i];
+  if (m.prototype) {
+    // Its own scene, instanced by add_instance.
+    impl_->prototypes.resize(desc_.meshes.size(), nullptr);
+    RTCScene proto = rtcNewScene(impl_->device);
+    rtcSetSceneBuildQuality(proto, m.dynamic ? RTC_BUILD_QUALITY_LOW : impl_->quality);  // LOW: per-geometry quality (refit)
+    rtcAttachGeometryByID(proto, g, 0);
+    rtcCommitScene(proto);
+    impl_->prototypes[i] = proto;
+  } else {
+    rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(i));
+  }
+}
+
+// Instance k: an Embree instance of its prototype's scene (geometry id meshes.size() + k).
+void RayScene::add_instance(std::size_t k) {
+  const Instance& inst = desc_.instances[k];
+  if (inst.mesh >= impl_->prototypes.size() || !impl_->prototypes[inst.mesh]) {
+    throw Error("instance " + std::to_string(k) + ": mesh " + std::to_string(inst.mesh) + " is not a prototype with triangles");
+  }
+  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(g, impl_->prototypes[inst.mesh]);
+  if (inst.dynamic && desc_.motion_steps > 1) {
+    rtcSetGeometryTimeStepCount(g, static_cast<unsigned>(desc_.motion_steps));
+    desc_.instances[k].step_transforms.assign(static_cast<std::size_t>(desc_.motion_steps), inst.transform);
+  }
+  upload_transforms(g, inst);
+  rtcCommitGeometry(g);
+  rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(desc_.meshes.size() + k));
+  rtcReleaseGeometry(g);
+  impl_->check("instance geometry");
 }
 
 // Motion blur: desc_.motion_steps vertex buffers for dynamic mesh i, each with its positions.

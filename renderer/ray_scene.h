@@ -31,7 +31,7 @@
 #include <span>
 #include <string>
 
-struct RTCGeometryTy;  // Embree's geometry handle (RTCGeometry), for a private helper
+struct RTCGeometryTy;  // Embree's geometry handle (RTCGeometry), for the private helpers
 
 namespace renderer {
 
@@ -139,6 +139,14 @@ class RayScene {
   bool face(const Camera& camera) const;
 
  private:
+  // The constructor's steps, in order.
+  void open_device(const std::string& device_config);
+  void open_scene();
+  void add_mesh(std::size_t mesh);
+  void keep_dynamic(std::size_t mesh, ::RTCGeometryTy* geometry, float* vertices);
+  void add_filters(std::size_t mesh, ::RTCGeometryTy* geometry);
+  void attach_mesh(std::size_t mesh, ::RTCGeometryTy* geometry);
+  void add_instance(std::size_t instance);
   void add_strand(std::size_t mesh);
   void add_time_steps(std::size_t mesh, ::RTCGeometryTy* geometry);
   void commit_motion(UpdateStats& stats);
