@@ -291,13 +291,6 @@ double Timing::acceleration(double t) const {
 namespace animation {
 namespace {
 
-// "expected key_times to increase by at least 1e-06 s ..., got a step of G s" for a step below kMinKeyGap.
-std::string gap_problem(const char* what, double step) {
-  char gap[64];
-  std::snprintf(gap, sizeof gap, "%.3g", step);
-  return std::string("expected ") + what + " to increase by at least 1e-06 s (a microsecond), got a step of " + gap + " s";
-}
-
 void validate_key_times(const std::vector<double>& times, std::size_t key_count, SpecProblems& p) {
   if (times.size() != key_count) {
     p.push_back({"/key_times", "expected " + std::to_string(key_count) + " times in seconds, got " + std::to_string(times.size())});
@@ -307,7 +300,7 @@ void validate_key_times(const std::vector<double>& times, std::size_t key_count,
     const std::string at = "/key_times/" + std::to_string(i);
     if (!std::isfinite(times[i])) p.push_back({at, "expected a finite number of seconds"});
     else if (times[i] < 0.0) p.push_back({at, "expected a time >= 0"});
-    else if (i > 0 && !(times[i] - times[i - 1] >= kMinKeyGap)) p.push_back({at, gap_problem("key_times", times[i] - times[i - 1])});
+    else if (i > 0 && !(times[i] - times[i - 1] >= kMinKeyGap)) p.push_back({at, key_gap_problem(times[i] - times[i - 1])});
   }
 }
 
@@ -325,6 +318,12 @@ void validate_speed(const TimingSpec& s, SpecProblems& p) {
 }
 
 }  // namespace
+
+std::string key_gap_problem(double step) {
+  char gap[64];
+  std::snprintf(gap, sizeof gap, "%.3g", step);
+  return std::string("expected key_times to increase by at least 1e-06 s (a microsecond), got a step of ") + gap + " s";
+}
 
 SpecProblems TimingSpec::validate(std::size_t key_count) const {
   SpecProblems p;

@@ -27,6 +27,7 @@
 #include <glm/vec2.hpp>
 
 #include <span>
+#include <string>
 #include <vector>
 
 namespace animation {
@@ -36,6 +37,10 @@ enum class Ease { kLinear, kSine, kParabolic };
 // The smallest step between consecutive key times, seconds (a microsecond): closer keys would
 // make speeds and their interpolation numerically meaningless.
 inline constexpr double kMinKeyGap = 1e-6;
+
+// What validate() says of key times `step` seconds apart, step < kMinKeyGap ("expected key_times
+// to increase by at least 1e-06 s (a microsecond), got a step of S s").
+std::string key_gap_problem(double step);
 
 struct TimingSpec {
   enum class Mode { kEase, kKeyTimes, kSpeed };

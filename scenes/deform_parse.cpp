@@ -256,9 +256,7 @@ DeformEntry parse_entry(const JsonObject& o) {
     s.type = animation::DeformType::kFfd;
     parse_ffd(o, s);
   }
-  if (const animation::SpecProblems p = s.validate(); !p.empty()) {  // the rules are DeformSpec's (animation/deform.h)
-    throw InputError(o.file(), o.pointer() + p.front().where, p.front().what);
-  }
+  o.raise_first(s.validate());  // the rules are DeformSpec's (animation/deform.h)
   o.finish();
   return e;
 }

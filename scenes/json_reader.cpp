@@ -111,6 +111,10 @@ JsonObject::JsonObject(const nlohmann::json& value, std::string pointer, std::st
 
 bool JsonObject::has(const std::string& key) const { return value_->contains(key); }
 
+void JsonObject::raise_first(const animation::SpecProblems& problems) const {
+  if (!problems.empty()) throw InputError(file_, pointer_ + problems.front().where, problems.front().what);
+}
+
 void JsonObject::fail(const std::string& key, const std::string& expected) const {
   throw InputError(file_, at(key), expected);
 }

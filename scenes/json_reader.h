@@ -10,6 +10,7 @@
 // The JsonObject refers to the json value it was made from, which must outlive it.
 #pragma once
 
+#include "animation/spec_problem.h"
 #include "scenes/error.h"
 
 #include <glm/vec3.hpp>
@@ -58,6 +59,9 @@ class JsonObject {
 
   // Throws InputError naming the first key not read by any accessor.
   void finish() const;
+  // Throws the first of a spec's validate() problems as an InputError at this object's pointer
+  // followed by the problem's (nothing when there are none).
+  void raise_first(const animation::SpecProblems& problems) const;
 
  private:
   const nlohmann::json* value_;

@@ -28,16 +28,9 @@ constexpr double kMaxScenePlacement = 1e9;  // |translate| components and the sc
 
 // Key times increase by at least a microsecond (a 1000 fps frame is 1 ms): closer keys make the
 // timing's divisions overflow to infinities and NaN.
-// The first problem a spec's validate() found, as an InputError at the spec's place `o`.
-void raise_first(const JsonObject& o, const animation::SpecProblems& problems) {
-  if (!problems.empty()) throw InputError(o.file(), o.pointer() + problems.front().where, problems.front().what);
-}
-
 void check_key_gap(const JsonObject& o, const std::string& at, const std::vector<double>& before, double x) {
   if (before.empty() || x - before.back() >= animation::kMinKeyGap) return;
-  char gap[64];
-  std::snprintf(gap, sizeof gap, "%.3g", x - before.back());
-  throw InputError(o.file(), at, std::string("expected key_times to increase by at least 1e-06 s (a microsecond), got a step of ") + gap + " s");
+  throw InputError(o.file(), at, animation::key_gap_problem(x - before.back()));
 }
 
 using constants::kDegToRad;
@@ -166,7 +159,7 @@ animation::ArcLengthSpec parse_arc_length(const JsonObject& o) {
                                     : animation::ArcLengthMethod::kNewton;
   a.tolerance = o.number("tolerance", a.tolerance);
   a.table_size = o.integer("table_size", a.table_size);
-  raise_first(o, a.validate());
+  o.raise_first(a.validate());
   o.finish();
   return a;
 }
@@ -192,7 +185,7 @@ animation::PathSpec parse_path(const JsonObject& o) {
     p.type = animation::PathType::kBezier;
   }
   if (auto arc = o.optional_object("arc_length")) p.arc_length = parse_arc_length(*arc);
-  raise_first(o, p.validate());  // the rules are PathSpec's (animation/camera_rig.h)
+  o.raise_first(p.validate());  // the rules are PathSpec's (animation/camera_rig.h)
   o.finish();
   return p;
 }
@@ -258,7 +251,7 @@ animation::TimingSpec parse_timing(const JsonObject& o, const animation::PathSpe
     t.ease_in = o.number("ease_in", 0.0);
     t.ease_out = o.number("ease_out", 0.0);
   }
-  raise_first(o, t.validate(animation::key_count(path)));
+  o.raise_first(t.validate(animation::key_count(path)));
   o.finish();
   return t;
 }
@@ -269,7 +262,7 @@ animation::PathSpec parse_companion_path(const JsonObject& o, const std::string&
                                          const animation::PathSpec& camera_path) {
   const JsonObject block = o.object(key);
   animation::PathSpec p = parse_path(block);
-  raise_first(block, animation::validate_companion_path(p, timing, camera_path));  // the rules are animation's
+  block.raise_first(animation::validate_companion_path(p, timing, camera_path));  // the rules are animation's
   return p;
 }
 
