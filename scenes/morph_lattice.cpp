@@ -3,6 +3,7 @@
 #include "scenes/json_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -33,7 +34,11 @@ int index_at(const nlohmann::json& v, int max, const std::string& file, const st
     throw InputError(file, where, "expected an integer, got " + (v.is_number() ? std::string("a fractional number") : json_type_name(v)));
   }
   const double d = v.get<double>();
-  if (d < 0 || d > max) throw InputError(file, where, "expected an integer in [0, " + std::to_string(max) + "], got " + std::to_string(static_cast<long long>(d)));
+  if (d < 0 || d > max) {  // d printed as a double: a huge one does not fit any integer type
+    char got[40];
+    std::snprintf(got, sizeof got, "%.17g", d);
+    throw InputError(file, where, "expected an integer in [0, " + std::to_string(max) + "], got " + got);
+  }
   return static_cast<int>(d);
 }
 
