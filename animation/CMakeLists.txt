@@ -9,6 +9,7 @@ add_library(flythrough_animation
   rotation.cpp
   orientation_track.cpp
   frames.cpp
+  path_motion.cpp
   camera_rig.cpp
   keyframes.cpp
   framing_metrics.cpp
