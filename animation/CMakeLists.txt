@@ -4,6 +4,7 @@
 add_library(flythrough_animation
   curve.cpp
   compose.cpp
+  toric_path.cpp
   arc_length.cpp
   timing.cpp
   rotation.cpp

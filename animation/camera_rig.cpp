@@ -9,7 +9,10 @@
 #include <algorithm>
 #include <limits>
 #include <cmath>
+#include <functional>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace animation {
 namespace {
@@ -25,9 +28,58 @@ double sin_between(const glm::dvec3& a, const glm::dvec3& b) {
 
 }  // namespace
 
-CameraRig::CameraRig(const RigSpec& spec) : spec_(spec), motion_(spec.path, spec.timing) {
-  if (spec_.look.mode == LookSpec::Mode::kFocus && spec_.look.target_path) target_.emplace(*spec_.look.target_path, spec_.timing);
-  if (spec_.up.mode == UpSpec::Mode::kCurve && spec_.up.path) up_curve_.emplace(*spec_.up.path, spec_.timing);
+namespace {
+
+// A subject's screen position keys as x and y tracks (0 without keys).
+std::pair<ScalarTrack, ScalarTrack> screen_tracks(const Subject& sub) {
+  std::vector<glm::dvec2> xs, ys;
+  for (const glm::dvec3& k : sub.screen_keys) xs.push_back({k.x, k.y}), ys.push_back({k.x, k.z});
+  return {xs.empty() ? ScalarTrack(0.0) : ScalarTrack(xs), ys.empty() ? ScalarTrack(0.0) : ScalarTrack(ys)};
+}
+
+// ToricSpec::alpha_from_screen: alpha(t) is the angle between the two composed subjects' screen
+// directions at the rig's fov, so that compose_two keeps that fov. Empty otherwise.
+std::function<double(double)> screen_alpha(const RigSpec& r) {
+  if (!r.toric || !r.toric->alpha_from_screen || r.look.mode != LookSpec::Mode::kCompose || r.look.subjects.size() != 2) return {};
+  const auto a = screen_tracks(r.look.subjects[0]), b = screen_tracks(r.look.subjects[1]);
+  const ScalarTrack fov = r.fov_keys.empty() ? ScalarTrack(r.fov_y_rad) : ScalarTrack(r.fov_keys);
+  return [a, b, fov, aspect = r.aspect](double t) {
+    const double f = std::clamp(fov.value(t), constants::kMinFovYRad, constants::kMaxFovYRad);
+    return angle_between(screen_direction({a.first.value(t), a.second.value(t)}, f, aspect),
+                         screen_direction({b.first.value(t), b.second.value(t)}, f, aspect));
+  };
+}
+
+std::optional<ToricMotion> make_toric(const RigSpec& r) {
+  if (!r.toric || r.samples) return std::nullopt;
+  return ToricMotion(*r.toric, r.up.vector, screen_alpha(r));
+}
+
+// The camera's motion: its path and timing; for a toric path a polyline through its positions at
+// n + 1 uniform times (240 a second, 256 <= n <= 65536) with those times as key_times, so that
+// distance and arc length are the polyline's.
+PathMotion make_motion(const RigSpec& r, const std::optional<ToricMotion>& toric) {
+  if (!toric) return PathMotion(r.path, r.timing);
+  const double T = toric->duration(), want = std::ceil(240.0 * T);
+  const int n = !(want > 256.0) ? 256 : want >= 65536.0 ? 65536 : static_cast<int>(want);
+  PathSpec path;
+  path.type = PathType::kLinear;
+  TimingSpec timing;
+  timing.mode = TimingSpec::Mode::kKeyTimes;
+  for (int i = 0; i <= n; ++i) {
+    const double t = T * i / n;
+    path.points.push_back(toric->position(t));
+    timing.key_times.push_back(t);
+  }
+  return PathMotion(path, timing);
+}
+
+}  // namespace
+
+CameraRig::CameraRig(const RigSpec& spec) : spec_(spec), toric_(make_toric(spec)), motion_(make_motion(spec, toric_)) {
+  const TimingSpec companion = spec_.companion_timing();
+  if (spec_.look.mode == LookSpec::Mode::kFocus && spec_.look.target_path) target_.emplace(*spec_.look.target_path, companion);
+  if (spec_.up.mode == UpSpec::Mode::kCurve && spec_.up.path) up_curve_.emplace(*spec_.up.path, companion);
   if (spec_.up.mode == UpSpec::Mode::kFrenet) frenet_.emplace(motion_.arc_length().curve(), spec_.up.vector);
   if (spec_.up.mode == UpSpec::Mode::kRmf) rmf_.emplace(motion_.arc_length().curve(), spec_.up.vector);
   if (spec_.look.mode == LookSpec::Mode::kKeys) {
@@ -40,11 +92,8 @@ CameraRig::CameraRig(const RigSpec& spec) : spec_(spec), motion_(spec.path, spec
   if (spec_.look.mode == LookSpec::Mode::kCompose) {
     for (const Subject& sub : spec_.look.subjects) {
       SubjectTrack track;
-      if (sub.path) track.path.emplace(*sub.path, spec_.timing);
-      std::vector<glm::dvec2> xs, ys;
-      for (const glm::dvec3& k : sub.screen_keys) xs.push_back({k.x, k.y}), ys.push_back({k.x, k.z});
-      track.x = xs.empty() ? ScalarTrack(0.0) : ScalarTrack(xs);
-      track.y = ys.empty() ? ScalarTrack(0.0) : ScalarTrack(ys);
+      if (sub.path) track.path.emplace(*sub.path, companion);
+      std::tie(track.x, track.y) = screen_tracks(sub);
       subjects_.push_back(std::move(track));
     }
   }
@@ -119,11 +168,14 @@ std::optional<glm::dvec3> CameraRig::up_point(double t) const {
   return up_curve_->position(t);
 }
 
+CameraRig::Place CameraRig::place(double t) const {
+  const double s = motion_.distance(t), u = motion_.param_at(s);
+  return {s, u, toric_ ? toric_->position(t) : motion_.arc_length().curve().position(u)};
+}
+
 void CameraRig::view_and_hint(double t, double s, double u, const glm::dvec3& position, glm::dvec3& view,
                               glm::dvec3& hint) const {
-  const ArcLength& arc = motion_.arc_length();
-  const Curve& c = arc.curve();
-  const glm::dvec3 travel = c.tangent(u);
+  const glm::dvec3 travel = toric_ ? toric_->travel(t) : motion_.arc_length().curve().tangent(u);
   const double scale = std::max(1.0, glm::length(position));
   switch (spec_.up.mode) {
     case UpSpec::Mode::kWorld: hint = spec_.up.vector; break;
@@ -166,9 +218,9 @@ void CameraRig::view_and_hint(double t, double s, double u, const glm::dvec3& po
 void CameraRig::carry_up(int n) {
   const double T = duration();
   auto view_at = [&](double t) {
-    const double s = motion_.distance(t), u = motion_.param_at(s);
+    const Place at = place(t);
     glm::dvec3 view, hint;
-    view_and_hint(t, s, u, motion_.arc_length().curve().position(u), view, hint);
+    view_and_hint(t, at.s, at.u, at.position, view, hint);
     return unit_vector(view);
   };
   glm::dvec3 up = look_rotation(view_at(0.0), spec_.up.vector) * glm::dvec3(0.0, 1.0, 0.0);
@@ -208,18 +260,18 @@ void CameraRig::find_cones() {
   if (!(T > 0.0)) return;
   const double want = T * 960.0;  // compared as a double: a long (or NaN) T must not overflow the cast
   const int n = want >= static_cast<double>(1 << 20) ? 1 << 20 : want > 4096.0 ? static_cast<int>(want) : 4096;
+  auto view_hint = [&](double t, glm::dvec3& view, glm::dvec3& hint) {
+    const Place at = place(t);
+    view_and_hint(t, at.s, at.u, at.position, view, hint);
+  };
   auto degenerate = [&](double t) {
-    const double s = motion_.distance(t), u = motion_.param_at(s);
-    const glm::dvec3 p = motion_.arc_length().curve().position(u);
     glm::dvec3 view, hint;
-    view_and_hint(t, s, u, p, view, hint);
+    view_hint(t, view, hint);
     return sin_between(view, hint) < kConeSin;
   };
   auto plain_frame = [&](double t) {
-    const double s = motion_.distance(t), u = motion_.param_at(s);
-    const glm::dvec3 p = motion_.arc_length().curve().position(u);
     glm::dvec3 view, hint;
-    view_and_hint(t, s, u, p, view, hint);
+    view_hint(t, view, hint);
     return look_rotation(view, hint);
   };
   // Boundary between a and b (degenerate(a) != degenerate(b)) by bisection.
@@ -295,9 +347,10 @@ Pose CameraRig::pose(double t) const {
     lens(p);
     return p;
   }
-  p.distance = motion_.distance(t);
-  const double u = motion_.param_at(p.distance);
-  p.position = motion_.arc_length().curve().position(u);
+  const Place at = place(t);
+  const double u = at.u;
+  p.distance = at.s;
+  p.position = at.position;
   p.fov_y_rad = std::clamp(fov_.value(t), constants::kMinFovYRad, constants::kMaxFovYRad);
   p.ortho_height = spec_.ortho_height;
   if (subjects_.size() == 2) {
@@ -345,7 +398,7 @@ namespace {
 
 void validate_companion(const PathSpec& path, const std::string& at, const RigSpec& rig, SpecProblems& p) {
   for (SpecProblem q : path.validate()) p.push_back({at + q.where, q.what});
-  for (SpecProblem q : validate_companion_path(path, rig.timing, rig.path)) p.push_back({at + q.where, q.what});
+  for (SpecProblem q : validate_companion_path(path, rig.companion_timing(), rig.path)) p.push_back({at + q.where, q.what});
 }
 
 // The compose rules of RigSpec::validate.
@@ -377,11 +430,27 @@ void validate_compose(const RigSpec& r, SpecProblems& p) {
   if (!(r.aspect > 0.0)) p.push_back({"/look/mode", "compose needs the image's aspect ratio > 0"});
 }
 
+// The toric rules of RigSpec::validate.
+void validate_toric(const RigSpec& r, SpecProblems& p) {
+  for (SpecProblem q : r.toric->validate()) p.push_back({"/path" + q.where, q.what});
+  if (r.look.mode == LookSpec::Mode::kSecant) {
+    p.push_back({"/look/mode", "secant looks ahead by arc length along a curve; a toric path has none (use tangent, focus or compose)"});
+  }
+  if (r.up.mode == UpSpec::Mode::kFrenet || r.up.mode == UpSpec::Mode::kRmf) {
+    p.push_back({"/up/mode", "Frenet and rotation-minimising frames need a curve's derivatives; a toric path has none (use world or curve)"});
+  }
+  if (r.toric->alpha_from_screen && !(r.look.mode == LookSpec::Mode::kCompose && r.look.subjects.size() == 2)) {
+    p.push_back({"/path/alpha", "alpha from the screen needs look mode compose with two subjects"});
+  }
+}
+
 }  // namespace
 
 SpecProblems RigSpec::validate() const {
   SpecProblems p;
-  if (!samples) {
+  if (toric && !samples) {
+    validate_toric(*this, p);
+  } else if (!samples) {
     for (SpecProblem q : path.validate()) p.push_back({"/path" + q.where, q.what});
     for (SpecProblem q : timing.validate(key_count(path))) p.push_back({"/timing" + q.where, q.what});
   }

@@ -4,12 +4,15 @@
 //   animation::CameraRig rig(spec);       // builds curves, arc-length tables, frames
 //   animation::Pose p = rig.pose(1.5);    // pure and const: safe from any thread
 //
-// Position: C(u(s(t))) with s(t) from the timing in metres of true arc length.
+// Position: C(u(s(t))) with s(t) from the timing in metres of true arc length; or, for a toric
+// path, its exact position T(t) around two subjects (animation/toric_path.h).
 // Orientation = look_rotation(view l, up hint o), then roll about l:
 //   view  kFocus   l = F - C, F fixed or moving on target_path (with the camera's timing spec)
 //         kSecant  l = C(s + ahead) - C(s); past the end of an open path the point continues
 //                  along the end tangent, on a closed path it wraps around
-//         kTangent l = C'(u) (direction of travel)
+//         kTangent l = C'(u) (direction of travel; a toric path's T'(t))
+//         kCompose one subject at its screen position (two: orientation and fov solved together;
+//                  animation/compose.h)
 //         kKeys    the orientation comes from keyed quaternions / Euler angles (up ignored)
 //   up    kWorld   o = the world vector (zero roll about it)
 //         kCurve   o = U(t) - C: the up point U on a second path with the camera's timing spec,
@@ -33,6 +36,7 @@
 #include "animation/orientation_track.h"
 #include "animation/path_motion.h"
 #include "animation/scalar_track.h"
+#include "animation/toric_path.h"
 #include "portable/constants.h"
 
 #include <glm/gtc/quaternion.hpp>
@@ -98,6 +102,13 @@ struct LensSpec {
 struct RigSpec {
   PathSpec path;
   TimingSpec timing;
+  // A toric path (animation/toric_path.h): when set, it gives the camera position at each time
+  // and its keys the timing; path and timing are then not used. The distance (Pose::distance,
+  // path_length, arc_length) is measured along a polyline through the toric positions at 240
+  // uniform times a second (at least 256, at most 65536 in all), while positions and the
+  // direction of travel are exact. Companion paths (a focus target_path, an up path, compose
+  // subjects) move with companion_timing().
+  std::optional<ToricSpec> toric;
   LookSpec look;
   UpSpec up;
   double fov_y_rad = constants::kDefaultFovYRad;  // 50 degrees; used when fov_keys is empty
@@ -128,8 +139,13 @@ struct RigSpec {
   // point or a companion path with screen keys in [-1, 1] at increasing times
   // ("/look/subjects/i/screen"); two subjects at different screen positions; fov_range with
   // 0 < min < max < 180 degrees; no roll keys ("/roll_deg": the composition decides the roll); not
-  // orthographic; aspect > 0.
+  // orthographic; aspect > 0. A toric path: its rules ("/path/..."); no secant look
+  // ("/look/mode") and no Frenet or RMF up ("/up/mode"), which need a curve's arc length and
+  // derivatives; alpha from the screen only with two composed subjects ("/path/alpha").
   SpecProblems validate() const;
+  // The timing companion paths move with: `timing`, or for a toric path constant speed over its
+  // keys' span (ToricSpec::subject_timing).
+  TimingSpec companion_timing() const { return toric ? toric->subject_timing() : timing; }
 };
 
 // Camera state at one instant. orientation is camera-to-world; the camera looks down its -z.
@@ -178,14 +194,22 @@ class CameraRig {
     bool has0, has1;
     glm::dquat q0, q1;
   };
-  // View direction and up hint at t (before the degenerate-cone handling and roll).
+  // Where the camera is at t: distance s, curve parameter u (of the polyline for a toric path)
+  // and the position (exact for a toric path).
+  struct Place {
+    double s, u;
+    glm::dvec3 position;
+  };
+  Place place(double t) const;
   glm::dvec3 secant_point(double s) const;
+  // View direction and up hint at t (before the degenerate-cone handling and roll).
   void view_and_hint(double t, double s, double u, const glm::dvec3& position, glm::dvec3& view, glm::dvec3& hint) const;
   glm::dquat frame(double t, double s, double u, const glm::dvec3& position) const;
   void find_cones();
   void carry_up(int samples);
 
   RigSpec spec_;
+  std::optional<ToricMotion> toric_;  // before motion_, which samples it
   PathMotion motion_;
   std::optional<PathMotion> target_, up_curve_;
   std::optional<FrenetFrames> frenet_;

@@ -166,7 +166,7 @@ ToricFrame toric_frame(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec
 glm::dvec3 toric_position(const glm::dvec3& a, const glm::dvec3& b, const ToricCoordinates& t, const glm::dvec3& up) {
   const ToricFrame f = toric_frame(a, b, up);
   const double alpha = std::clamp(t.alpha, 1e-9, std::numbers::pi - 1e-9);
-  const double beta = 0.5 * std::clamp(t.theta, 1e-9, 2.0 * (std::numbers::pi - alpha) - 1e-9);
+  const double beta = 0.5 * std::clamp(t.theta, 1e-9, std::max(2.0 * (std::numbers::pi - alpha) - 1e-9, 1e-9));
   const double ap = glm::length(b - a) * portable::sin(alpha + beta) / portable::sin(alpha);
   const glm::dvec3 d = portable::cos(t.phi) * f.h + portable::sin(t.phi) * f.v;
   return a + ap * (portable::cos(beta) * f.u + portable::sin(beta) * d);

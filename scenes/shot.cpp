@@ -164,10 +164,12 @@ animation::ArcLengthSpec parse_arc_length(const JsonObject& o) {
   return a;
 }
 
-animation::PathSpec parse_path(const JsonObject& o) {
+// A path block; `camera` names "toric" among the types (parse_toric reads those blocks).
+animation::PathSpec parse_path(const JsonObject& o, bool camera = false) {
   animation::PathSpec p;
-  const std::string type =
-      o.choice("type", {"linear", "catmull-rom", "kochanek-bartels", "bspline", "bezier"}, "catmull-rom");
+  std::vector<std::string> types{"linear", "catmull-rom", "kochanek-bartels", "bspline", "bezier"};
+  if (camera) types.push_back("toric");
+  const std::string type = o.choice("type", types, "catmull-rom");
   p.closed = o.boolean("closed", false);
   p.points = o.vec3_list("points", 0);
   if (type == "linear") {
@@ -185,7 +187,7 @@ animation::PathSpec parse_path(const JsonObject& o) {
     p.type = animation::PathType::kBezier;
   }
   if (auto arc = o.optional_object("arc_length")) p.arc_length = parse_arc_length(*arc);
-  o.raise_first(p.validate());  // the rules are PathSpec's (animation/camera_rig.h)
+  o.raise_first(p.validate());  // the rules are PathSpec's (animation/path_motion.h)
   o.finish();
   return p;
 }
@@ -266,6 +268,47 @@ animation::PathSpec parse_companion_path(const JsonObject& o, const std::string&
   return p;
 }
 
+bool is_toric(const JsonObject& path) { return path.has("type") && path.raw("type").is_string() && path.raw("type").get<std::string>() == "toric"; }
+
+// One toric key: [t, alpha, theta, phi] (degrees), or [t, theta, phi] with "alpha": "screen".
+glm::dvec4 parse_toric_key(const JsonObject& o, const nlohmann::json& v, const std::string& at, bool alpha_from_screen) {
+  const std::size_t n = alpha_from_screen ? 3 : 4;
+  if (!v.is_array() || v.size() != n) {
+    throw InputError(o.file(), at, alpha_from_screen ? "expected a key [t, theta_deg, phi_deg] (alpha comes from the screen)" : "expected a key [t, alpha_deg, theta_deg, phi_deg]");
+  }
+  double c[4] = {0.0, 0.0, 0.0, 0.0};
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!v[k].is_number() || !std::isfinite(v[k].get<double>())) throw InputError(o.file(), json_pointer(at, k), "expected a finite number");
+    c[alpha_from_screen && k > 0 ? k + 1 : k] = v[k].get<double>();
+  }
+  return {c[0], c[1] * kDegToRad, c[2] * kDegToRad, c[3] * kDegToRad};
+}
+
+// camera.path of type "toric": two subjects (each a "point" or a "path") and keys in degrees.
+animation::ToricSpec parse_toric(const JsonObject& o) {
+  animation::ToricSpec t;
+  o.string("type");
+  const nlohmann::json& list = o.raw("subjects");
+  if (!list.is_array() || list.size() != 2) o.fail("subjects", "a toric path needs two subjects A and B, each {\"point\": [x, y, z]} or {\"path\": {...}}");
+  for (std::size_t i = 0; i < 2; ++i) {
+    const JsonObject sub(list[i], json_pointer(o.at("subjects"), i), o.file());
+    if (sub.has("point") == sub.has("path")) sub.fail("point", "a subject needs exactly one of 'point' [x, y, z] or 'path'");
+    if (sub.has("point")) t.points[i] = sub.vec3("point");
+    else t.paths[i] = parse_path(sub.object("path"));
+    sub.finish();
+  }
+  if (o.has("alpha")) {
+    if (o.string("alpha") != "screen") o.fail("alpha", "expected \"screen\" (alpha from the composed subjects' screen positions), or no 'alpha' (alpha in the keys)");
+    t.alpha_from_screen = true;
+  }
+  const nlohmann::json& keys = o.raw("keys");
+  if (!keys.is_array()) o.fail("keys", "expected keys [[t, alpha_deg, theta_deg, phi_deg], ...]");
+  for (std::size_t i = 0; i < keys.size(); ++i) t.keys.push_back(parse_toric_key(o, keys[i], json_pointer(o.at("keys"), i), t.alpha_from_screen));
+  o.raise_first(t.validate());  // the rules are ToricSpec's (animation/toric_path.h)
+  o.finish();
+  return t;
+}
+
 // A subject's "screen": [x, y], or keys [[t, x, y], ...], as (t, x, y) keys.
 std::vector<glm::dvec3> parse_screen(const JsonObject& sub) {
   const nlohmann::json& v = sub.raw("screen");
@@ -287,37 +330,45 @@ std::vector<glm::dvec3> parse_screen(const JsonObject& sub) {
 
 // look.subjects (one or two: a "point" or a "path" moving with the camera's timing, and its
 // "screen" position) and look.fov_range (degrees) of mode compose.
-void parse_subjects(const JsonObject& o, const animation::TimingSpec& timing, const animation::PathSpec& path, animation::LookSpec& l) {
+void parse_subjects(const JsonObject& o, const animation::RigSpec& r, animation::LookSpec& l) {
   const nlohmann::json& list = o.raw("subjects");
   if (!list.is_array() || list.empty() || list.size() > 2) o.fail("subjects", "compose needs an array of one or two subjects");
   for (std::size_t i = 0; i < list.size(); ++i) {
     const JsonObject sub(list[i], json_pointer(o.at("subjects"), i), o.file());
     animation::Subject subject;
-    if (sub.has("point") == sub.has("path")) sub.fail("point", "a subject needs exactly one of 'point' [x, y, z] or 'path'");
-    if (sub.has("point")) subject.point = sub.vec3("point");
-    else subject.path = parse_companion_path(sub, "path", timing, path);
+    if (r.toric && !sub.has("point") && !sub.has("path")) {
+      // With a toric path, a subject without its own point or path is that path's subject i.
+      subject.point = r.toric->points[i];
+      subject.path = r.toric->paths[i];
+    } else {
+      if (sub.has("point") == sub.has("path")) {
+        sub.fail("point", std::string("a subject needs exactly one of 'point' [x, y, z] or 'path'") + (r.toric ? " (or neither: the toric path's subject)" : ""));
+      }
+      if (sub.has("point")) subject.point = sub.vec3("point");
+      else subject.path = parse_companion_path(sub, "path", r.companion_timing(), r.path);
+    }
     subject.screen_keys = parse_screen(sub);
     sub.finish();
     l.subjects.push_back(std::move(subject));
   }
   if (o.has("fov_range")) {
-    const nlohmann::json& r = o.raw("fov_range");
-    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number()) o.fail("fov_range", "expected [min, max] degrees");
-    l.fov_range = glm::dvec2(r[0].get<double>(), r[1].get<double>()) * kDegToRad;
+    const nlohmann::json& range = o.raw("fov_range");
+    if (!range.is_array() || range.size() != 2 || !range[0].is_number() || !range[1].is_number()) o.fail("fov_range", "expected [min, max] degrees");
+    l.fov_range = glm::dvec2(range[0].get<double>(), range[1].get<double>()) * kDegToRad;
   }
 }
 
-animation::LookSpec parse_look(const JsonObject& o, const animation::TimingSpec& timing, const animation::PathSpec& path) {
+animation::LookSpec parse_look(const JsonObject& o, const animation::RigSpec& r) {
   animation::LookSpec l;
   const std::string mode = o.choice("mode", {"focus", "secant", "tangent", "keys", "compose"}, "tangent");
   if (mode == "compose") {
     l.mode = animation::LookSpec::Mode::kCompose;
-    parse_subjects(o, timing, path, l);
+    parse_subjects(o, r, l);
   } else if (mode == "focus") {
     l.mode = animation::LookSpec::Mode::kFocus;
     if (o.has("target") == o.has("target_path")) o.fail("target", "focus needs exactly one of 'target' [x, y, z] or 'target_path'");
     if (o.has("target")) l.target = o.vec3("target");
-    else l.target_path = parse_companion_path(o, "target_path", timing, path);
+    else l.target_path = parse_companion_path(o, "target_path", r.companion_timing(), r.path);
   } else if (mode == "secant") {
     l.mode = animation::LookSpec::Mode::kSecant;
     l.ahead = o.number("ahead");
@@ -377,14 +428,14 @@ animation::LookSpec parse_look(const JsonObject& o, const animation::TimingSpec&
   return l;
 }
 
-animation::UpSpec parse_up(const JsonObject& o, const animation::TimingSpec& timing, const animation::PathSpec& path) {
+animation::UpSpec parse_up(const JsonObject& o, const animation::RigSpec& r) {
   animation::UpSpec u;
   const std::string mode = o.choice("mode", {"world", "curve", "frenet", "rmf"}, "world");
   u.mode = mode == "curve" ? animation::UpSpec::Mode::kCurve
            : mode == "frenet" ? animation::UpSpec::Mode::kFrenet
            : mode == "rmf"    ? animation::UpSpec::Mode::kRmf
                               : animation::UpSpec::Mode::kWorld;
-  if (mode == "curve") u.path = parse_companion_path(o, "path", timing, path);
+  if (mode == "curve") u.path = parse_companion_path(o, "path", r.companion_timing(), r.path);
   u.vector = o.vec3("vector", {0.0, 1.0, 0.0});
   u.vector = animation::unit_vector(u.vector);  // without overflow for huge components
   if (u.vector == glm::dvec3(0.0)) o.fail("vector", "expected a non-zero vector");
@@ -454,10 +505,16 @@ void parse_lens(const JsonObject& o, animation::RigSpec& r, bool has_fov) {
 
 animation::RigSpec parse_camera(const JsonObject& o) {
   animation::RigSpec r;
-  r.path = parse_path(o.object("path"));
-  r.timing = parse_timing(o.object("timing"), r.path);
-  if (auto look = o.optional_object("look")) r.look = parse_look(*look, r.timing, r.path);
-  if (auto up = o.optional_object("up")) r.up = parse_up(*up, r.timing, r.path);
+  const JsonObject path = o.object("path");
+  if (is_toric(path)) {
+    r.toric = parse_toric(path);
+    if (o.has("timing")) o.fail("timing", "a toric path is timed by its keys' times (arc-length timing does not apply); remove 'timing'");
+  } else {
+    r.path = parse_path(path, true);
+    r.timing = parse_timing(o.object("timing"), r.path);
+  }
+  if (auto look = o.optional_object("look")) r.look = parse_look(*look, r);
+  if (auto up = o.optional_object("up")) r.up = parse_up(*up, r);
   const auto fov_ok = [](double deg) { return deg > 0.0 && deg < 180.0 ? std::string() : std::string("expected degrees in (0, 180)"); };
   if (o.has("fov_y") && o.raw("fov_y").is_array()) {
     r.fov_keys = parse_time_keys(o, "fov_y", "degrees", fov_ok, kDegToRad);
@@ -475,7 +532,8 @@ animation::RigSpec parse_camera(const JsonObject& o) {
   }
   if (auto lens = o.optional_object("lens")) parse_lens(*lens, r, o.has("fov_y"));
   o.finish();
-  if (r.look.mode == animation::LookSpec::Mode::kCompose) o.raise_first(r.validate());  // compose's rules are the rig's
+  // Compose's and the toric path's rules across look and up are the rig's.
+  if (r.look.mode == animation::LookSpec::Mode::kCompose || r.toric) o.raise_first(r.validate());
   return r;
 }
 

@@ -13,7 +13,7 @@ flythrough_test(animation_tests
   SOURCES animation/curve_test.cpp animation/arc_length_test.cpp animation/timing_test.cpp
           animation/rotation_test.cpp animation/camera_rig_test.cpp animation/orientation_track_test.cpp
           animation/frames_test.cpp animation/keyframes_test.cpp animation/framing_metrics_test.cpp
-          animation/deform_test.cpp animation/blend_test.cpp animation/ffd2d_test.cpp animation/image_morph_test.cpp animation/skinning_test.cpp animation/compose_test.cpp
+          animation/deform_test.cpp animation/blend_test.cpp animation/ffd2d_test.cpp animation/image_morph_test.cpp animation/skinning_test.cpp animation/compose_test.cpp animation/toric_path_test.cpp
   LIBS flythrough::animation)
 
 flythrough_test(renderer_tests
