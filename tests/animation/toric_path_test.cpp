@@ -207,7 +207,9 @@ TEST(ToricPath, RulesNameTheirPlace) {
   EXPECT_EQ(p[0].where, "/look/mode");
   EXPECT_EQ(p[1].where, "/up/mode");
   EXPECT_EQ(p[2].where, "/path/alpha");
-  // Unvalidated, the rig still gives finite poses (Frenet on the polyline, secant along it).
+  // Huge angles and unvalidated specs still give finite poses (Frenet on the polyline, secant
+  // along it).
+  r.toric->keys = {{0.0, 1.0, 1.0, -1e300}, {1.0, 1.0, 1.0, 1e300}};
   r.up.mode = UpSpec::Mode::kFrenet;
   const CameraRig rig(r);
   for (double t : {0.0, 0.3, 1.0}) {

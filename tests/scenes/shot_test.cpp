@@ -555,5 +555,36 @@ TEST(ShotCompose, SubjectsScreenKeysFovRangeAndTheImageAspectAreRead) {
   EXPECT_DOUBLE_EQ(s.camera.aspect, 400.0 / 300.0);
 }
 
+TEST(ShotToric, SubjectsKeysInDegreesAlphaFromTheScreenAndTheKeysTiming) {
+  const Shot s = parse_shot(R"({"scene": {"builtin": "tower"},
+    "camera": {"path": {"type": "toric", "alpha": "screen",
+                        "subjects": [{"point": [0, 20, 0]}, {"path": {"type": "linear", "points": [[8, 1, 6], [4, 1, 8]]}}],
+                        "keys": [[0.5, 60, -10], [6, 120, 45]]},
+               "look": {"mode": "compose", "subjects": [{"screen": [-0.4, 0.3]}, {"screen": [0.3, -0.3]}]}, "fov_y": 45}})",
+                            "shot.json", "/");
+  ASSERT_TRUE(s.camera.toric.has_value());
+  const animation::ToricSpec& t = *s.camera.toric;
+  EXPECT_TRUE(t.alpha_from_screen);
+  EXPECT_EQ(t.points[0], glm::dvec3(0, 20, 0));
+  ASSERT_TRUE(t.paths[1].has_value());
+  ASSERT_EQ(t.keys.size(), 2u);
+  EXPECT_EQ(t.keys[1].x, 6.0);
+  EXPECT_NEAR(t.keys[1].z, 120 * std::numbers::pi / 180, 1e-15);
+  EXPECT_NEAR(t.keys[1].w, 45 * std::numbers::pi / 180, 1e-15);
+  EXPECT_EQ(s.duration, 6.0) << "the last key time";
+  // The compose subjects without a point or path are the toric path's.
+  const animation::LookSpec& l = s.camera.look;
+  ASSERT_EQ(l.subjects.size(), 2u);
+  EXPECT_EQ(l.subjects[0].point, glm::dvec3(0, 20, 0));
+  ASSERT_TRUE(l.subjects[1].path.has_value());
+  EXPECT_EQ(l.subjects[1].path->points, t.paths[1]->points);
+  const animation::CameraRig rig(s.camera);
+  for (int f = 0; f < s.frame_count(); f += 7) {
+    const animation::Pose p = rig.pose(f / s.output.fps);
+    EXPECT_LT(p.composition_error, 1e-9) << f;
+    EXPECT_NEAR(p.fov_y_rad, 45 * std::numbers::pi / 180, 1e-9) << f;
+  }
+}
+
 }  // namespace
 }  // namespace scenes
