@@ -30,18 +30,18 @@ double sin_between(const glm::dvec3& a, const glm::dvec3& b) {
 
 namespace {
 
-// A subject's screen position keys as x and y tracks (0 without keys).
-std::pair<ScalarTrack, ScalarTrack> screen_tracks(const Subject& sub) {
+// Screen position keys (t, x, y) as x and y tracks (0 without keys).
+std::pair<ScalarTrack, ScalarTrack> screen_tracks(const std::vector<glm::dvec3>& keys) {
   std::vector<glm::dvec2> xs, ys;
-  for (const glm::dvec3& k : sub.screen_keys) xs.push_back({k.x, k.y}), ys.push_back({k.x, k.z});
+  for (const glm::dvec3& k : keys) xs.push_back({k.x, k.y}), ys.push_back({k.x, k.z});
   return {xs.empty() ? ScalarTrack(0.0) : ScalarTrack(xs), ys.empty() ? ScalarTrack(0.0) : ScalarTrack(ys)};
 }
 
-// ToricSpec::alpha_from_screen: alpha(t) is the angle between the two composed subjects' screen
-// directions at the rig's fov, so that compose_two keeps that fov. Empty otherwise.
+// ToricSpec::alpha_from_screen: alpha(t) is the angle between the screen directions of its two
+// subjects' screen keys at the rig's fov, so that compose_two keeps that fov. Empty otherwise.
 std::function<double(double)> screen_alpha(const RigSpec& r) {
-  if (!r.toric || !r.toric->alpha_from_screen || r.look.mode != LookSpec::Mode::kCompose || r.look.subjects.size() != 2) return {};
-  const auto a = screen_tracks(r.look.subjects[0]), b = screen_tracks(r.look.subjects[1]);
+  if (!r.toric || !r.toric->alpha_from_screen) return {};
+  const auto a = screen_tracks(r.toric->screen_keys[0]), b = screen_tracks(r.toric->screen_keys[1]);
   const ScalarTrack fov = r.fov_keys.empty() ? ScalarTrack(r.fov_y_rad) : ScalarTrack(r.fov_keys);
   return [a, b, fov, aspect = r.aspect](double t) {
     const double f = std::clamp(fov.value(t), constants::kMinFovYRad, constants::kMaxFovYRad);
@@ -93,7 +93,7 @@ CameraRig::CameraRig(const RigSpec& spec) : spec_(spec), toric_(make_toric(spec)
     for (const Subject& sub : spec_.look.subjects) {
       SubjectTrack track;
       if (sub.path) track.path.emplace(*sub.path, companion);
-      std::tie(track.x, track.y) = screen_tracks(sub);
+      std::tie(track.x, track.y) = screen_tracks(sub.screen_keys);
       subjects_.push_back(std::move(track));
     }
   }
@@ -438,9 +438,6 @@ void validate_toric(const RigSpec& r, SpecProblems& p) {
   }
   if (r.up.mode == UpSpec::Mode::kFrenet || r.up.mode == UpSpec::Mode::kRmf) {
     p.push_back({"/up/mode", "Frenet and rotation-minimising frames need a curve's derivatives; a toric path has none (use world or curve)"});
-  }
-  if (r.toric->alpha_from_screen && !(r.look.mode == LookSpec::Mode::kCompose && r.look.subjects.size() == 2)) {
-    p.push_back({"/path/alpha", "alpha from the screen needs look mode compose with two subjects"});
   }
 }
 

@@ -141,7 +141,7 @@ struct RigSpec {
   // 0 < min < max < 180 degrees; no roll keys ("/roll_deg": the composition decides the roll); not
   // orthographic; aspect > 0. A toric path: its rules ("/path/..."); no secant look
   // ("/look/mode") and no Frenet or RMF up ("/up/mode"), which need a curve's arc length and
-  // derivatives; alpha from the screen only with two composed subjects ("/path/alpha").
+  // derivatives.
   SpecProblems validate() const;
   // The timing companion paths move with: `timing`, or for a toric path constant speed over its
   // keys' span (ToricSpec::subject_timing).
@@ -187,6 +187,8 @@ class CameraRig {
   std::size_t subject_count() const { return subjects_.size(); }
   glm::dvec3 subject_at(std::size_t i, double t) const;
   glm::dvec2 screen_at(std::size_t i, double t) const;
+  // The toric path's motion (its subjects, coordinates and exact positions), or nullptr.
+  const ToricMotion* toric() const { return toric_ ? &*toric_ : nullptr; }
 
  private:
   struct Cone {  // a time interval in which the view is within the degenerate cone of the up hint

@@ -52,6 +52,9 @@ SpecProblems ToricSpec::validate() const {
     if (!(std::max({std::abs(x.x), std::abs(x.y), std::abs(x.z)}) <= 1e12)) p.push_back({at, "expected coordinates within +-1e12 m"});
   }
   if (!paths[0] && !paths[1] && points[0] == points[1]) p.push_back({"/subjects/1", "the two subjects must be at different points"});
+  if (alpha_from_screen && (screen_keys[0].empty() || screen_keys[1].empty())) {
+    p.push_back({"/alpha", "alpha from the screen needs look mode compose with two subjects (their screen positions)"});
+  }
   return p;
 }
 

@@ -34,15 +34,19 @@ struct ToricSpec {
   std::array<glm::dvec3, 2> points{};            // A and B, where they have no path
   std::array<std::optional<PathSpec>, 2> paths;  // A and B on paths (see above)
   std::vector<glm::dvec4> keys;                  // (t seconds, alpha, theta, phi radians)
-  // The alpha of the keys is not used: the rig derives alpha(t) from the composition (the angle
-  // between the two subjects' screen directions at the fov; CameraRig).
+  // The alpha of the keys is not used: alpha(t) is the angle between the screen directions of
+  // A and B at the rig's fov and aspect (CameraRig), their screen positions given as (t, x, y)
+  // keys as LookSpec's subjects give them, so that composing A and B there keeps that fov. The
+  // orbit is the shot's whatever the look (compare's variants share it).
   bool alpha_from_screen = false;
+  std::array<std::vector<glm::dvec3>, 2> screen_keys;
 
   // The rules (pointers relative to the path block): at least two keys ("/keys"), times finite,
   // >= 0 and at least kMinKeyGap apart ("/keys/i/0"), alpha in (0, 180) degrees unless
   // alpha_from_screen ("/keys/i/1"), theta in (0, 2 (180 - alpha)) degrees ("/keys/i/2"; only
   // > 0 with alpha_from_screen), phi finite ("/keys/i/3"); subject coordinates within +-1e12 m
-  // and apart ("/subjects/i"); a subject path's own rules ("/subjects/i/path/...").
+  // and apart ("/subjects/i"); a subject path's own rules ("/subjects/i/path/..."); with
+  // alpha_from_screen, screen keys for both subjects ("/alpha").
   SpecProblems validate() const;
   // The last key time (0 without keys): the shot's duration.
   double duration() const { return keys.empty() ? 0.0 : keys.back().x; }

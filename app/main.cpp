@@ -287,8 +287,8 @@ Command add_compare(CLI::App& cli) {
   cmp->add_option("shot", t->shot, "Shot file, or a .gltf/.glb model (flown around as render MODEL does); omitted: the built-in default shot")
       ->check(CLI::ExistingFile);
   cmp->add_option("--framing", o.framing,
-                  "Comma-separated variants VIEW[:PARAM][+UP]: VIEW shot, focus, secant[:METRES] or tangent; UP world, "
-                  "curve, frenet, rmf or shot (omitted: the shot's up). E.g. focus,secant:2.5,tangent+rmf,tangent+frenet")
+                  "Comma-separated variants VIEW[:PARAM][+UP]: VIEW shot, focus, secant[:METRES], tangent or compose[:X/Y]; UP world, "
+                  "curve, frenet, rmf or shot (omitted: the shot's up). E.g. focus,secant:2.5,tangent+rmf,compose:-0.333/0.333")
       ->required();
   cmp->add_option("--frames", t->frames, "Frame range A-B (inclusive) or a single frame A; default: the shot's frames");
   cmp->add_option("--samples", o.samples, "Contact sheet columns: evenly spaced frames of the range (default 6)")->check(CLI::Range(1, 64));

@@ -34,11 +34,8 @@ report::PlanAxis axis_named(const std::string& name) {
   return report::PlanAxis::kTop;
 }
 
-// The overlay of the shot's frames first..last: the path (sampled 8 times a frame, flagged
-// where its frame is), a dot a second, view glyphs every `every` frames, the target, look-ahead
-// and up points, the path's key points.
-// What the view aims at, sampled like the path: the focus target, or each composed subject (a
-// fixed one as one point).
+// What the view aims at or the path moves around, sampled like the path: the focus target, each
+// composed subject, or a toric path's two subjects (a fixed one as one point).
 std::vector<std::vector<glm::dvec3>> targets(const animation::CameraRig& rig, double t0, double t1, int samples) {
   const animation::LookSpec& look = rig.spec().look;
   std::vector<std::vector<glm::dvec3>> out;
@@ -50,8 +47,15 @@ std::vector<std::vector<glm::dvec3>> targets(const animation::CameraRig& rig, do
   for (std::size_t k = 0; k < rig.subject_count(); ++k) {
     sample([&](double t) { return rig.subject_at(k, t); }, look.subjects[k].path.has_value());
   }
+  if (const animation::ToricMotion* toric = rig.toric(); toric && rig.subject_count() == 0) {
+    for (int k = 0; k < 2; ++k) sample([&](double t) { return toric->subject(k, t); }, rig.spec().toric->paths[k].has_value());
+  }
   return out;
 }
+
+// The overlay of the shot's frames first..last: the path (sampled 8 times a frame, flagged
+// where its frame is), a dot a second, view glyphs every `every` frames, the targets, look-ahead
+// and up points, the path's key points (none for a toric path).
 
 report::PlanOverlay make_overlay(const scenes::Shot& shot, const animation::CameraRig& rig, const PathCheck& check, int every) {
   report::PlanOverlay o;

@@ -33,16 +33,15 @@ glm::dvec2 parse_screen_param(const std::string& variant, const std::string& par
   return {x, y};
 }
 
-// compose[:X/Y]: the shot's own composition (its first subject moved to X/Y when given), or its
-// focus target (else the scene's centre) composed as one subject at X/Y (default the upper
-// left thirds point, -1/3, 1/3).
+// compose[:X/Y]: without X/Y, the shot's own composition when its look is compose; else one
+// subject at X/Y (default the upper left thirds point, -1/3, 1/3): the shot's first composed
+// subject, or its focus target, else the scene's centre.
 void compose_variant(const std::string& text, const std::optional<std::string>& param, const animation::RigSpec& rig, FramingVariant& v) {
   using Look = animation::LookSpec::Mode;
   const std::optional<glm::dvec2> at = param ? std::optional(parse_screen_param(text, *param)) : std::nullopt;
   if (!rig.roll_keys.empty()) fail(text, "the shot has roll keys (camera.roll_deg), and compose decides the roll; compare it without them");
-  if (rig.look.mode == Look::kCompose) {
+  if (rig.look.mode == Look::kCompose && !at) {
     v.look = rig.look;
-    if (at) v.look.subjects[0].screen_keys = {glm::dvec3(0.0, at->x, at->y)};
     return;
   }
   v.look = animation::LookSpec{};
@@ -50,7 +49,11 @@ void compose_variant(const std::string& text, const std::optional<std::string>& 
   animation::Subject subject;
   const glm::dvec2 s = at ? *at : glm::dvec2(-1.0 / 3.0, 1.0 / 3.0);
   subject.screen_keys = {glm::dvec3(0.0, s.x, s.y)};
-  if (rig.look.mode == Look::kFocus) {
+  if (rig.look.mode == Look::kCompose) {
+    subject.point = rig.look.subjects[0].point;
+    subject.path = rig.look.subjects[0].path;
+    v.look.fov_range = rig.look.fov_range;
+  } else if (rig.look.mode == Look::kFocus) {
     subject.point = rig.look.target;
     subject.path = rig.look.target_path;
   } else {
@@ -89,10 +92,14 @@ FramingVariant parse_framing_variant(const std::string& text, const Shot& shot) 
     if (rig.look.mode == Look::kFocus) {
       v.look.target = rig.look.target;
       v.look.target_path = rig.look.target_path;
+    } else if (rig.look.mode == Look::kCompose) {
+      v.look.target = rig.look.subjects[0].point;  // the shot's first subject, centred
+      v.look.target_path = rig.look.subjects[0].path;
     } else {
       v.needs_scene_centre = true;
     }
   } else if (view == "secant") {
+    if (rig.toric) fail(text, "secant looks ahead by arc length along a curve, and this shot's path is toric; compare focus, tangent or compose");
     v.look = animation::LookSpec{};
     v.look.mode = Look::kSecant;
     if (param) {
@@ -130,6 +137,7 @@ FramingVariant parse_framing_variant(const std::string& text, const Shot& shot) 
       v.up = animation::UpSpec{};
       v.up.vector = rig.up.vector;
       v.up.mode = *up == "world" ? Up::kWorld : *up == "frenet" ? Up::kFrenet : Up::kRmf;
+      if (rig.toric && v.up.mode != Up::kWorld) fail(text, "'" + *up + "' needs a curve's derivatives, and this shot's path is toric; use world or curve");
     } else if (*up == "curve" || *up == "up-curve") {
       if (!(rig.up.mode == Up::kCurve && rig.up.path)) {
         fail(text, "'" + *up + "' needs the shot's up curve (camera.up {\"mode\": \"curve\", \"path\": ...}); this shot has none");

@@ -7,22 +7,24 @@
 // Syntax of one variant: VIEW[:PARAM][+UP]
 //   VIEW  shot       the shot's own camera.look (and, without +UP, its camera.up)
 //         focus      look at the shot's focus target (fixed or target_path) when the shot's look
-//                    is focus, else at the centre of the scene's bounds (needs_scene_centre)
+//                    is focus, at its first subject when it is compose, else at the centre of
+//                    the scene's bounds (needs_scene_centre)
 //         secant     look PARAM metres of arc length ahead (> 0); default: the shot's ahead when
 //                    its look is secant, else 5% of the path length
 //         tangent    look along the direction of travel
-//         compose    screen composition (look mode compose): the shot's own subjects when its look
-//                    is compose (PARAM X/Y moves its first subject there); else its focus target
-//                    (else the scene's centre, needs_scene_centre) as one subject at X/Y,
-//                    default -1/3/1/3 (the upper-left thirds point); X, Y in [-1, 1]
+//         compose    screen composition (look mode compose): without PARAM, the shot's own
+//                    subjects when its look is compose; else one subject at X/Y (default
+//                    -1/3/1/3, the upper-left thirds point; X, Y in [-1, 1]): the shot's first
+//                    subject, or its focus target, else the scene's centre (needs_scene_centre)
 //   UP    (omitted)  the shot's camera.up
 //         world      the shot's up vector (camera.up.vector, default +y): zero roll
 //         curve      the shot's up curve (only when the shot has one); `up-curve` is the same
 //         frenet     the path's Frenet normal
 //         rmf        the rotation-minimising frame, started from the up vector
 //         shot       the shot's camera.up
-// Only secant and compose take a PARAM. A shot whose look is keys ignores the up, so `shot+UP` is refused
-// for it. Errors are InputError("--framing", VARIANT, what was expected), e.g.
+// Only secant and compose take a PARAM. On a toric path (no arc length, no curve derivatives)
+// secant, +frenet and +rmf are refused. A shot whose look is keys ignores the up, so `shot+UP`
+// is refused for it. Errors are InputError("--framing", VARIANT, what was expected), e.g.
 // "--framing: secant:x: expected secant:METRES with METRES > 0".
 #pragma once
 

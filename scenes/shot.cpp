@@ -304,8 +304,7 @@ animation::ToricSpec parse_toric(const JsonObject& o) {
   const nlohmann::json& keys = o.raw("keys");
   if (!keys.is_array()) o.fail("keys", "expected keys [[t, alpha_deg, theta_deg, phi_deg], ...]");
   for (std::size_t i = 0; i < keys.size(); ++i) t.keys.push_back(parse_toric_key(o, keys[i], json_pointer(o.at("keys"), i), t.alpha_from_screen));
-  o.raise_first(t.validate());  // the rules are ToricSpec's (animation/toric_path.h)
-  o.finish();
+  o.finish();  // its rules (ToricSpec's) are checked with the rig's, once the look is read
   return t;
 }
 
@@ -515,6 +514,9 @@ animation::RigSpec parse_camera(const JsonObject& o) {
   }
   if (auto look = o.optional_object("look")) r.look = parse_look(*look, r);
   if (auto up = o.optional_object("up")) r.up = parse_up(*up, r);
+  if (r.toric && r.toric->alpha_from_screen && r.look.mode == animation::LookSpec::Mode::kCompose && r.look.subjects.size() == 2) {
+    for (int i = 0; i < 2; ++i) r.toric->screen_keys[i] = r.look.subjects[i].screen_keys;
+  }
   const auto fov_ok = [](double deg) { return deg > 0.0 && deg < 180.0 ? std::string() : std::string("expected degrees in (0, 180)"); };
   if (o.has("fov_y") && o.raw("fov_y").is_array()) {
     r.fov_keys = parse_time_keys(o, "fov_y", "degrees", fov_ok, kDegToRad);

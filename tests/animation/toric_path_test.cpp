@@ -127,6 +127,7 @@ RigSpec two_shot(const ToricSpec& toric, bool alpha_from_screen) {
     sub.path = toric.paths[i];
     sub.screen_keys = {i == 0 ? glm::dvec3(0, -0.4, -0.1) : glm::dvec3(0, 0.35, 0.25)};
     r.look.subjects.push_back(sub);
+    r.toric->screen_keys[i] = sub.screen_keys;
   }
   r.fov_y_rad = 55.0 * kPi / 180.0;
   return r;
@@ -140,11 +141,15 @@ TEST(ToricPath, WithAlphaFromTheScreenTheComposedSubjectsStayPutAtAFixedFov) {
     const RigSpec r = two_shot(toric, true);
     ASSERT_TRUE(r.validate().empty()) << c;
     const CameraRig rig(r);
-    const ToricMotion m(*r.toric, r.up.vector, {});
+    RigSpec other = r;  // another look (a compare variant) flies the same orbit
+    other.look = LookSpec{};
+    other.look.mode = LookSpec::Mode::kFocus;
+    const CameraRig focus(other);
     for (int i = 0; i <= 48; ++i) {
       const Pose p = rig.pose(rig.duration() * i / 48.0);
       EXPECT_LT(p.composition_error, 1e-9) << c << " frame " << i;
       EXPECT_NEAR(p.fov_y_rad, r.fov_y_rad, 1e-9) << c << " frame " << i;
+      EXPECT_EQ(focus.pose(p.time).position, p.position) << c << " frame " << i;
     }
   }
 }
@@ -204,9 +209,9 @@ TEST(ToricPath, RulesNameTheirPlace) {
   r.toric->alpha_from_screen = true;
   p = r.validate();
   ASSERT_EQ(p.size(), 3u);
-  EXPECT_EQ(p[0].where, "/look/mode");
-  EXPECT_EQ(p[1].where, "/up/mode");
-  EXPECT_EQ(p[2].where, "/path/alpha");
+  EXPECT_EQ(p[0].where, "/path/alpha");
+  EXPECT_EQ(p[1].where, "/look/mode");
+  EXPECT_EQ(p[2].where, "/up/mode");
   // Huge angles and unvalidated specs still give finite poses (Frenet on the polyline, secant
   // along it).
   r.toric->keys = {{0.0, 1.0, 1.0, -1e300}, {1.0, 1.0, 1.0, 1e300}};

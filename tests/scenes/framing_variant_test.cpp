@@ -103,6 +103,37 @@ TEST(FramingVariant, BadVariantsGetOneClearMessage) {
   EXPECT_EQ(parse_framing_variant("shot", keys).look.mode, Look::kKeys);
 }
 
+TEST(FramingVariant, ComposeAndFocusUseTheShotsSubjects) {
+  const Shot two = shot_with(R"({"mode": "compose", "fov_range": [10, 80],
+                                 "subjects": [{"point": [1, 2, 3], "screen": [-0.4, 0]}, {"point": [5, 2, 3], "screen": [0.4, 0]}]})",
+                             R"({"mode": "world"})");
+  const auto v = parse_framing_list("compose,compose:0.5/-0.25,focus", two);
+  EXPECT_EQ(v[0].look.subjects.size(), 2u) << "compose: the shot's own composition";
+  ASSERT_EQ(v[1].look.subjects.size(), 1u) << "compose:X/Y: the first subject alone at X/Y";
+  EXPECT_EQ(v[1].look.subjects[0].point, glm::dvec3(1, 2, 3));
+  EXPECT_EQ(v[1].look.subjects[0].screen_keys, (std::vector<glm::dvec3>{{0, 0.5, -0.25}}));
+  EXPECT_EQ(v[1].look.fov_range, two.camera.look.fov_range);
+  EXPECT_EQ(v[2].look.mode, Look::kFocus);
+  EXPECT_EQ(v[2].look.target, glm::dvec3(1, 2, 3)) << "focus: the first subject, centred";
+  EXPECT_FALSE(v[2].needs_scene_centre);
+  const Shot focus = shot_with(R"({"mode": "focus", "target": [7, 8, 9]})", R"({"mode": "world"})");
+  const FramingVariant c = parse_framing_variant("compose", focus);
+  ASSERT_EQ(c.look.subjects.size(), 1u);
+  EXPECT_EQ(c.look.subjects[0].point, glm::dvec3(7, 8, 9));
+  EXPECT_EQ(c.look.subjects[0].screen_keys, (std::vector<glm::dvec3>{{0, -1.0 / 3.0, 1.0 / 3.0}}));
+}
+
+TEST(FramingVariant, ToricPathsRefuseWhatNeedsACurve) {
+  const Shot toric = parse_shot(R"({"scene": {"builtin": "tower"},
+    "camera": {"path": {"type": "toric", "subjects": [{"point": [0, 20, 0]}, {"point": [8, 1, 6]}], "keys": [[0, 40, 60, 0], [4, 40, 120, 90]]},
+               "look": {"mode": "focus", "target": [0, 10, 0]}}})",
+                                "test.json", ".");
+  EXPECT_NE(error_of("secant", toric).find("this shot's path is toric"), std::string::npos);
+  EXPECT_NE(error_of("tangent+rmf", toric).find("this shot's path is toric"), std::string::npos);
+  EXPECT_NE(error_of("focus+frenet", toric).find("this shot's path is toric"), std::string::npos);
+  EXPECT_EQ(parse_framing_list("focus,tangent+world,compose", toric).size(), 3u);
+}
+
 TEST(FramingVariant, FileStemsAreSafe) {
   EXPECT_EQ(variant_file_stem("tangent+rmf"), "tangent_rmf");
   EXPECT_EQ(variant_file_stem("secant:2.5+world"), "secant_2.5_world");
