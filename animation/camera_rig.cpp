@@ -67,7 +67,7 @@ PathMotion make_motion(const RigSpec& r, const std::optional<ToricMotion>& toric
   TimingSpec timing;
   timing.mode = TimingSpec::Mode::kKeyTimes;
   for (int i = 0; i <= n; ++i) {
-    const double t = T * i / n;
+    const double t = i == n ? T : T * i / n;  // the last key exactly at the duration
     path.points.push_back(toric->position(t));
     timing.key_times.push_back(t);
   }
@@ -438,6 +438,13 @@ void validate_toric(const RigSpec& r, SpecProblems& p) {
   }
   if (r.up.mode == UpSpec::Mode::kFrenet || r.up.mode == UpSpec::Mode::kRmf) {
     p.push_back({"/up/mode", "Frenet and rotation-minimising frames need a curve's derivatives; a toric path has none (use world or curve)"});
+  }
+  // Alpha from the screen keeps fov_y only where a two-subject composition may take it.
+  const glm::dvec2 range = r.look.fov_range;
+  auto in_range = [&](double fov) { return fov >= range.x && fov <= range.y; };
+  const bool fov_ok = r.fov_keys.empty() ? in_range(r.fov_y_rad) : std::all_of(r.fov_keys.begin(), r.fov_keys.end(), [&](const glm::dvec2& k) { return in_range(k.y); });
+  if (r.toric->alpha_from_screen && r.look.mode == LookSpec::Mode::kCompose && !fov_ok) {
+    p.push_back({"/fov_y", "with alpha from the screen the fov is held, so it must lie within look.fov_range"});
   }
 }
 

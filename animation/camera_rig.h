@@ -141,7 +141,8 @@ struct RigSpec {
   // 0 < min < max < 180 degrees; no roll keys ("/roll_deg": the composition decides the roll); not
   // orthographic; aspect > 0. A toric path: its rules ("/path/..."); no secant look
   // ("/look/mode") and no Frenet or RMF up ("/up/mode"), which need a curve's arc length and
-  // derivatives.
+  // derivatives; with alpha from the screen, fov_y (or each fov key) within look.fov_range
+  // ("/fov_y").
   SpecProblems validate() const;
   // The timing companion paths move with: `timing`, or for a toric path constant speed over its
   // keys' span (ToricSpec::subject_timing).

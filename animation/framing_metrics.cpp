@@ -80,7 +80,7 @@ std::vector<FramingSample> sample_framing(const CameraRig& rig, double t0, doubl
   const RigSpec& spec = rig.spec();
   std::optional<PathMotion> target_motion;
   const bool focus = spec.look.mode == LookSpec::Mode::kFocus;
-  if (focus && spec.look.target_path) target_motion.emplace(*spec.look.target_path, spec.timing);
+  if (focus && spec.look.target_path) target_motion.emplace(*spec.look.target_path, spec.companion_timing());
   const long n = t1 > t0 && h > 0.0 ? static_cast<long>(std::floor((t1 - t0) / h + 1e-9)) + 1 : 1;
   std::vector<FramingSample> out;
   out.reserve(static_cast<std::size_t>(n));
@@ -89,7 +89,7 @@ std::vector<FramingSample> sample_framing(const CameraRig& rig, double t0, doubl
     const double t = t0 + static_cast<double>(i) * h;
     FramingSample s;
     s.pose = rig.pose(t);
-    s.travel = arc.curve().tangent(arc.param_at_distance(s.pose.distance));
+    s.travel = rig.toric() ? rig.toric()->travel(t) : arc.curve().tangent(arc.param_at_distance(s.pose.distance));
     if (focus) {
       s.target = target_motion ? target_motion->position(t) : spec.look.target;
       s.subjects = {*s.target};

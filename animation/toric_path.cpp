@@ -24,16 +24,21 @@ ScalarTrack angle_track(const std::vector<glm::dvec4>& keys, int k) {
 void validate_key(const ToricSpec& s, std::size_t i, SpecProblems& p) {
   const glm::dvec4& k = s.keys[i];
   const std::string at = "/keys/" + std::to_string(i);
+  // With alpha from the screen a key is [t, theta, phi]: theta and phi one place earlier.
+  const std::string theta_at = at + (s.alpha_from_screen ? "/1" : "/2"), phi_at = at + (s.alpha_from_screen ? "/2" : "/3");
   if (!(std::isfinite(k.x) && k.x >= 0.0)) p.push_back({at + "/0", "expected a finite time >= 0 seconds"});
   else if (i > 0 && !(k.x - s.keys[i - 1].x >= kMinKeyGap)) p.push_back({at + "/0", key_gap_problem(k.x - s.keys[i - 1].x)});
   const double alpha = s.alpha_from_screen ? 0.0 : k.y;
-  if (!s.alpha_from_screen && !(alpha > 0.0 && alpha < kPi)) p.push_back({at + "/1", "expected alpha in (0, 180) degrees"});
+  if (!s.alpha_from_screen && !(alpha >= kMinToricAlpha && alpha <= kPi - kMinToricAlpha)) {
+    p.push_back({at + "/1", "expected alpha in [0.01, 179.99] degrees"});
+  }
   const double theta_max = 2.0 * (kPi - std::clamp(alpha, 0.0, kPi));
   if (!(k.z > 0.0 && k.z < theta_max)) {
-    p.push_back({at + "/2", s.alpha_from_screen ? std::string("expected theta in (0, 360) degrees")
-                                                : "expected theta in (0, 2 (180 - alpha)) = (0, " + std::to_string(theta_max * 180.0 / kPi) + ") degrees"});
+    p.push_back({theta_at, s.alpha_from_screen ? std::string("expected theta in (0, 360) degrees")
+                                               : "expected theta in (0, 2 (180 - alpha)) = (0, " + std::to_string(theta_max * 180.0 / kPi) + ") degrees"});
   }
-  if (!std::isfinite(k.w)) p.push_back({at + "/3", "expected a finite phi in degrees"});
+  // Bounded so that the Catmull-Rom slopes between keys 1e-6 s apart stay finite.
+  if (!(std::abs(k.w) <= kMaxToricPhi)) p.push_back({phi_at, "expected phi within +-1e6 degrees"});
 }
 
 }  // namespace
@@ -49,7 +54,7 @@ SpecProblems ToricSpec::validate() const {
       continue;
     }
     const glm::dvec3& x = points[i];
-    if (!(std::max({std::abs(x.x), std::abs(x.y), std::abs(x.z)}) <= 1e12)) p.push_back({at, "expected coordinates within +-1e12 m"});
+    if (!(std::max({std::abs(x.x), std::abs(x.y), std::abs(x.z)}) <= 1e12)) p.push_back({at + "/point", "expected coordinates within +-1e12 m"});
   }
   if (!paths[0] && !paths[1] && points[0] == points[1]) p.push_back({"/subjects/1", "the two subjects must be at different points"});
   if (alpha_from_screen && (screen_keys[0].empty() || screen_keys[1].empty())) {
@@ -70,12 +75,15 @@ ToricMotion::ToricMotion(const ToricSpec& spec, const glm::dvec3& up, std::funct
 
 glm::dvec3 ToricMotion::subject(int i, double t) const { return paths_[i] ? paths_[i]->position(t) : spec_.points[i]; }
 
+double ToricMotion::alpha(double t) const { return alpha_at_ ? alpha_at_(t) : spec_.alpha_from_screen ? 0.5 * kPi : alpha_.value(t); }
+
 ToricCoordinates ToricMotion::coordinates(double t) const {
   ToricCoordinates c;
-  const double alpha = alpha_at_ ? alpha_at_(t) : spec_.alpha_from_screen ? 0.5 * kPi : alpha_.value(t);
-  c.alpha = std::isfinite(alpha) ? std::clamp(alpha, 1e-9, kPi - 1e-9) : 0.5 * kPi;
-  c.theta = std::clamp(theta_.value(t), 1e-9, std::max(2.0 * (kPi - c.alpha) - 1e-9, 1e-9));
-  c.phi = phi_.value(t);
+  const double alpha = this->alpha(t);
+  c.alpha = std::isfinite(alpha) ? std::clamp(alpha, kMinToricAlpha, kPi - kMinToricAlpha) : 0.5 * kPi;
+  const double theta = theta_.value(t), phi = phi_.value(t);
+  c.theta = std::clamp(std::isfinite(theta) ? theta : 0.5 * kPi, 1e-9, 2.0 * (kPi - c.alpha) - 1e-9);
+  c.phi = std::isfinite(phi) ? phi : 0.0;
   return c;
 }
 
@@ -86,10 +94,15 @@ glm::dvec3 ToricMotion::position(double t) const {
 }
 
 glm::dvec3 ToricMotion::travel(double t) const {
-  const double T = duration(), h = 1e-6 * std::max(T, 1.0);
-  const double t0 = std::clamp(t - h, 0.0, T), t1 = std::clamp(t + h, 0.0, T);
-  if (!(t1 > t0)) return glm::dvec3(0.0);
-  return (position(t1) - position(t0)) / (t1 - t0);
+  // Held before the first key and after the last: the travel at that key (one-sided).
+  const double k0 = spec_.keys.empty() ? 0.0 : spec_.keys.front().x, end = duration();
+  const double first = std::isfinite(k0) ? std::max(k0, 0.0) : 0.0;
+  const double T = std::isfinite(end) ? std::max(end, first) : first, h = 1e-6 * std::max(T, 1.0);
+  const double tc = std::clamp(t, first, T);
+  const double t0 = std::max(tc - h, first), t1 = std::min(tc + h, T);
+  const glm::dvec3 d = t1 > t0 ? (position(t1) - position(t0)) / (t1 - t0) : glm::dvec3(0.0);
+  if (glm::length(d) > 0.0) return d;
+  return 0.5 * (subject(0, tc) + subject(1, tc)) - position(tc);  // still: towards the subjects
 }
 
 }  // namespace animation

@@ -11,8 +11,8 @@
 // Timing is the keys' times (arc-length timing does not apply): the duration is the last key
 // time; before the first key the coordinates hold its values, after the last key its. Each
 // angle is Catmull-Rom in time (ScalarTrack, C1). At each instant alpha is clamped to
-// (0, pi) and theta to (0, 2 (pi - alpha)) (1e-9 inside, as toric_position does), so the camera
-// sees A and B under exactly the clamped alpha. A subject on a path moves along it at constant
+// [kMinToricAlpha, pi - kMinToricAlpha] and theta to (0, 2 (pi - alpha)) (1e-9 inside), so the
+// camera sees A and B under exactly the clamped alpha. A subject on a path moves along it at constant
 // speed over [0, duration] (TimingSpec::eased(duration)), and the torus moves with it.
 #pragma once
 
@@ -30,6 +30,11 @@
 
 namespace animation {
 
+// The range of alpha, radians (0.01 degrees inside (0, pi)): nearer 0 the camera would sit
+// |AB| / sin(alpha) away, beyond any scene. The bound of |phi|, radians (1e6 degrees).
+inline constexpr double kMinToricAlpha = 0.01 * 3.14159265358979323846 / 180.0;
+inline constexpr double kMaxToricPhi = 1e6 * 3.14159265358979323846 / 180.0;
+
 struct ToricSpec {
   std::array<glm::dvec3, 2> points{};            // A and B, where they have no path
   std::array<std::optional<PathSpec>, 2> paths;  // A and B on paths (see above)
@@ -42,11 +47,13 @@ struct ToricSpec {
   std::array<std::vector<glm::dvec3>, 2> screen_keys;
 
   // The rules (pointers relative to the path block): at least two keys ("/keys"), times finite,
-  // >= 0 and at least kMinKeyGap apart ("/keys/i/0"), alpha in (0, 180) degrees unless
-  // alpha_from_screen ("/keys/i/1"), theta in (0, 2 (180 - alpha)) degrees ("/keys/i/2"; only
-  // > 0 with alpha_from_screen), phi finite ("/keys/i/3"); subject coordinates within +-1e12 m
-  // and apart ("/subjects/i"); a subject path's own rules ("/subjects/i/path/..."); with
-  // alpha_from_screen, screen keys for both subjects ("/alpha").
+  // >= 0 and at least kMinKeyGap apart ("/keys/i/0"), alpha in [0.01, 179.99] degrees
+  // ("/keys/i/1"), theta in (0, 2 (180 - alpha)) degrees ("/keys/i/2"), |phi| <= 1e6 degrees
+  // ("/keys/i/3"); with alpha_from_screen keys are [t, theta, phi] ("/keys/i/1", "/keys/i/2"),
+  // theta in (0, 360) (the arc at each key needs the image's aspect: scenes/ checks it) and
+  // screen keys for both subjects ("/alpha"); subject coordinates within +-1e12 m
+  // ("/subjects/i/point") and apart ("/subjects/1"); a subject path's own rules
+  // ("/subjects/i/path/...").
   SpecProblems validate() const;
   // The last key time (0 without keys): the shot's duration.
   double duration() const { return keys.empty() ? 0.0 : keys.back().x; }
@@ -66,8 +73,11 @@ class ToricMotion {
   ToricCoordinates coordinates(double t) const;
   // The camera position at t; where A and B coincide at t, A's position.
   glm::dvec3 position(double t) const;
-  // The direction of travel at t (a central difference of position over +-1e-6 s scaled by the
-  // duration, one-sided at 0 and duration(); zero where the camera is still).
+  // Alpha at t before clamping (the keys', or alpha_at's).
+  double alpha(double t) const;
+  // The direction of travel at t (a central difference of position over +-1e-6 max(1, duration)
+  // s within [first key time, duration], so one-sided at its ends and held outside them); where
+  // the camera is still, towards the subjects' midpoint (never zero unless the camera is there).
   glm::dvec3 travel(double t) const;
 
  private:

@@ -47,7 +47,7 @@ std::vector<std::vector<glm::dvec3>> targets(const animation::CameraRig& rig, do
   for (std::size_t k = 0; k < rig.subject_count(); ++k) {
     sample([&](double t) { return rig.subject_at(k, t); }, look.subjects[k].path.has_value());
   }
-  if (const animation::ToricMotion* toric = rig.toric(); toric && rig.subject_count() == 0) {
+  if (const animation::ToricMotion* toric = rig.toric(); toric && rig.subject_count() < 2) {
     for (int k = 0; k < 2; ++k) sample([&](double t) { return toric->subject(k, t); }, rig.spec().toric->paths[k].has_value());
   }
   return out;

@@ -302,7 +302,7 @@ animation::ToricSpec parse_toric(const JsonObject& o) {
     t.alpha_from_screen = true;
   }
   const nlohmann::json& keys = o.raw("keys");
-  if (!keys.is_array()) o.fail("keys", "expected keys [[t, alpha_deg, theta_deg, phi_deg], ...]");
+  if (!keys.is_array()) o.fail("keys", t.alpha_from_screen ? "expected keys [[t, theta_deg, phi_deg], ...]" : "expected keys [[t, alpha_deg, theta_deg, phi_deg], ...]");
   for (std::size_t i = 0; i < keys.size(); ++i) t.keys.push_back(parse_toric_key(o, keys[i], json_pointer(o.at("keys"), i), t.alpha_from_screen));
   o.finish();  // its rules (ToricSpec's) are checked with the rig's, once the look is read
   return t;
@@ -335,6 +335,9 @@ void parse_subjects(const JsonObject& o, const animation::RigSpec& r, animation:
   for (std::size_t i = 0; i < list.size(); ++i) {
     const JsonObject sub(list[i], json_pointer(o.at("subjects"), i), o.file());
     animation::Subject subject;
+    if (r.toric && r.toric->alpha_from_screen && (sub.has("point") || sub.has("path"))) {
+      sub.fail(sub.has("point") ? "point" : "path", "with the toric path's \"alpha\": \"screen\" the composed subjects are its own; leave out 'point' and 'path'");
+    }
     if (r.toric && !sub.has("point") && !sub.has("path")) {
       // With a toric path, a subject without its own point or path is that path's subject i.
       subject.point = r.toric->points[i];
@@ -638,6 +641,22 @@ void check_arc_length_budget(const animation::CameraRig& rig, const animation::A
   }
 }
 
+// With "alpha": "screen" each key's theta must lie on the arc of the alpha the screen gives at
+// that key, which needs the image's aspect: checked once the output is read.
+void check_toric_arc(const animation::CameraRig& rig, const std::string& file) {
+  const animation::ToricMotion* toric = rig.toric();
+  if (!toric || !rig.spec().toric->alpha_from_screen) return;
+  const std::vector<glm::dvec4>& keys = rig.spec().toric->keys;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const double alpha = std::clamp(toric->alpha(keys[i].x), animation::kMinToricAlpha, constants::kPi - animation::kMinToricAlpha);
+    const double limit = 2.0 * (constants::kPi - alpha);
+    if (keys[i].z < limit) continue;
+    throw InputError(file, "/camera/path/keys/" + std::to_string(i) + "/1",
+                     "theta " + fmt(keys[i].z / kDegToRad) + " degrees is past the arc: the screen positions give alpha " + fmt(alpha / kDegToRad) +
+                         " degrees here (at output.resolution's aspect), so theta must be below 2 (180 - alpha) = " + fmt(limit / kDegToRad) + " degrees");
+  }
+}
+
 }  // namespace
 
 void check_frame_budget(const Shot& shot) {
@@ -724,6 +743,7 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
   root.finish();
   const animation::CameraRig rig(shot.camera);
   check_arc_length_budget(rig, shot.camera.path.arc_length, file);
+  check_toric_arc(rig, file);
   shot.duration = rig.duration();
   check_frame_budget(shot);
   return shot;

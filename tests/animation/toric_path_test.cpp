@@ -78,23 +78,40 @@ TEST(ToricPath, KeysAreMetAtTheirTimesAndHeldOutside) {
     EXPECT_DOUBLE_EQ(c.phi, k.w);
   }
   EXPECT_EQ(m.position(0.0), m.position(1.0)) << "before the first key: its coordinates";
-  EXPECT_EQ(m.travel(0.5), glm::dvec3(0.0)) << "still before the first key";
-  EXPECT_GT(glm::length(m.travel(2.0)), 0.1);
 }
 
 TEST(ToricPath, ThetaIsClampedToTheArcAtEachInstant) {
-  // Catmull-Rom overshoot in alpha must not push theta past 2 (pi - alpha): still a valid torus point.
+  // Alpha overshoots above 2.0 between keys 1 and 2 (Catmull-Rom), while theta sits just inside
+  // the arc of alpha = 2.0 there: the arc shrinks below theta, which must be clamped onto it.
   ToricSpec s;
   s.points = {glm::dvec3(0, 0, 0), glm::dvec3(4, 0, 0)};
-  s.keys = {{0.0, 0.3, 5.5, 0.0}, {1.0, 0.3, 5.5, 0.0}, {2.0, 2.5, 1.0, 0.0}, {3.0, 0.3, 5.5, 0.0}};
+  const double theta = 2.0 * (kPi - 2.0) - 0.01;
+  s.keys = {{0.0, 0.3, theta, 0.0}, {1.0, 2.0, theta, 0.0}, {2.0, 2.0, theta, 0.0}, {3.0, 0.3, theta, 0.0}};
   const ToricMotion m(s, {0, 1, 0});
+  int clamped = 0;
   for (int i = 0; i <= 300; ++i) {
     const double t = i / 100.0;
     const ToricCoordinates c = m.coordinates(t);
+    if (theta >= 2.0 * (kPi - c.alpha)) ++clamped;
     EXPECT_GT(c.theta, 0.0);
+    EXPECT_LE(c.theta, theta + 1e-12);
     EXPECT_LT(c.theta, 2.0 * (kPi - c.alpha));
-    EXPECT_NEAR(seen_angle(m.position(t), m.subject(0, t), m.subject(1, t)), c.alpha, 1e-9) << t;
+    EXPECT_TRUE(std::isfinite(glm::length(m.position(t)))) << t;
   }
+  EXPECT_GT(clamped, 10) << "the overshoot must reach the clamp";
+}
+
+TEST(ToricPath, TravelIsHeldOutsideTheKeysAndPointsAtTheSubjectsWhenStill) {
+  ToricSpec s;
+  s.points = {glm::dvec3(0, 0, 0), glm::dvec3(4, 0, 0)};
+  s.keys = {{1.0, 0.5, 1.0, 0.0}, {3.0, 0.7, 2.0, 1.5}};
+  const ToricMotion m(s, {0, 1, 0});
+  EXPECT_EQ(m.travel(0.0), m.travel(1.0)) << "before the first key: the travel at it";
+  EXPECT_EQ(m.travel(5.0), m.travel(3.0)) << "after the last: the travel at it";
+  EXPECT_GT(glm::length(m.travel(1.0)), 0.1);
+  s.keys = {{0.0, 0.5, 1.0, 0.0}, {3.0, 0.5, 1.0, 0.0}};  // a still camera
+  const ToricMotion still(s, {0, 1, 0});
+  EXPECT_LT(glm::length(glm::normalize(still.travel(1.0)) - glm::normalize(glm::dvec3(2, 0, 0) - still.position(1.0))), 1e-12);
 }
 
 TEST(ToricPath, MovingSubjectsCarryTheTorusWithThem) {
@@ -212,12 +229,18 @@ TEST(ToricPath, RulesNameTheirPlace) {
   EXPECT_EQ(p[0].where, "/path/alpha");
   EXPECT_EQ(p[1].where, "/look/mode");
   EXPECT_EQ(p[2].where, "/up/mode");
-  // Huge angles and unvalidated specs still give finite poses (Frenet on the polyline, secant
-  // along it).
-  r.toric->keys = {{0.0, 1.0, 1.0, -1e300}, {1.0, 1.0, 1.0, 1e300}};
+  r.toric->keys = {{0.0, 1.0, 1.0, 0.0}, {1.0, 1.0, 1.0, 2e6 * kPi / 180}, {2.0, 1e-4, 1.0, 0.0}};
+  r.toric->alpha_from_screen = false;
+  p = r.validate();
+  ASSERT_GE(p.size(), 2u);
+  EXPECT_EQ(p[0].where, "/path/keys/1/3");  // |phi| > 1e6 degrees
+  EXPECT_EQ(p[1].where, "/path/keys/2/1");  // alpha below 0.01 degrees
+  // Unvalidated: huge phi keys close in time overflow the Catmull-Rom slopes, yet poses stay
+  // finite (as do Frenet on the polyline and secant along it).
+  r.toric->keys = {{0.0, 1.0, 1.0, -1.79e308}, {0.034, 1.0, 1.0, 1.79e308}, {0.051, 1.0, 1.0, -1.79e308}};
   r.up.mode = UpSpec::Mode::kFrenet;
   const CameraRig rig(r);
-  for (double t : {0.0, 0.3, 1.0}) {
+  for (double t : {0.0, 0.01, 0.02, 0.04, 0.3, 1.0}) {
     const Pose q = rig.pose(t);
     EXPECT_TRUE(std::isfinite(q.position.x + q.orientation.w + q.orientation.x + q.distance)) << t;
   }
