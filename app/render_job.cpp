@@ -49,6 +49,7 @@ RenderJob prepare_job(const RenderOptions& opt) {
   if (opt.resolution) {
     std::tie(shot.output.width, shot.output.height) = *opt.resolution;
     shot.camera.aspect = static_cast<double>(shot.output.width) / shot.output.height;  // compose's screen positions
+    scenes::check_toric_arc(shot);  // the screen's alpha depends on the aspect
   }
   if (opt.spp) shot.output.spp = *opt.spp;
   if (opt.fps) shot.output.fps = *opt.fps;

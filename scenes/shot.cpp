@@ -641,23 +641,22 @@ void check_arc_length_budget(const animation::CameraRig& rig, const animation::A
   }
 }
 
-// With "alpha": "screen" each key's theta must lie on the arc of the alpha the screen gives at
-// that key, which needs the image's aspect: checked once the output is read.
-void check_toric_arc(const animation::CameraRig& rig, const std::string& file) {
-  const animation::ToricMotion* toric = rig.toric();
-  if (!toric || !rig.spec().toric->alpha_from_screen) return;
-  const std::vector<glm::dvec4>& keys = rig.spec().toric->keys;
+}  // namespace
+
+void check_toric_arc(const Shot& shot) {
+  if (!shot.camera.toric || !shot.camera.toric->alpha_from_screen) return;
+  const animation::CameraRig rig(shot.camera);
+  const std::vector<glm::dvec4>& keys = shot.camera.toric->keys;
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    const double alpha = std::clamp(toric->alpha(keys[i].x), animation::kMinToricAlpha, constants::kPi - animation::kMinToricAlpha);
+    const double alpha = std::clamp(rig.toric()->alpha(keys[i].x), animation::kMinToricAlpha, constants::kPi - animation::kMinToricAlpha);
     const double limit = 2.0 * (constants::kPi - alpha);
     if (keys[i].z < limit) continue;
-    throw InputError(file, "/camera/path/keys/" + std::to_string(i) + "/1",
+    throw InputError(shot.source, "/camera/path/keys/" + std::to_string(i) + "/1",
                      "theta " + fmt(keys[i].z / kDegToRad) + " degrees is past the arc: the screen positions give alpha " + fmt(alpha / kDegToRad) +
-                         " degrees here (at output.resolution's aspect), so theta must be below 2 (180 - alpha) = " + fmt(limit / kDegToRad) + " degrees");
+                         " degrees here (at the image's aspect, " + std::to_string(shot.output.width) + "x" + std::to_string(shot.output.height) +
+                         "), so theta must be below 2 (180 - alpha) = " + fmt(limit / kDegToRad) + " degrees");
   }
 }
-
-}  // namespace
 
 void check_frame_budget(const Shot& shot) {
   const double planned = std::ceil(shot.duration * shot.output.fps - 1e-9);
@@ -743,9 +742,9 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
   root.finish();
   const animation::CameraRig rig(shot.camera);
   check_arc_length_budget(rig, shot.camera.path.arc_length, file);
-  check_toric_arc(rig, file);
   shot.duration = rig.duration();
   check_frame_budget(shot);
+  check_toric_arc(shot);
   return shot;
 }
 
