@@ -77,6 +77,12 @@ glm::dvec3 ToricMotion::subject(int i, double t) const { return paths_[i] ? path
 
 double ToricMotion::alpha(double t) const { return alpha_at_ ? alpha_at_(t) : spec_.alpha_from_screen ? 0.5 * kPi : alpha_.value(t); }
 
+int ToricMotion::off_arc(double t) const {
+  const double theta = theta_.value(t);
+  if (!(theta > 0.0)) return -1;
+  return theta < 2.0 * (kPi - coordinates(t).alpha) ? 0 : 1;
+}
+
 ToricCoordinates ToricMotion::coordinates(double t) const {
   ToricCoordinates c;
   const double alpha = this->alpha(t);

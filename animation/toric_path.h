@@ -75,6 +75,9 @@ class ToricMotion {
   glm::dvec3 position(double t) const;
   // Alpha at t before clamping (the keys', or alpha_at's).
   double alpha(double t) const;
+  // Where the interpolated theta at t lies against the arc of the clamped alpha: 0 inside it,
+  // -1 at or below 0 (the camera pinned to B), +1 at or above 2 (pi - alpha) (pinned to A).
+  int off_arc(double t) const;
   // The direction of travel at t (a central difference of position over +-1e-6 max(1, duration)
   // s within [first key time, duration], so one-sided at its ends and held outside them); where
   // the camera is still, towards the subjects' midpoint (never zero unless the camera is there).

@@ -643,11 +643,36 @@ void check_arc_length_budget(const animation::CameraRig& rig, const animation::A
 
 }  // namespace
 
+namespace {
+
+// Interpolation between toric keys leaving the arc: the first such span of sample times.
+void check_toric_overshoot(const animation::ToricMotion& toric, const std::string& file) {
+  const double T = toric.duration(), want = std::ceil(240.0 * T);
+  const int n = !(want > 256.0) ? 256 : want >= 65536.0 ? 65536 : static_cast<int>(want);
+  int side = 0;
+  double from = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i == n ? T : T * i / n;
+    const int off = toric.off_arc(t);
+    if (off != 0 && side == 0) side = off, from = t;
+    if (side != 0 && (off != side || i == n)) {
+      char span[96];
+      std::snprintf(span, sizeof span, "from t = %.3f s to %.3f s", from, off != side ? t : T);
+      throw InputError(file, "/camera/path/keys",
+                       std::string("theta interpolated between the keys leaves the arc (0, 2 (180 - alpha)) ") + span +
+                           ": the camera would sit on subject " + (side > 0 ? "A" : "B") + "; add a key there or keep theta further inside");
+    }
+  }
+}
+
+}  // namespace
+
 void check_toric_arc(const Shot& shot) {
-  if (!shot.camera.toric || !shot.camera.toric->alpha_from_screen) return;
+  if (!shot.camera.toric) return;
   const animation::CameraRig rig(shot.camera);
+  if (!rig.toric()) return;
   const std::vector<glm::dvec4>& keys = shot.camera.toric->keys;
-  for (std::size_t i = 0; i < keys.size(); ++i) {
+  for (std::size_t i = 0; i < keys.size() && shot.camera.toric->alpha_from_screen; ++i) {
     const double alpha = std::clamp(rig.toric()->alpha(keys[i].x), animation::kMinToricAlpha, constants::kPi - animation::kMinToricAlpha);
     const double limit = 2.0 * (constants::kPi - alpha);
     if (keys[i].z < limit) continue;
@@ -656,6 +681,7 @@ void check_toric_arc(const Shot& shot) {
                          " degrees here (at the image's aspect, " + std::to_string(shot.output.width) + "x" + std::to_string(shot.output.height) +
                          "), so theta must be below 2 (180 - alpha) = " + fmt(limit / kDegToRad) + " degrees");
   }
+  check_toric_overshoot(*rig.toric(), shot.source);
 }
 
 void check_frame_budget(const Shot& shot) {

@@ -144,10 +144,12 @@ struct Shot {
 // fps or the range afterwards (command-line overrides) call it again.
 void check_frame_budget(const Shot& shot);
 
-// A toric path with "alpha": "screen": throws InputError at "/camera/path/keys/i/1" when key
-// i's theta is not below 2 (180 - alpha) for the alpha the screen positions give at that key at
-// the image's aspect (camera.aspect). parse_shot calls it; a caller that changes the resolution
-// afterwards calls it again.
+// A toric path: throws InputError when theta leaves the arc (0, 2 (180 - alpha)), which would
+// pin the camera to a subject: with "alpha": "screen", at "/camera/path/keys/i/1" when key i's
+// theta is not below 2 (180 - alpha) for the alpha the screen positions give there at the
+// image's aspect (camera.aspect); else at "/camera/path/keys", naming the times, where
+// interpolation between keys overshoots (sampled 240 times a second, 256 to 65536 times).
+// parse_shot calls it; a caller that changes the resolution afterwards calls it again.
 void check_toric_arc(const Shot& shot);
 
 // Reads and validates a shot file. Throws InputError (file, JSON pointer, expectation) for

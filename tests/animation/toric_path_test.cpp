@@ -93,6 +93,7 @@ TEST(ToricPath, ThetaIsClampedToTheArcAtEachInstant) {
     const double t = i / 100.0;
     const ToricCoordinates c = m.coordinates(t);
     if (theta >= 2.0 * (kPi - c.alpha)) ++clamped;
+    EXPECT_EQ(m.off_arc(t), theta >= 2.0 * (kPi - c.alpha) ? 1 : 0) << t;
     EXPECT_GT(c.theta, 0.0);
     EXPECT_LE(c.theta, theta + 1e-12);
     EXPECT_LT(c.theta, 2.0 * (kPi - c.alpha));
