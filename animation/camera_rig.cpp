@@ -37,12 +37,15 @@ std::pair<ScalarTrack, ScalarTrack> screen_tracks(const std::vector<glm::dvec3>&
   return {xs.empty() ? ScalarTrack(0.0) : ScalarTrack(xs), ys.empty() ? ScalarTrack(0.0) : ScalarTrack(ys)};
 }
 
+// The rig's vertical fov over time: its keys, or the constant fov_y.
+ScalarTrack fov_track(const RigSpec& r) { return r.fov_keys.empty() ? ScalarTrack(r.fov_y_rad) : ScalarTrack(r.fov_keys); }
+
 // ToricSpec::alpha_from_screen: alpha(t) is the angle between the screen directions of its two
 // subjects' screen keys at the rig's fov, so that compose_two keeps that fov. Empty otherwise.
 std::function<double(double)> screen_alpha(const RigSpec& r) {
   if (!r.toric || !r.toric->alpha_from_screen) return {};
   const auto a = screen_tracks(r.toric->screen_keys[0]), b = screen_tracks(r.toric->screen_keys[1]);
-  const ScalarTrack fov = r.fov_keys.empty() ? ScalarTrack(r.fov_y_rad) : ScalarTrack(r.fov_keys);
+  const ScalarTrack fov = fov_track(r);
   return [a, b, fov, aspect = r.aspect](double t) {
     const double f = std::clamp(fov.value(t), constants::kMinFovYRad, constants::kMaxFovYRad);
     return angle_between(screen_direction({a.first.value(t), a.second.value(t)}, f, aspect),
@@ -56,21 +59,16 @@ std::optional<ToricMotion> make_toric(const RigSpec& r) {
 }
 
 // The camera's motion: its path and timing; for a toric path a polyline through its positions at
-// n + 1 uniform times (240 a second, 256 <= n <= 65536) with those times as key_times, so that
-// distance and arc length are the polyline's.
+// its sample times, with those times as key_times, so that distance and arc length are the
+// polyline's.
 PathMotion make_motion(const RigSpec& r, const std::optional<ToricMotion>& toric) {
   if (!toric) return PathMotion(r.path, r.timing);
-  const double T = toric->duration(), want = std::ceil(240.0 * T);
-  const int n = !(want > 256.0) ? 256 : want >= 65536.0 ? 65536 : static_cast<int>(want);
   PathSpec path;
   path.type = PathType::kLinear;
   TimingSpec timing;
   timing.mode = TimingSpec::Mode::kKeyTimes;
-  for (int i = 0; i <= n; ++i) {
-    const double t = i == n ? T : T * i / n;  // the last key exactly at the duration
-    path.points.push_back(toric->position(t));
-    timing.key_times.push_back(t);
-  }
+  timing.key_times = toric->sample_times();
+  for (double t : timing.key_times) path.points.push_back(toric->position(t));
   return PathMotion(path, timing);
 }
 
@@ -98,7 +96,7 @@ CameraRig::CameraRig(const RigSpec& spec) : spec_(spec), toric_(make_toric(spec)
     }
   }
   roll_ = ScalarTrack(spec_.roll_keys);
-  fov_ = spec_.fov_keys.empty() ? ScalarTrack(spec_.fov_y_rad) : ScalarTrack(spec_.fov_keys);
+  fov_ = fov_track(spec_);
   aperture_ = ScalarTrack(spec_.lens.aperture_keys);
   focus_ = ScalarTrack(spec_.lens.focus_keys);
   if (spec_.samples) {

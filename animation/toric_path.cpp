@@ -75,6 +75,15 @@ ToricMotion::ToricMotion(const ToricSpec& spec, const glm::dvec3& up, std::funct
 
 glm::dvec3 ToricMotion::subject(int i, double t) const { return paths_[i] ? paths_[i]->position(t) : spec_.points[i]; }
 
+std::vector<double> ToricMotion::sample_times() const {
+  const double T = duration(), want = std::ceil(240.0 * T);
+  const int n = !(want > 256.0) ? 256 : want >= 65536.0 ? 65536 : static_cast<int>(want);
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) times.push_back(i == n ? T : T * i / n);
+  return times;
+}
+
 double ToricMotion::alpha(double t) const { return alpha_at_ ? alpha_at_(t) : spec_.alpha_from_screen ? 0.5 * kPi : alpha_.value(t); }
 
 int ToricMotion::off_arc(double t) const {

@@ -73,6 +73,9 @@ class ToricMotion {
   ToricCoordinates coordinates(double t) const;
   // The camera position at t; where A and B coincide at t, A's position.
   glm::dvec3 position(double t) const;
+  // n + 1 uniform times over [0, duration()], 240 a second with 256 <= n <= 65536, the last
+  // exactly duration(): where the rig's distance polyline and the arc check sample the path.
+  std::vector<double> sample_times() const;
   // Alpha at t before clamping (the keys', or alpha_at's).
   double alpha(double t) const;
   // Where the interpolated theta at t lies against the arc of the clamped alpha: 0 inside it,

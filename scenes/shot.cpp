@@ -641,23 +641,18 @@ void check_arc_length_budget(const animation::CameraRig& rig, const animation::A
   }
 }
 
-}  // namespace
-
-namespace {
-
 // Interpolation between toric keys leaving the arc: the first such span of sample times.
 void check_toric_overshoot(const animation::ToricMotion& toric, const std::string& file) {
-  const double T = toric.duration(), want = std::ceil(240.0 * T);
-  const int n = !(want > 256.0) ? 256 : want >= 65536.0 ? 65536 : static_cast<int>(want);
+  const std::vector<double> times = toric.sample_times();
   int side = 0;
   double from = 0.0;
-  for (int i = 0; i <= n; ++i) {
-    const double t = i == n ? T : T * i / n;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double t = times[i];
     const int off = toric.off_arc(t);
     if (off != 0 && side == 0) side = off, from = t;
-    if (side != 0 && (off != side || i == n)) {
+    if (side != 0 && (off != side || i + 1 == times.size())) {
       char span[96];
-      std::snprintf(span, sizeof span, "from t = %.3f s to %.3f s", from, off != side ? t : T);
+      std::snprintf(span, sizeof span, "from t = %.3f s to %.3f s", from, t);
       throw InputError(file, "/camera/path/keys",
                        std::string("theta interpolated between the keys leaves the arc (0, 2 (180 - alpha)) ") + span +
                            ": the camera would sit on subject " + (side > 0 ? "A" : "B") + "; add a key there or keep theta further inside");
@@ -665,12 +660,9 @@ void check_toric_overshoot(const animation::ToricMotion& toric, const std::strin
   }
 }
 
-}  // namespace
-
-void check_toric_arc(const Shot& shot) {
-  if (!shot.camera.toric) return;
-  const animation::CameraRig rig(shot.camera);
-  if (!rig.toric()) return;
+// check_toric_arc with the shot's rig.
+void check_toric_arc(const Shot& shot, const animation::CameraRig& rig) {
+  if (!shot.camera.toric || !rig.toric()) return;
   const std::vector<glm::dvec4>& keys = shot.camera.toric->keys;
   for (std::size_t i = 0; i < keys.size() && shot.camera.toric->alpha_from_screen; ++i) {
     const double alpha = std::clamp(rig.toric()->alpha(keys[i].x), animation::kMinToricAlpha, constants::kPi - animation::kMinToricAlpha);
@@ -682,6 +674,12 @@ void check_toric_arc(const Shot& shot) {
                          "), so theta must be below 2 (180 - alpha) = " + fmt(limit / kDegToRad) + " degrees");
   }
   check_toric_overshoot(*rig.toric(), shot.source);
+}
+
+}  // namespace
+
+void check_toric_arc(const Shot& shot) {
+  if (shot.camera.toric) check_toric_arc(shot, animation::CameraRig(shot.camera));
 }
 
 void check_frame_budget(const Shot& shot) {
@@ -770,7 +768,7 @@ Shot parse_shot(const std::string& text, const std::string& file, const std::fil
   check_arc_length_budget(rig, shot.camera.path.arc_length, file);
   shot.duration = rig.duration();
   check_frame_budget(shot);
-  check_toric_arc(shot);
+  check_toric_arc(shot, rig);
   return shot;
 }
 
