@@ -75,13 +75,18 @@ echo "clean run: array $job COMPLETED (4 tasks), verify $verify COMPLETED, 12 fr
 # 5: cancel a running task: its frames are MISSING, the verify job FAILED; submit again resumes.
 "$src/scripts/slurm/submit.sh" 4 "$work/slow.json" "$work/out2" >"$work/submit2.txt" || fail "submit.sh (slow)"
 read -r job2 verify2 <<<"$(jobs_of "$work/submit2.txt")"
+# The task is cancelled once its flythrough has recorded its first frame (of 3) in its own
+# journal: a kill sent while slurmstepd is still launching the batch script can miss the
+# process under proctrack/linuxproc, which then renders on under a CANCELLED job.
 cancelled=""
-for _ in $(seq 600); do
-  cancelled=$(squeue -h -j "$job2" -t RUNNING -o %i 2>/dev/null | head -n 1)
-  [ -n "$cancelled" ] && break
+for _ in $(seq 1200); do
+  for t in $(squeue -h -j "$job2" -t RUNNING -o %i 2>/dev/null); do
+    journal=$work/out2/render-shard-${t##*_}.jsonl
+    if grep -q '"status":"rendered"' "$journal" 2>/dev/null; then cancelled=$t; break 2; fi
+  done
   sleep 0.1
 done
-[ -n "$cancelled" ] || fail "no task of $job2 ran"
+[ -n "$cancelled" ] || fail "no task of $job2 recorded a frame"
 scancel "$cancelled"
 wait_for "$job2" "$verify2"
 [ "$(state_of "$cancelled")" = CANCELLED ] || fail "task $cancelled: $(state_of "$cancelled")"
