@@ -6,7 +6,6 @@ add_library(flythrough_renderer
   sky.cpp
   integrator.cpp
   direct_integrator.cpp
-  pattern.cpp
   exr_writer.cpp
   texture.cpp
   mesh_ops.cpp

@@ -58,6 +58,11 @@ struct Scratch {
   std::vector<Ray> shadow;
   std::vector<Pending> pending;
   std::vector<glm::vec3> values;  // pending values times their shadow rays' transmittance
+  // Per-bounce lists kept across bounces and tiles (no allocation per bounce): what each path
+  // gains from its shadow rays, the next bounce's rays and the paths that live on.
+  std::vector<glm::vec3> add;
+  std::vector<RayHit> next_rays, alive_rays;
+  std::vector<Path> alive_paths;
 };
 
 // What next_event needs besides the hit: the frame's lights and this bounce's sample values
@@ -180,17 +185,20 @@ bool extend(const SurfacePoint& sp, const Bsdf& bsdf, const RayHit& r, Depth d, 
 
 // Traces this bounce's shadow rays, adds what reaches each path (in a fixed order), sends
 // finished paths to their pixels and keeps the living ones with their next rays.
-void settle(const RayScene& scene, Scratch& s, const std::vector<RayHit>& next_rays, TileFilm& film, FrameStats& count) {
+void settle(const RayScene& scene, Scratch& s, TileFilm& film, FrameStats& count) {
   s.values.resize(s.pending.size());
   for (std::size_t j = 0; j < s.pending.size(); ++j) s.values[j] = s.pending[j].value;
   shadow_transmittance(scene, s.shadow, s.values, /*coherent=*/false, kShadowRays, count);
-  std::vector<glm::vec3> add(s.paths.size(), glm::vec3(0.0f));
+  std::vector<glm::vec3>& add = s.add;
+  add.assign(s.paths.size(), glm::vec3(0.0f));
   for (std::size_t j = 0; j < s.pending.size(); ++j) {
     if (s.shadow[j].tfar >= 0.0f) add[static_cast<std::size_t>(s.pending[j].path)] += s.values[j];
   }
   // Map: path i of this bounce -> its continuation (if it hit something) in s.next.
-  std::vector<Path> alive_paths;
-  std::vector<RayHit> alive_rays;
+  std::vector<Path>& alive_paths = s.alive_paths;
+  std::vector<RayHit>& alive_rays = s.alive_rays;
+  alive_paths.clear();
+  alive_rays.clear();
   std::size_t ni = 0;
   for (std::size_t i = 0; i < s.paths.size(); ++i) {
     if (s.rays[i].hit.geom_id == kNoHit) continue;  // already added to the pixel
@@ -200,7 +208,7 @@ void settle(const RayScene& scene, Scratch& s, const std::vector<RayHit>& next_r
       film.sum[static_cast<std::size_t>(-1 - q.pixel)] += q.radiance;
     } else {
       alive_paths.push_back(q);
-      alive_rays.push_back(next_rays[ni]);
+      alive_rays.push_back(s.next_rays[ni]);
     }
     ++ni;
   }
@@ -244,10 +252,11 @@ void start_paths(const PathFrame& f, std::uint32_t si, Scratch& s) {
 
 // Shades this bounce's hits: escaped paths go to their pixels; at each hit, emission (MIS-
 // weighted against next-event estimation), the primary-hit AOVs (bounce 0), next-event rays
-// and the continuation (s.next, with its ray in next_rays; a finished path is marked by a
+// and the continuation (s.next, with its ray in s.next_rays; a finished path is marked by a
 // negative pixel).
-void shade_bounce(const PathFrame& f, int bounce, std::uint32_t si, Scratch& s, std::vector<RayHit>& next_rays) {
+void shade_bounce(const PathFrame& f, int bounce, std::uint32_t si, Scratch& s) {
   TileFilm& film = s.film;
+  std::vector<RayHit>& next_rays = s.next_rays;
   const std::uint32_t dim = 2 + kDimsPerBounce * static_cast<std::uint32_t>(bounce);
   for (std::size_t i = 0; i < s.paths.size(); ++i) {
     Path& p = s.paths[i];
@@ -310,10 +319,9 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
         s.shadow.clear();
         s.pending.clear();
         s.next.clear();
-        std::vector<RayHit> next_rays;
-        next_rays.reserve(s.rays.size());
-        shade_bounce(f, bounce, si, s, next_rays);
-        settle(scene, s, next_rays, s.film, count);
+        s.next_rays.clear();
+        shade_bounce(f, bounce, si, s);
+        settle(scene, s, s.film, count);
       }
     }
     s.film.write(image, spp, settings.aovs);

@@ -9,7 +9,10 @@
 // of sinf, cosf, powf at run time, whose last bits may differ between machines).
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace renderer {
 
@@ -38,5 +41,17 @@ inline void sincos_turns(float u, float& s, float& c) {
     default: s = -cs, c = st; break;
   }
 }
+
+// std::nextafter(x, +inf) and std::nextafter(x, -inf), bit for bit (zeros step to the smallest
+// denormal of the direction, infinities towards the finite side stay finite, NaN stays NaN),
+// inline on the float's bits, as libm does out of line (so also with denormals flushed).
+inline float next_float_up(float x) {
+  const auto bits = std::bit_cast<std::uint32_t>(x);
+  const std::uint32_t magnitude = bits & 0x7fffffffu;
+  if (magnitude > 0x7f800000u || bits == 0x7f800000u) return x;  // NaN or +inf
+  if (magnitude == 0u) return std::numeric_limits<float>::denorm_min();
+  return std::bit_cast<float>((bits & 0x80000000u) != 0u ? bits - 1u : bits + 1u);
+}
+inline float next_float_down(float x) { return -next_float_up(-x); }
 
 }  // namespace renderer

@@ -31,21 +31,28 @@ constexpr std::uint32_t reverse_bits(std::uint32_t x) {
   return (x >> 16) | (x << 16);
 }
 
-// Owen scrambling of a 32-bit fixed-point value (Laine-Karras permutation on reversed bits).
-constexpr std::uint32_t nested_uniform_scramble(std::uint32_t x, std::uint32_t seed) {
-  x = reverse_bits(x);
+// The Laine-Karras permutation on a bit-reversed value: Owen scrambling in reversed bit order.
+constexpr std::uint32_t laine_karras(std::uint32_t x, std::uint32_t seed) {
   x += seed;
   x ^= x * 0x6c50b47cu;
   x ^= x * 0xb82f1e52u;
   x ^= x * 0xc7afe638u;
   x ^= x * 0x8d22f6e6u;
-  return reverse_bits(x);
+  return x;
+}
+
+// Owen scrambling of a 32-bit fixed-point value.
+constexpr std::uint32_t nested_uniform_scramble(std::uint32_t x, std::uint32_t seed) {
+  return reverse_bits(laine_karras(reverse_bits(x), seed));
 }
 
 // Sobol dimension 1 (dimension 0 is the bit reversal of the index): the XOR of the direction
 // numbers v_k = v_{k-1} ^ (v_{k-1} >> 1), v_0 = 2^31, of the index's set bits, by byte tables.
+// `reversed` holds the same entries bit-reversed: reversal is linear over XOR, so their XOR
+// is reverse_bits(sobol1(i)).
 struct Sobol1Tables {
   std::uint32_t t[4][256] = {};
+  std::uint32_t reversed[4][256] = {};
   constexpr Sobol1Tables() {
     std::uint32_t v[32] = {};
     v[0] = 1u << 31;
@@ -56,6 +63,7 @@ struct Sobol1Tables {
         for (int k = 0; k < 8; ++k)
           if (x & (1 << k)) r ^= v[8 * b + k];
         t[b][x] = r;
+        reversed[b][x] = reverse_bits(r);
       }
   }
 };
@@ -63,6 +71,10 @@ inline constexpr Sobol1Tables kSobol1{};
 
 constexpr std::uint32_t sobol1(std::uint32_t i) {
   return kSobol1.t[0][i & 0xffu] ^ kSobol1.t[1][(i >> 8) & 0xffu] ^ kSobol1.t[2][(i >> 16) & 0xffu] ^ kSobol1.t[3][i >> 24];
+}
+constexpr std::uint32_t sobol1_reversed(std::uint32_t i) {
+  const auto& r = kSobol1.reversed;
+  return r[0][i & 0xffu] ^ r[1][(i >> 8) & 0xffu] ^ r[2][(i >> 16) & 0xffu] ^ r[3][i >> 24];
 }
 
 // Dimensions every integrator reserves for the camera, above any an integrator uses per bounce:
@@ -89,10 +101,15 @@ struct SamplePair {
 };
 
 // Both values of sample `sample` of the pair with seed `seed`: the same bits as two
-// sample_value calls, at about half their cost (one seed, one index scramble).
+// sample_value calls at well under half their cost. One seed and one index scramble serve
+// both, and the bit reversals that cancel are left out: dimension 0 scrambles the index itself
+// (pair_bits reverses it and the scramble reverses it back), dimension 1 takes Sobol's values
+// reversed from their own tables; 4 reversals remain of the 7 that pair_bits would make.
 constexpr SamplePair sample_pair(std::uint32_t seed, std::uint32_t sample) {
-  const std::uint32_t index = nested_uniform_scramble(sample, seed);
-  return {to_unit(pair_bits(seed, index, 0)), to_unit(pair_bits(seed, index, 1))};
+  const std::uint32_t index = reverse_bits(laine_karras(reverse_bits(sample), seed));
+  const std::uint32_t x0 = laine_karras(index, hash32(seed ^ 0x68bc21ebu));
+  const std::uint32_t x1 = laine_karras(sobol1_reversed(index), hash32(seed ^ (0x68bc21ebu + 1u)));
+  return {to_unit(reverse_bits(x0)), to_unit(reverse_bits(x1))};
 }
 
 // Dimensions (dim, dim + 1) for an even dim.

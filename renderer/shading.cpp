@@ -57,8 +57,8 @@ glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& n, const glm::vec3&
   const float d = kOriginSafety * glm::dot(glm::abs(n), error);
   glm::vec3 o = p + d * n;
   for (int k = 0; k < 3; ++k) {
-    if (n[k] > 0.0f) o[k] = std::nextafter(o[k], std::numeric_limits<float>::infinity());
-    else if (n[k] < 0.0f) o[k] = std::nextafter(o[k], -std::numeric_limits<float>::infinity());
+    if (n[k] > 0.0f) o[k] = next_float_up(o[k]);
+    else if (n[k] < 0.0f) o[k] = next_float_down(o[k]);
   }
   return o;
 }

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <regex>
 #include <string>
@@ -15,6 +17,19 @@
 
 namespace renderer {
 namespace {
+
+TEST(PortableMath, NextFloatUpAndDownAreNextafterBitForBit) {
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> xs = {0.0f, -0.0f, std::numeric_limits<float>::denorm_min(), -std::numeric_limits<float>::denorm_min(),
+                           std::numeric_limits<float>::min(), -std::numeric_limits<float>::min(), std::numeric_limits<float>::max(),
+                           -std::numeric_limits<float>::max(), inf, -inf, 1.0f, -1.0f, std::nanf("")};
+  for (std::uint32_t i = 0; i < 100000; ++i) xs.push_back(std::bit_cast<float>(i * 2654435761u));  // every exponent, both signs
+  auto same = [](float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) || (std::isnan(a) && std::isnan(b)); };
+  for (float x : xs) {
+    ASSERT_TRUE(same(next_float_up(x), std::nextafter(x, inf))) << x;
+    ASSERT_TRUE(same(next_float_down(x), std::nextafter(x, -inf))) << x;
+  }
+}
 
 TEST(PortableMath, SinCosOfTurnsMatchesDoublePrecisionEverywhere) {
   // Every octant and its edges, a dense grid, negative and large arguments: within 3e-7 of
