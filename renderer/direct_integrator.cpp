@@ -79,6 +79,35 @@ struct DirectFrame {
   const Emitters* emitters;  // null: no emissive triangles to sample
 };
 
+// The sky rays of one shaded hit (sky_n, cosine-weighted about ns), from its pixel's sky seed.
+// All sky rays of a pixel walk one 2D sequence, so they are stratified together; their
+// directions are made four at a time (DirectionFrame::cosine4, the same bits as one by one).
+void queue_sky_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, std::uint32_t sky_seed, std::uint32_t si, Scratch& s) {
+  const DirectionFrame about_ns(sp.ns);
+  const bool lifted = sp.origin_shadow != sp.origin;
+  for (int j0 = 0; j0 < ctx.sky_n; j0 += 4) {
+    float u1[4] = {}, u2[4] = {};
+    const int n = std::min(4, ctx.sky_n - j0);
+    for (int i = 0; i < n; ++i) {
+      const auto index = si * static_cast<std::uint32_t>(ctx.sky_n) + static_cast<std::uint32_t>(j0 + i);
+      const SamplePair v = sample_pair(sky_seed, index);
+      u1[i] = v.u0;
+      u2[i] = v.u1;
+    }
+    glm::vec3 dirs[4];
+    about_ns.cosine4(u1, u2, dirs);
+    for (int i = 0; i < n; ++i) {
+      Ray r;
+      r.origin = sp.origin_shadow;
+      r.time = time;
+      r.direction = dirs[i];
+      // Directions below the geometric surface cannot see the sky.
+      r.tfar = glm::dot(dirs[i], sp.ng) > 0.0f || lifted ? kInf : -kInf;
+      s.sky.push_back(r);
+    }
+  }
+}
+
 // The sun, punctual-light, emitter and sky rays of one shaded hit (its Shade counts them).
 void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, std::uint32_t upx, std::uint32_t upy, std::uint32_t si,
                       Scratch& s, Shade& sh) {
@@ -122,16 +151,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
       light_ray(e.wi, e.tfar, e.radiance * (cos_l / (kPi * e.pdf)));
     }
   }
-  const std::uint32_t sky_seed = pair_seed(settings.frame, upx, upy, kDimSky / 2);
-  const DirectionFrame about_ns(ns);
-  for (int j = 0; j < ctx.sky_n; ++j) {
-    // All sky rays of a pixel walk one 2D sequence, so they are stratified together.
-    const auto index = si * static_cast<std::uint32_t>(ctx.sky_n) + static_cast<std::uint32_t>(j);
-    const SamplePair v = sample_pair(sky_seed, index);
-    const glm::vec3 dir = about_ns.cosine(v.u0, v.u1);
-    // Directions below the geometric surface cannot see the sky.
-    s.sky.push_back(ray_to(dir, glm::dot(dir, ng) > 0.0f || lifted ? kInf : -kInf));
-  }
+  queue_sky_rays(ctx, sp, time, pair_seed(settings.frame, upx, upy, kDimSky / 2), si, s);
 }
 
 // Shadow rays (coherent: all towards the sun), sky rays (incoherent) and light rays; thin glass

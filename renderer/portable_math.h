@@ -3,6 +3,7 @@
 //
 //   float s, c;
 //   renderer::sincos_turns(u, s, c);   // sin and cos of 2 pi u
+//   renderer::sincos_turns4(u4, s4, c4);  // the same for 4 values at once (SSE2), bit for bit
 //
 // Built from +, -, x, floor and conversions only (the project compiles with -ffp-contract=off,
 // so no fused multiply-adds): no CPU-dispatched library code (glibc picks FMA or AVX2 variants
@@ -13,6 +14,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace renderer {
 
@@ -40,6 +45,44 @@ inline void sincos_turns(float u, float& s, float& c) {
     case 2: s = -st, c = -cs; break;
     default: s = -cs, c = st; break;
   }
+}
+
+// sincos_turns of u[0..3] into s[0..3], c[0..3], bit for bit: the same operations in the same
+// order in SSE2's four lanes (IEEE single precision, no fused operations, so every lane rounds
+// as the scalar code does); the octant's branches become selects. Scalar where SSE2 is missing.
+inline void sincos_turns4(const float* u, float* s, float* c) {
+#if defined(__SSE2__)
+  const __m128 one = _mm_set1_ps(1.0f), sign = _mm_set1_ps(-0.0f);
+  __m128 x = _mm_loadu_ps(u);
+  // floor(x) as std::floor gives it: truncation stepped down for negatives, the sign of -0
+  // kept, and values of 2^23 and more already integral.
+  const __m128 t = _mm_cvtepi32_ps(_mm_cvttps_epi32(x));
+  __m128 fl = _mm_or_ps(_mm_sub_ps(t, _mm_and_ps(_mm_cmpgt_ps(t, x), one)), _mm_and_ps(x, sign));
+  const __m128 big = _mm_cmpge_ps(_mm_andnot_ps(sign, x), _mm_set1_ps(8388608.0f));
+  fl = _mm_or_ps(_mm_and_ps(big, x), _mm_andnot_ps(big, fl));
+  x = _mm_mul_ps(_mm_sub_ps(x, fl), _mm_set1_ps(8.0f));
+  __m128i octant = _mm_cvttps_epi32(x);
+  __m128 g = _mm_sub_ps(x, _mm_cvtepi32_ps(octant));
+  octant = _mm_and_si128(octant, _mm_set1_epi32(7));
+  const __m128i odd_bit = _mm_and_si128(octant, _mm_set1_epi32(1));
+  const __m128 odd = _mm_castsi128_ps(_mm_cmpeq_epi32(odd_bit, _mm_set1_epi32(1)));
+  g = _mm_or_ps(_mm_and_ps(odd, _mm_sub_ps(one, g)), _mm_andnot_ps(odd, g));
+  const __m128 tt = _mm_mul_ps(g, _mm_set1_ps(0.785398163397448f)), t2 = _mm_mul_ps(tt, tt);
+  auto step = [&](__m128 acc, float k) { return _mm_add_ps(_mm_set1_ps(k), _mm_mul_ps(t2, acc)); };
+  const __m128 sn = _mm_mul_ps(tt, step(step(step(step(_mm_set1_ps(1.0f / 362880.0f), -1.0f / 5040.0f), 1.0f / 120.0f), -1.0f / 6.0f), 1.0f));
+  const __m128 cs = step(step(step(step(step(_mm_set1_ps(-1.0f / 3628800.0f), 1.0f / 40320.0f), -1.0f / 720.0f), 1.0f / 24.0f), -0.5f), 1.0f);
+  const __m128 st = _mm_xor_ps(sn, _mm_and_ps(odd, sign));
+  const __m128i k = _mm_and_si128(_mm_srli_epi32(_mm_add_epi32(octant, odd_bit), 1), _mm_set1_epi32(3));
+  // k = 0: (st, cs); 1: (cs, -st); 2: (-st, -cs); 3: (-cs, st).
+  const __m128 swap = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(k, _mm_set1_epi32(1)), _mm_set1_epi32(1)));
+  const __m128 high = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(k, _mm_set1_epi32(2)), _mm_set1_epi32(2)));
+  const __m128 a = _mm_or_ps(_mm_and_ps(swap, cs), _mm_andnot_ps(swap, st));
+  const __m128 b = _mm_or_ps(_mm_and_ps(swap, st), _mm_andnot_ps(swap, cs));
+  _mm_storeu_ps(s, _mm_xor_ps(a, _mm_and_ps(high, sign)));
+  _mm_storeu_ps(c, _mm_xor_ps(b, _mm_and_ps(_mm_xor_ps(high, swap), sign)));
+#else
+  for (int i = 0; i < 4; ++i) sincos_turns(u[i], s[i], c[i]);
+#endif
 }
 
 // std::nextafter(x, +inf) and std::nextafter(x, -inf), bit for bit (zeros step to the smallest

@@ -270,6 +270,30 @@ void take_factors(SurfacePoint& sp, const Material& m) {
   sp.sheen_roughness = m.sheen_roughness;
 }
 
+void DirectionFrame::cosine4(const float* u1, const float* u2, glm::vec3* out) const {
+  float sin_phi[4], cos_phi[4];
+  sincos_turns4(u2, sin_phi, cos_phi);
+#if defined(__SSE2__)
+  // around(): r cos t + r sin b + z n, normalised as glm::normalize does (v x 1 / sqrt(v . v)).
+  const __m128 u = _mm_loadu_ps(u1);
+  const __m128 r = _mm_sqrt_ps(u), z = _mm_sqrt_ps(_mm_max_ps(_mm_sub_ps(_mm_set1_ps(1.0f), u), _mm_setzero_ps()));
+  const __m128 rc = _mm_mul_ps(r, _mm_loadu_ps(cos_phi)), rs = _mm_mul_ps(r, _mm_loadu_ps(sin_phi));
+  auto axis = [&](int k) {
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(rc, _mm_set1_ps(t_[k])), _mm_mul_ps(rs, _mm_set1_ps(b_[k]))), _mm_mul_ps(z, _mm_set1_ps(n_[k])));
+  };
+  const __m128 x = axis(0), y = axis(1), w = axis(2);
+  const __m128 len2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(w, w));
+  const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
+  alignas(16) float ox[4], oy[4], oz[4];
+  _mm_store_ps(ox, _mm_mul_ps(x, inv));
+  _mm_store_ps(oy, _mm_mul_ps(y, inv));
+  _mm_store_ps(oz, _mm_mul_ps(w, inv));
+  for (int i = 0; i < 4; ++i) out[i] = glm::vec3(ox[i], oy[i], oz[i]);
+#else
+  for (int i = 0; i < 4; ++i) out[i] = cosine(u1[i], u2[i]);
+#endif
+}
+
 namespace {
 
 // The base colour of a procedural pattern filtered over the pixel's footprint on the surface

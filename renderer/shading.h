@@ -179,6 +179,8 @@ class DirectionFrame {
   glm::vec3 cosine(float u1, float u2) const {
     return around(std::sqrt(u1), std::sqrt(std::max(0.0f, 1.0f - u1)), u2);
   }
+  // cosine(u1[i], u2[i]) into out[i] for i < 4, bit for bit, in SSE2's four lanes at once.
+  void cosine4(const float* u1, const float* u2, glm::vec3* out) const;
   // Uniform in the cone of half-angle acos(cos_max) about the axis.
   glm::vec3 cone(float cos_max, float u1, float u2) const {
     const float c = 1.0f - u1 * (1.0f - cos_max);

@@ -31,6 +31,30 @@ TEST(PortableMath, NextFloatUpAndDownAreNextafterBitForBit) {
   }
 }
 
+TEST(PortableMath, FourLaneSinCosIsTheScalarOneBitForBit) {
+  // Sample values (every octant edge of [0, 1), just below 1), negatives, -0, large values
+  // (some beyond 2^23 and 2^31, where floor must keep them) and random bit patterns.
+  std::vector<float> us = {0.0f, -0.0f, 0.125f, 0.25f, 0.375f, 0.5f, 0.625f, 0.75f, 0.875f, std::nextafter(1.0f, 0.0f),
+                           -0.3f, -1.0f, -2.5f, 1e7f, 8388609.0f, -8388609.5f, 3e9f, -3e9f, 1e30f};
+  for (int i = 0; i < 200000; ++i) us.push_back(static_cast<float>(i % 40000) / 40000.0f + static_cast<float>(i / 40000) - 2.0f);
+  for (std::uint32_t i = 0; i < 100000; ++i) {
+    const float x = std::bit_cast<float>(i * 2654435761u);
+    if (std::isfinite(x)) us.push_back(x);
+  }
+  while (us.size() % 4 != 0) us.push_back(0.5f);
+  auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+  for (std::size_t i = 0; i < us.size(); i += 4) {
+    float s4[4], c4[4];
+    sincos_turns4(&us[i], s4, c4);
+    for (std::size_t k = 0; k < 4; ++k) {
+      float s = 0.0f, c = 0.0f;
+      sincos_turns(us[i + k], s, c);
+      ASSERT_EQ(bits(s4[k]), bits(s)) << us[i + k];
+      ASSERT_EQ(bits(c4[k]), bits(c)) << us[i + k];
+    }
+  }
+}
+
 TEST(PortableMath, SinCosOfTurnsMatchesDoublePrecisionEverywhere) {
   // Every octant and its edges, a dense grid, negative and large arguments: within 3e-7 of
   // double-precision sin and cos, and on the unit circle.

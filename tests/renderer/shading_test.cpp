@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <numbers>
 #include <random>
 
@@ -17,6 +18,29 @@ SurfacePoint flat_point(const Material& m) {
   sp.ng = sp.ns = glm::vec3(0, 1, 0);
   sp.nc = sp.ns;
   return sp;
+}
+
+TEST(DirectionFrame, FourCosineDirectionsAtOnceAreTheScalarOnesBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f), c(-1.0f, 1.0f);
+  auto same = [](const glm::vec3& a, const glm::vec3& b) {
+    for (int k = 0; k < 3; ++k) {
+      if (std::bit_cast<std::uint32_t>(a[k]) != std::bit_cast<std::uint32_t>(b[k])) return false;
+    }
+    return true;
+  };
+  for (int trial = 0; trial < 20000; ++trial) {
+    glm::vec3 n(c(rng), c(rng), c(rng));
+    if (trial % 7 == 0) n = glm::vec3(0.0f, 0.0f, trial % 2 ? 1.0f : -1.0f);  // the basis' branch at the poles
+    if (!(glm::length(n) > 1e-3f)) continue;
+    const DirectionFrame frame(glm::normalize(n));
+    float u1[4], u2[4];
+    for (int i = 0; i < 4; ++i) u1[i] = u(rng), u2[i] = u(rng);
+    if (trial % 5 == 0) u1[0] = 0.0f, u2[1] = 0.0f, u1[2] = std::nextafter(1.0f, 0.0f);
+    glm::vec3 out[4];
+    frame.cosine4(u1, u2, out);
+    for (int i = 0; i < 4; ++i) ASSERT_TRUE(same(out[i], frame.cosine(u1[i], u2[i]))) << trial << " lane " << i;
+  }
 }
 
 // Directional albedo by uniform hemisphere sampling of eval(), and by importance sampling.
