@@ -77,6 +77,8 @@ struct DirectFrame {
   const FrameConstants& c;
   int sky_n;
   const Emitters* emitters;  // null: no emissive triangles to sample
+  // The (frame, pair) halves of the sun's and the sky's seeds (sampler.h's pair_seed_prefix).
+  std::uint32_t sun_prefix, sky_prefix;
 };
 
 // The sky rays of one shaded hit (sky_n, cosine-weighted about ns), from its pixel's sky seed.
@@ -124,7 +126,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
   };
   // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
   const bool lifted = sp.origin_shadow != sp.origin;
-  const SamplePair sun = pair(si, kDimSun);
+  const SamplePair sun = sample_pair(pixel_pair_seed(ctx.sun_prefix, upx, upy), si);
   const glm::vec3 l = ctx.c.sun_frame.cone(ctx.c.sun_cos_max, sun.u0, sun.u1);
   sh.sun_cos = ctx.c.sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
   if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
@@ -151,7 +153,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
       light_ray(e.wi, e.tfar, e.radiance * (cos_l / (kPi * e.pdf)));
     }
   }
-  queue_sky_rays(ctx, sp, time, pair_seed(settings.frame, upx, upy, kDimSky / 2), si, s);
+  queue_sky_rays(ctx, sp, time, pixel_pair_seed(ctx.sky_prefix, upx, upy), si, s);
 }
 
 // Shadow rays (coherent: all towards the sun), sky rays (incoherent) and light rays; thin glass
@@ -278,7 +280,8 @@ Image render_direct(const RayScene& scene, const Camera& camera, const RenderSet
   const FrameConstants fc = frame_constants(desc, camera);
   std::optional<Emitters> emitters;
   if (settings.sample_emitters && settings.integrator == Integrator::kDirect) emitters.emplace(desc);
-  const DirectFrame ctx{desc, settings, fc, sky_n, emitters && !emitters->empty() ? &*emitters : nullptr};
+  const DirectFrame ctx{desc, settings, fc, sky_n, emitters && !emitters->empty() ? &*emitters : nullptr,
+                        pair_seed_prefix(settings.frame, kDimSun / 2), pair_seed_prefix(settings.frame, kDimSky / 2)};
   const AovSet& aovs = settings.aovs;
   Image image = make_image(width, height, aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;

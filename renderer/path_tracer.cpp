@@ -258,6 +258,9 @@ void shade_bounce(const PathFrame& f, int bounce, std::uint32_t si, Scratch& s) 
   TileFilm& film = s.film;
   std::vector<RayHit>& next_rays = s.next_rays;
   const std::uint32_t dim = 2 + kDimsPerBounce * static_cast<std::uint32_t>(bounce);
+  // The (frame, pair) halves of the seeds of this bounce's six pairs (dimensions dim to dim + 11).
+  std::array<std::uint32_t, 6> prefix{};
+  for (std::uint32_t k = 0; k < prefix.size(); ++k) prefix[k] = pair_seed_prefix(f.settings.frame, dim / 2 + k);
   for (std::size_t i = 0; i < s.paths.size(); ++i) {
     Path& p = s.paths[i];
     const RayHit& r = s.rays[i];
@@ -276,9 +279,14 @@ void shade_bounce(const PathFrame& f, int bounce, std::uint32_t si, Scratch& s) 
     }
     if (bounce == 0) film.primary_hit(pk, r.ray.tfar * glm::dot(dir, f.fc.forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
     const Bsdf bsdf(sp, -dir);
-    auto pair = [&](std::uint32_t d) { return pair_of(f, film, p, si, d); };
-    const SamplePair a = pair(dim), b = pair(dim + 2), c = pair(dim + 4), d = pair(dim + 6), e = pair(dim + 8);
-    const NextEventInputs in{f.desc, f.fc, f.nee_emitters, r.ray.time, {a.u0, a.u1, b.u0, b.u1, e.u0, e.u1, pair(dim + 10).u0}};
+    const glm::ivec2 px = film.pixels[pk];
+    auto pair = [&](std::size_t k) {
+      return sample_pair(pixel_pair_seed(prefix[k], static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y)), si);
+    };
+    // Pairs nothing reads (no sun, no emitters to sample) are not drawn.
+    const SamplePair a = f.fc.sun_on ? pair(0) : SamplePair{}, b = pair(1), c = pair(2), d = pair(3);
+    const SamplePair e = f.nee_emitters ? pair(4) : SamplePair{}, choice = f.nee_emitters ? pair(5) : SamplePair{};
+    const NextEventInputs in{f.desc, f.fc, f.nee_emitters, r.ray.time, {a.u0, a.u1, b.u0, b.u1, e.u0, e.u1, choice.u0}};
     next_event(in, sp, bsdf, p.throughput, static_cast<int>(i), s);
     Path q = p;
     RayHit nr{};

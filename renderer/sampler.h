@@ -83,9 +83,15 @@ inline constexpr std::uint32_t kDimLens = 0xffffff00u;  // and kDimLens + 1
 inline constexpr std::uint32_t kDimTime = 0xffffff02u;
 
 // The scrambling seed of dimension pair `pair` (dimensions 2 pair and 2 pair + 1) at pixel
-// (px, py) of `frame`; it does not depend on the sample index, so callers may keep it.
+// (px, py) of `frame`; it does not depend on the sample index, so callers may keep it. Its
+// first half depends on (frame, pair) alone: callers that seed many pixels of one pair keep
+// pair_seed_prefix and finish each pixel's seed with pixel_pair_seed (the same bits).
+constexpr std::uint32_t pair_seed_prefix(std::uint32_t frame, std::uint32_t pair) { return hash32(hash32(pair + 0x9e3779b9u) ^ frame); }
+constexpr std::uint32_t pixel_pair_seed(std::uint32_t prefix, std::uint32_t px, std::uint32_t py) {
+  return hash32(hash32(prefix ^ px) ^ (py * 0x85ebca6bu));
+}
 constexpr std::uint32_t pair_seed(std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t pair) {
-  return hash32(hash32(hash32(hash32(pair + 0x9e3779b9u) ^ frame) ^ px) ^ (py * 0x85ebca6bu));
+  return pixel_pair_seed(pair_seed_prefix(frame, pair), px, py);
 }
 
 constexpr float to_unit(std::uint32_t v) { return static_cast<float>(v >> 8) * (1.0f / 16777216.0f); }
