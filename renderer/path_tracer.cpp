@@ -125,15 +125,19 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
   if (in.emitters) {
     const EmitterSample e = in.emitters->sample(sp.origin_shadow, in.time, u[6], u[4], u[5]);
     if (e.pdf > 0.0f) {
-      const float w = power_heuristic(e.pdf, bsdf.pdf(e.wi));
-      shadow_ray(e.wi, e.tfar, throughput * bsdf.eval(e.wi) * e.radiance * (w / e.pdf));
+      float pdf_bsdf = 0.0f;
+      const glm::vec3 f = bsdf.eval(e.wi, &pdf_bsdf);
+      const float w = power_heuristic(e.pdf, pdf_bsdf);
+      shadow_ray(e.wi, e.tfar, throughput * f * e.radiance * (w / e.pdf));
     }
   }
   const glm::vec3 wi = cosine_direction(sp.ns, u[2], u[3]);
   const float pdf_light = std::max(glm::dot(sp.ns, wi), 0.0f) / kPi;
   if (pdf_light > 0.0f) {
-    const float w = power_heuristic(pdf_light, bsdf.pdf(wi));
-    shadow_ray(wi, kInf, throughput * bsdf.eval(wi) * sky_radiance(in.desc.sky, in.desc.sun, wi) * (w / pdf_light));
+    float pdf_bsdf = 0.0f;
+    const glm::vec3 f = bsdf.eval(wi, &pdf_bsdf);
+    const float w = power_heuristic(pdf_light, pdf_bsdf);
+    shadow_ray(wi, kInf, throughput * f * sky_radiance(in.desc.sky, in.desc.sun, wi) * (w / pdf_light));
   }
 }
 

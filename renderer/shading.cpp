@@ -352,10 +352,12 @@ class TriangleHit {
     if (inst && !mesh.normals.empty()) normal_matrix_ = glm::transpose(glm::inverse(glm::mat3(xform_)));
   }
 
-  // Geometric normal (from the world-space triangle, facing the ray), front side, shading normal.
+  // Geometric normal (from the world-space triangle, facing the ray), front side, shading
+  // normal. Runs before footprint().
   void normals(SurfacePoint& sp) {
     glm::vec3 ng = glm::cross(e1_, e2_);
     const float ngl = glm::length(ng);
+    world_area_ = ngl;  // twice the triangle's area, which footprint() needs
     sp.ng = ngl > 0.0f ? ng / ngl : -dir_;
     // The front is the counter-clockwise side in the mesh's own space (a mirroring instance
     // turns the world-space winding over).
@@ -418,7 +420,6 @@ class TriangleHit {
   glm::vec3 footprint(const SurfacePoint& sp, float width) {
     constexpr int kMaxTaps = 8;
     width_ = width;
-    world_area_ = glm::length(glm::cross(e1_, e2_));
     const float cos_view = std::max(std::abs(glm::dot(sp.ng, dir_)), 0.05f);
     const float ratio = 1.0f / cos_view;
     const glm::vec3 along = dir_ - sp.ng * glm::dot(dir_, sp.ng);  // the major axis, in the surface plane
@@ -850,33 +851,28 @@ glm::vec3 Bsdf::fresnel(float c) const {
   return f0_ + (f90_ - f0_) * (k * k * k * k * k);
 }
 
-glm::vec3 Bsdf::eval_opaque(const glm::vec3& wi) const {
+glm::vec3 Bsdf::eval_opaque(const glm::vec3& wi, float* pdf) const {
   const float ci = glm::dot(n_, wi), co = glm::dot(n_, wo_);
+  if (pdf) *pdf = 0.0f;
   if (!(ci > 0.0f) || !(co > 0.0f)) return glm::vec3(0.0f);
   const glm::vec3 h = glm::normalize(wi + wo_);
   const glm::vec3 F = fresnel(glm::dot(wi, h));
   glm::vec3 f = (1.0f - metallic_) * (glm::vec3(1.0f) - F) * base_ / kPi;
+  if (pdf) *pdf = (1.0f - p_spec_) * ci / kPi;
   if (p_spec_ > 0.0f) {
     const float a2 = alpha_ * alpha_, nh = glm::dot(n_, h);
     const float dd = nh * nh * (a2 - 1.0f) + 1.0f;
     const float D = a2 / (kPi * dd * dd);
     auto g1 = [&](float c) { return 2.0f * c / (c + std::sqrt(a2 + (1.0f - a2) * c * c)); };
     f += D * g1(ci) * g1(co) * F / (4.0f * ci * co);
+    if (pdf) *pdf += p_spec_ * D * nh / (4.0f * std::max(glm::dot(wo_, h), 1e-8f));
   }
   return f * ci;
 }
 
 float Bsdf::pdf_opaque(const glm::vec3& wi) const {
-  const float ci = glm::dot(n_, wi);
-  if (!(ci > 0.0f) || !(glm::dot(n_, wo_) > 0.0f)) return 0.0f;
-  float pdf = (1.0f - p_spec_) * ci / kPi;
-  if (p_spec_ > 0.0f) {
-    const glm::vec3 h = glm::normalize(wi + wo_);
-    const float a2 = alpha_ * alpha_, nh = glm::dot(n_, h);
-    const float dd = nh * nh * (a2 - 1.0f) + 1.0f;
-    const float D = a2 / (kPi * dd * dd);
-    pdf += p_spec_ * D * nh / (4.0f * std::max(glm::dot(wo_, h), 1e-8f));
-  }
+  float pdf = 0.0f;
+  eval_opaque(wi, &pdf);
   return pdf;
 }
 
@@ -940,6 +936,12 @@ glm::vec3 Bsdf::eval(const glm::vec3& wi) const {
   if (a_glass_ < 1.0f) f += under_ * (1.0f - a_glass_) * eval_opaque(wi);
   if (a_glass_ > 0.0f) f += under_ * a_glass_ * eval_glass(wi, &p);
   return f;
+}
+
+glm::vec3 Bsdf::eval(const glm::vec3& wi, float* pdf) const {
+  if (p_coat_ == 0.0f && p_sheen_ == 0.0f && a_glass_ == 0.0f) return eval_opaque(wi, pdf);  // one pass for both
+  *pdf = this->pdf(wi);
+  return eval(wi);
 }
 
 float Bsdf::pdf(const glm::vec3& wi) const {
@@ -1013,9 +1015,9 @@ BsdfSample Bsdf::sample(float u_lobe, float u1, float u2) const {
   }
   if (glm::dot(s.wi, s.wi) == 0.0f) return BsdfSample{};
   s.transmitted = glm::dot(s.wi, ng_) < 0.0f && a_glass_ > 0.0f && !thin_;
-  s.pdf = pdf(s.wi);
+  const glm::vec3 f = eval(s.wi, &s.pdf);
   if (!(s.pdf > 0.0f)) return BsdfSample{};
-  s.weight = eval(s.wi) / s.pdf;
+  s.weight = f / s.pdf;
   return s;
 }
 

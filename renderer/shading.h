@@ -267,11 +267,13 @@ class Bsdf {
   // f(wo, wi) |n.wi| for every non-delta lobe (refraction: wi on the far side).
   glm::vec3 eval(const glm::vec3& wi) const;
   float pdf(const glm::vec3& wi) const;
+  // eval(wi) with pdf(wi) in *pdf (the same bits as the two calls; one pass for plain materials).
+  glm::vec3 eval(const glm::vec3& wi, float* pdf) const;
   BsdfSample sample(float u_lobe, float u1, float u2) const;
 
  private:
   glm::vec3 fresnel(float cos_theta) const;
-  glm::vec3 eval_opaque(const glm::vec3& wi) const;
+  glm::vec3 eval_opaque(const glm::vec3& wi, float* pdf = nullptr) const;  // pdf: pdf_opaque(wi)
   float pdf_opaque(const glm::vec3& wi) const;
   glm::vec3 eval_glass(const glm::vec3& wi, float* pdf) const;
   BsdfSample sample_opaque(float u_lobe, float u1, float u2) const;

@@ -43,6 +43,32 @@ TEST(DirectionFrame, FourCosineDirectionsAtOnceAreTheScalarOnesBitForBit) {
   }
 }
 
+TEST(Bsdf, EvalWithPdfIsEvalAndPdfBitForBit) {
+  // Plain materials take one pass for both; layered and glass ones the two calls: either way
+  // the bits of eval(wi) and pdf(wi).
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f), c(-1.0f, 1.0f);
+  auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+  for (int trial = 0; trial < 4000; ++trial) {
+    Material m;
+    m.base_color = glm::vec3(u(rng), u(rng), u(rng));
+    m.metallic = trial % 3 == 0 ? 0.0f : u(rng);
+    m.roughness = u(rng);
+    m.specular = trial % 5 == 0 ? 0.0f : 1.0f;
+    if (trial % 4 == 1) m.clearcoat = u(rng);
+    if (trial % 4 == 2) m.transmission = u(rng), m.thickness = trial % 8 == 2 ? 0.0f : 0.1f;
+    if (trial % 4 == 3) m.sheen_color = glm::vec3(u(rng));
+    const SurfacePoint sp = flat_point(m);
+    const Bsdf bsdf(sp, glm::normalize(glm::vec3(c(rng), u(rng) + 0.01f, c(rng))));
+    const glm::vec3 wi = glm::normalize(glm::vec3(c(rng), c(rng), c(rng)));
+    float pdf = -1.0f;
+    const glm::vec3 f = bsdf.eval(wi, &pdf);
+    const glm::vec3 want = bsdf.eval(wi);
+    ASSERT_EQ(bits(pdf), bits(bsdf.pdf(wi))) << trial;
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(bits(f[k]), bits(want[k])) << trial;
+  }
+}
+
 // Directional albedo by uniform hemisphere sampling of eval(), and by importance sampling.
 TEST(Bsdf, SamplingWeightsAgreeWithEvaluationAndConserveEnergy) {
   std::mt19937 rng(4);
