@@ -86,13 +86,14 @@ struct DirectFrame {
 // directions are made four at a time (DirectionFrame::cosine4, the same bits as one by one).
 void queue_sky_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, std::uint32_t sky_seed, std::uint32_t si, Scratch& s) {
   const DirectionFrame about_ns(sp.ns);
+  const PairSampler sky(sky_seed);
   const bool lifted = sp.origin_shadow != sp.origin;
   for (int j0 = 0; j0 < ctx.sky_n; j0 += 4) {
     float u1[4] = {}, u2[4] = {};
     const int n = std::min(4, ctx.sky_n - j0);
     for (int i = 0; i < n; ++i) {
       const auto index = si * static_cast<std::uint32_t>(ctx.sky_n) + static_cast<std::uint32_t>(j0 + i);
-      const SamplePair v = sample_pair(sky_seed, index);
+      const SamplePair v = sky(index);
       u1[i] = v.u0;
       u2[i] = v.u1;
     }

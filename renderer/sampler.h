@@ -106,17 +106,25 @@ struct SamplePair {
   float u0 = 0.0f, u1 = 0.0f;  // dimensions 2 pair and 2 pair + 1, each in [0, 1)
 };
 
-// Both values of sample `sample` of the pair with seed `seed`: the same bits as two
-// sample_value calls at well under half their cost. One seed and one index scramble serve
-// both, and the bit reversals that cancel are left out: dimension 0 scrambles the index itself
-// (pair_bits reverses it and the scramble reverses it back), dimension 1 takes Sobol's values
-// reversed from their own tables; 4 reversals remain of the 7 that pair_bits would make.
-constexpr SamplePair sample_pair(std::uint32_t seed, std::uint32_t sample) {
-  const std::uint32_t index = reverse_bits(laine_karras(reverse_bits(sample), seed));
-  const std::uint32_t x0 = laine_karras(index, hash32(seed ^ 0x68bc21ebu));
-  const std::uint32_t x1 = laine_karras(sobol1_reversed(index), hash32(seed ^ (0x68bc21ebu + 1u)));
-  return {to_unit(reverse_bits(x0)), to_unit(reverse_bits(x1))};
-}
+// Both values of samples of the pair with seed `seed`: the same bits as two sample_value calls
+// at well under half their cost. One seed and one index scramble serve both, and the bit
+// reversals that cancel are left out: dimension 0 scrambles the index itself (pair_bits
+// reverses it and the scramble reverses it back), dimension 1 takes Sobol's values reversed
+// from their own tables; 4 reversals remain of the 7 that pair_bits would make. The two
+// dimensions' scrambling seeds are hashed once, so a caller drawing many samples of one pair
+// (a pixel's sky rays) keeps a PairSampler.
+struct PairSampler {
+  std::uint32_t seed = 0, seed0 = 0, seed1 = 0;
+  explicit constexpr PairSampler(std::uint32_t s) : seed(s), seed0(hash32(s ^ 0x68bc21ebu)), seed1(hash32(s ^ (0x68bc21ebu + 1u))) {}
+  constexpr SamplePair operator()(std::uint32_t sample) const {
+    const std::uint32_t index = reverse_bits(laine_karras(reverse_bits(sample), seed));
+    const std::uint32_t x0 = laine_karras(index, seed0), x1 = laine_karras(sobol1_reversed(index), seed1);
+    return {to_unit(reverse_bits(x0)), to_unit(reverse_bits(x1))};
+  }
+};
+
+// Sample `sample` of the pair with seed `seed`.
+constexpr SamplePair sample_pair(std::uint32_t seed, std::uint32_t sample) { return PairSampler(seed)(sample); }
 
 // Dimensions (dim, dim + 1) for an even dim.
 constexpr SamplePair sample_pair(std::uint32_t frame, std::uint32_t px, std::uint32_t py, std::uint32_t sample, std::uint32_t dim) {

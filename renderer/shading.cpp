@@ -378,8 +378,8 @@ class TriangleHit {
   // Shadow rays start on the smooth surface the vertex normals describe (Hanika 2021, "Hacking
   // the shadow terminator"): p moves out along each vertex normal by how far it lies below
   // that vertex's tangent plane, weighted by the barycentrics, so a smooth-shaded low-poly
-  // mesh does not shadow itself facet by facet.
-  void shadow_origin(SurfacePoint& sp) const {
+  // mesh does not shadow itself facet by facet. `error` is point_error().
+  void shadow_origin(SurfacePoint& sp, const glm::vec3& error) const {
     sp.origin_shadow = sp.origin;
     if (mesh_.normals.size() != mesh_.positions.size()) return;
     const glm::vec3 vs[3] = {v0_, v0_ + e1_, v0_ + e2_};
@@ -393,7 +393,7 @@ class TriangleHit {
       n *= normal_side_ / nl;
       lift += bs[k] * std::max(0.0f, -glm::dot(sp.p - vs[k], n)) * n;
     }
-    if (std::isfinite(lift.x + lift.y + lift.z)) sp.origin_shadow = offset_origin(sp.p + lift, sp.ng, point_error() + gamma_bound(8) * glm::abs(lift));
+    if (std::isfinite(lift.x + lift.y + lift.z)) sp.origin_shadow = offset_origin(sp.p + lift, sp.ng, error + gamma_bound(8) * glm::abs(lift));
   }
 
   // The hit point from the barycentrics of the world-space vertices (more exact than
@@ -567,8 +567,9 @@ SurfacePoint surface_at(const SceneDesc& desc, const RayHit& r, float pixel_angl
   const Material& mat = material_of(desc, mesh);
   take_factors(sp, mat);  // then textures multiply them
   sp.p = hit.point();
-  set_origins(sp, hit.point_error());
-  hit.shadow_origin(sp);
+  const glm::vec3 error = hit.point_error();
+  set_origins(sp, error);
+  hit.shadow_origin(sp, error);
   const float width = pixel_size + (distance_before + r.ray.tfar) * pixel_angle;
   const glm::vec3 major = hit.footprint(sp, width);
   sp.albedo = pattern_albedo(mat, sp, width, major);

@@ -52,7 +52,9 @@ TEST(Sampler, PairsAndKeptSeedsGiveTheSameBitsAsSingleValues) {
       for (std::uint32_t dim = 0; dim < 40; dim += 2) {
         const std::uint32_t seed = pair_seed(frame, px, 2 * px + 1, dim / 2);
         for (std::uint32_t s = 0; s < 70; s += 5) {
-          const SamplePair p = sample_pair(frame, px, 2 * px + 1, s, dim), q = sample_pair(seed, s);
+          const SamplePair p = sample_pair(frame, px, 2 * px + 1, s, dim), q = sample_pair(seed, s), kept = PairSampler(seed)(s);
+          ASSERT_EQ(kept.u0, q.u0);
+          ASSERT_EQ(kept.u1, q.u1);
           ASSERT_EQ(p.u0, sample_value(frame, px, 2 * px + 1, s, dim));
           ASSERT_EQ(p.u1, sample_value(frame, px, 2 * px + 1, s, dim + 1));
           ASSERT_EQ(q.u0, p.u0);
