@@ -436,8 +436,13 @@ class TriangleHit {
   }
 
   // A texture reference filtered over the footprint; its uv edge vectors in *duv1 / *duv2.
+  // (The test for "no texture" inline: most maps of most materials are absent.)
   std::optional<glm::vec4> lookup(const TextureRef& ref, glm::vec2* duv1 = nullptr, glm::vec2* duv2 = nullptr) const {
-    if (ref.texture < 0 || static_cast<std::size_t>(ref.texture) >= desc_.textures.size()) return std::nullopt;
+    if (ref.texture < 0) return std::nullopt;
+    return lookup_texture(ref, duv1, duv2);
+  }
+  std::optional<glm::vec4> lookup_texture(const TextureRef& ref, glm::vec2* duv1, glm::vec2* duv2) const {
+    if (static_cast<std::size_t>(ref.texture) >= desc_.textures.size()) return std::nullopt;
     const std::vector<glm::vec2>& uvs = ref.uv == 1 ? mesh_.uv1 : mesh_.uv0;
     if (uvs.empty()) return std::nullopt;
     const Texture& tex = desc_.textures[static_cast<std::size_t>(ref.texture)];
@@ -533,8 +538,9 @@ class TriangleHit {
  private:
   glm::vec3 world_point(const glm::vec3& q) const { return inst_ ? glm::vec3(xform_ * glm::vec4(q, 1.0f)) : q; }
   // A vertex's object-space position and normal at the ray's time (motion blur steps).
-  glm::vec3 local(std::uint32_t i) const { return mesh_position(mesh_, i, time_); }
-  glm::vec3 normal(std::uint32_t i) const { return mesh_normal(mesh_, i, time_); }
+  // (Without motion steps, the frame-time arrays directly: no call per vertex.)
+  glm::vec3 local(std::uint32_t i) const { return mesh_.step_positions.size() < 2 ? mesh_.positions[i] : mesh_position(mesh_, i, time_); }
+  glm::vec3 normal(std::uint32_t i) const { return mesh_.step_normals.size() < 2 ? mesh_.normals[i] : mesh_normal(mesh_, i, time_); }
 
   const SceneDesc& desc_;
   const Mesh& mesh_;
