@@ -83,20 +83,18 @@ struct DirectFrame {
 
 // The sky rays of one shaded hit (sky_n, cosine-weighted about ns), from its pixel's sky seed.
 // All sky rays of a pixel walk one 2D sequence, so they are stratified together; their
-// directions are made four at a time (DirectionFrame::cosine4, the same bits as one by one).
+// values and directions are made four at a time (PairSampler::four, DirectionFrame::cosine4:
+// the same bits as one by one).
 void queue_sky_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, std::uint32_t sky_seed, std::uint32_t si, Scratch& s) {
   const DirectionFrame about_ns(sp.ns);
   const PairSampler sky(sky_seed);
   const bool lifted = sp.origin_shadow != sp.origin;
   for (int j0 = 0; j0 < ctx.sky_n; j0 += 4) {
-    float u1[4] = {}, u2[4] = {};
     const int n = std::min(4, ctx.sky_n - j0);
-    for (int i = 0; i < n; ++i) {
-      const auto index = si * static_cast<std::uint32_t>(ctx.sky_n) + static_cast<std::uint32_t>(j0 + i);
-      const SamplePair v = sky(index);
-      u1[i] = v.u0;
-      u2[i] = v.u1;
-    }
+    std::uint32_t index[4];
+    for (int i = 0; i < 4; ++i) index[i] = si * static_cast<std::uint32_t>(ctx.sky_n) + static_cast<std::uint32_t>(j0 + i);
+    float u1[4], u2[4];
+    sky.four(index, u1, u2);  // lanes past sky_n are drawn and left unused
     glm::vec3 dirs[4];
     about_ns.cosine4(u1, u2, dirs);
     for (int i = 0; i < n; ++i) {

@@ -10,6 +10,11 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace renderer {
 
@@ -121,7 +126,54 @@ struct PairSampler {
     const std::uint32_t x0 = laine_karras(index, seed0), x1 = laine_karras(sobol1_reversed(index), seed1);
     return {to_unit(reverse_bits(x0)), to_unit(reverse_bits(x1))};
   }
+  // Samples sample[0..3] at once into u0[i], u1[i]: the same bits, in SSE2's four lanes
+  // (integer arithmetic wraps alike in every lane; Sobol's tables are read lane by lane).
+  void four(const std::uint32_t* sample, float* u0, float* u1) const;
 };
+
+#if defined(__SSE2__)
+namespace sse2 {
+inline __m128i mul32(__m128i a, std::uint32_t k) {  // a x k per lane, low 32 bits (SSE2 has no pmulld)
+  const __m128i kk = _mm_set1_epi32(static_cast<int>(k));
+  const __m128i even = _mm_mul_epu32(a, kk), odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), kk);
+  return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)), _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+}
+inline __m128i swap_bits(__m128i x, int shift, std::uint32_t mask) {  // ((x >> s) & m) | ((x & m) << s)
+  const __m128i m = _mm_set1_epi32(static_cast<int>(mask));
+  return _mm_or_si128(_mm_and_si128(_mm_srli_epi32(x, shift), m), _mm_slli_epi32(_mm_and_si128(x, m), shift));
+}
+inline __m128i reverse_bits(__m128i x) {
+  x = swap_bits(swap_bits(swap_bits(swap_bits(x, 1, 0x55555555u), 2, 0x33333333u), 4, 0x0f0f0f0fu), 8, 0x00ff00ffu);
+  return _mm_or_si128(_mm_srli_epi32(x, 16), _mm_slli_epi32(x, 16));
+}
+inline __m128i laine_karras(__m128i x, std::uint32_t seed) {
+  x = _mm_add_epi32(x, _mm_set1_epi32(static_cast<int>(seed)));
+  for (std::uint32_t k : {0x6c50b47cu, 0xb82f1e52u, 0xc7afe638u, 0x8d22f6e6u}) x = _mm_xor_si128(x, mul32(x, k));
+  return x;
+}
+inline void to_unit(__m128i v, float* out) {  // v >> 8 is below 2^24: exact as a signed conversion
+  _mm_storeu_ps(out, _mm_mul_ps(_mm_cvtepi32_ps(_mm_srli_epi32(v, 8)), _mm_set1_ps(1.0f / 16777216.0f)));
+}
+}  // namespace sse2
+#endif
+
+inline void PairSampler::four(const std::uint32_t* sample, float* u0, float* u1) const {
+#if defined(__SSE2__)
+  const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sample));
+  const __m128i index = sse2::reverse_bits(sse2::laine_karras(sse2::reverse_bits(s), seed));
+  alignas(16) std::uint32_t ix[4], sobol[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(ix), index);
+  for (int i = 0; i < 4; ++i) sobol[i] = sobol1_reversed(ix[i]);
+  const __m128i x1 = sse2::laine_karras(_mm_load_si128(reinterpret_cast<const __m128i*>(sobol)), seed1);
+  sse2::to_unit(sse2::reverse_bits(sse2::laine_karras(index, seed0)), u0);
+  sse2::to_unit(sse2::reverse_bits(x1), u1);
+#else
+  for (int i = 0; i < 4; ++i) {
+    const SamplePair p = (*this)(sample[i]);
+    u0[i] = p.u0, u1[i] = p.u1;
+  }
+#endif
+}
 
 // Sample `sample` of the pair with seed `seed`.
 constexpr SamplePair sample_pair(std::uint32_t seed, std::uint32_t sample) { return PairSampler(seed)(sample); }

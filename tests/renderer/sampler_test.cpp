@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <set>
 #include <vector>
 
@@ -77,6 +78,22 @@ TEST(Sampler, PairsMatchSingleValuesForAnySampleIndex) {
   for (std::uint32_t i = 0; i < 4096; ++i) {
     const std::uint32_t x = hash32(i);
     ASSERT_EQ(sobol1_reversed(x), reverse_bits(sobol1(x)));
+  }
+}
+
+TEST(Sampler, FourSamplesAtOnceAreTheSingleOnesBitForBit) {
+  auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+  for (std::uint32_t k = 0; k < 20000; ++k) {
+    const PairSampler pairs(hash32(k + 77u));
+    std::uint32_t samples[4];
+    for (std::uint32_t i = 0; i < 4; ++i) samples[i] = k % 3 == 0 ? 4 * k + i : hash32(k * 4 + i);  // consecutive (sky rays) and any
+    float u0[4], u1[4];
+    pairs.four(samples, u0, u1);
+    for (int i = 0; i < 4; ++i) {
+      const SamplePair p = pairs(samples[i]);
+      ASSERT_EQ(bits(u0[i]), bits(p.u0)) << k << " lane " << i;
+      ASSERT_EQ(bits(u1[i]), bits(p.u1)) << k << " lane " << i;
+    }
   }
 }
 
