@@ -236,6 +236,23 @@ SamplePair pair_of(const PathFrame& f, const TileFilm& film, const Path& p, std:
   return sample_pair(f.settings.frame, static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y), si, dim);
 }
 
+// A vertex's sample values: next_event's (sun 0-1, sky 2-3, emitter point 4-5, emitter choice
+// 6) and extend's (lobe, direction 2, roulette), from this bounce's six pairs, whose seeds'
+// (frame, pair) halves are `prefix`, at pixel px. Pairs nothing reads (no sun, no emitters to
+// sample) are not drawn.
+struct VertexSamples {
+  std::array<float, 7> light{};
+  std::array<float, 4> scatter{};
+};
+VertexSamples vertex_samples(const PathFrame& f, const std::array<std::uint32_t, 6>& prefix, glm::ivec2 px, std::uint32_t si) {
+  auto pair = [&](std::size_t k) {
+    return sample_pair(pixel_pair_seed(prefix[k], static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y)), si);
+  };
+  const SamplePair a = f.fc.sun_on ? pair(0) : SamplePair{}, b = pair(1), c = pair(2), d = pair(3);
+  const SamplePair e = f.nee_emitters ? pair(4) : SamplePair{}, choice = f.nee_emitters ? pair(5) : SamplePair{};
+  return {{a.u0, a.u1, b.u0, b.u1, e.u0, e.u1, choice.u0}, {c.u0, c.u1, d.u0, d.u1}};
+}
+
 // One path per pixel of the tile, with its jittered camera ray.
 void start_paths(const PathFrame& f, std::uint32_t si, Scratch& s) {
   const TileFilm& film = s.film;
@@ -283,18 +300,11 @@ void shade_bounce(const PathFrame& f, int bounce, std::uint32_t si, Scratch& s) 
     }
     if (bounce == 0) film.primary_hit(pk, r.ray.tfar * glm::dot(dir, f.fc.forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
     const Bsdf bsdf(sp, -dir);
-    const glm::ivec2 px = film.pixels[pk];
-    auto pair = [&](std::size_t k) {
-      return sample_pair(pixel_pair_seed(prefix[k], static_cast<std::uint32_t>(px.x), static_cast<std::uint32_t>(px.y)), si);
-    };
-    // Pairs nothing reads (no sun, no emitters to sample) are not drawn.
-    const SamplePair a = f.fc.sun_on ? pair(0) : SamplePair{}, b = pair(1), c = pair(2), d = pair(3);
-    const SamplePair e = f.nee_emitters ? pair(4) : SamplePair{}, choice = f.nee_emitters ? pair(5) : SamplePair{};
-    const NextEventInputs in{f.desc, f.fc, f.nee_emitters, r.ray.time, {a.u0, a.u1, b.u0, b.u1, e.u0, e.u1, choice.u0}};
-    next_event(in, sp, bsdf, p.throughput, static_cast<int>(i), s);
+    const VertexSamples u = vertex_samples(f, prefix, film.pixels[pk], si);
+    next_event({f.desc, f.fc, f.nee_emitters, r.ray.time, u.light}, sp, bsdf, p.throughput, static_cast<int>(i), s);
     Path q = p;
     RayHit nr{};
-    if (extend(sp, bsdf, r, {bounce, f.max_bounces}, {c.u0, c.u1, d.u0, d.u1}, q, nr)) {
+    if (extend(sp, bsdf, r, {bounce, f.max_bounces}, u.scatter, q, nr)) {
       next_rays.push_back(nr);
       s.next.push_back(q);
     } else {
