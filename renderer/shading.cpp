@@ -936,28 +936,27 @@ glm::vec3 Bsdf::eval_glass(const glm::vec3& wi, float* pdf) const {
   return (1.0f - F) * D * G * std::abs(oh) * jacobian / co * base_;
 }
 
-glm::vec3 Bsdf::eval(const glm::vec3& wi) const {
-  if (p_coat_ == 0.0f && p_sheen_ == 0.0f && a_glass_ == 0.0f) return eval_opaque(wi);
-  float p = 0.0f;
-  glm::vec3 f = eval_layers(wi, &p);
-  if (a_glass_ < 1.0f) f += under_ * (1.0f - a_glass_) * eval_opaque(wi);
-  if (a_glass_ > 0.0f) f += under_ * a_glass_ * eval_glass(wi, &p);
+glm::vec3 Bsdf::eval(const glm::vec3& wi, float* pdf) const {
+  if (p_coat_ == 0.0f && p_sheen_ == 0.0f && a_glass_ == 0.0f) return eval_opaque(wi, pdf);
+  float p_layers = 0.0f, p_glass = 0.0f, p_base = 0.0f;
+  glm::vec3 f = eval_layers(wi, &p_layers);
+  if (a_glass_ < 1.0f) {
+    f += under_ * (1.0f - a_glass_) * eval_opaque(wi, pdf ? &p_base : nullptr);
+  } else if (pdf) {
+    p_base = pdf_opaque(wi);
+  }
+  if (a_glass_ > 0.0f) f += under_ * a_glass_ * eval_glass(wi, &p_glass);
+  if (pdf) {
+    const float p_opaque = 1.0f - p_coat_ - p_sheen_ - p_glass_;
+    *pdf = p_layers + p_glass_ * p_glass + (p_opaque > 0.0f ? p_opaque * p_base : 0.0f);
+  }
   return f;
 }
 
-glm::vec3 Bsdf::eval(const glm::vec3& wi, float* pdf) const {
-  if (p_coat_ == 0.0f && p_sheen_ == 0.0f && a_glass_ == 0.0f) return eval_opaque(wi, pdf);  // one pass for both
-  *pdf = this->pdf(wi);
-  return eval(wi);
-}
-
 float Bsdf::pdf(const glm::vec3& wi) const {
-  if (p_coat_ == 0.0f && p_sheen_ == 0.0f && a_glass_ == 0.0f) return pdf_opaque(wi);
-  float p_layers = 0.0f, p_glass = 0.0f;
-  eval_layers(wi, &p_layers);
-  if (a_glass_ > 0.0f) eval_glass(wi, &p_glass);
-  const float p_opaque = 1.0f - p_coat_ - p_sheen_ - p_glass_;
-  return p_layers + p_glass_ * p_glass + (p_opaque > 0.0f ? p_opaque * pdf_opaque(wi) : 0.0f);
+  float p = 0.0f;
+  eval(wi, &p);
+  return p;
 }
 
 BsdfSample Bsdf::sample_opaque(float u_lobe, float u1, float u2) const {

@@ -264,11 +264,10 @@ struct BsdfSample {
 class Bsdf {
  public:
   Bsdf(const SurfacePoint& sp, const glm::vec3& wo);
-  // f(wo, wi) |n.wi| for every non-delta lobe (refraction: wi on the far side).
-  glm::vec3 eval(const glm::vec3& wi) const;
+  // f(wo, wi) |n.wi| for every non-delta lobe (refraction: wi on the far side), and with pdf
+  // given the solid-angle pdf of sample() in *pdf, from the same pass over the lobes.
+  glm::vec3 eval(const glm::vec3& wi, float* pdf = nullptr) const;
   float pdf(const glm::vec3& wi) const;
-  // eval(wi) with pdf(wi) in *pdf (the same bits as the two calls; one pass for plain materials).
-  glm::vec3 eval(const glm::vec3& wi, float* pdf) const;
   BsdfSample sample(float u_lobe, float u1, float u2) const;
 
  private:
