@@ -4,6 +4,7 @@
 //   float s, c;
 //   renderer::sincos_turns(u, s, c);   // sin and cos of 2 pi u
 //   renderer::sincos_turns4(u4, s4, c4);  // the same for 4 values at once (SSE2), bit for bit
+//   renderer::floor_exact(x);            // std::floor(x) inline, bit for bit
 //
 // Built from +, -, x, floor and conversions only (the project compiles with -ffp-contract=off,
 // so no fused multiply-adds): no CPU-dispatched library code (glibc picks FMA or AVX2 variants
@@ -21,12 +22,21 @@
 
 namespace renderer {
 
+// std::floor(x), bit for bit (the sign of -0 kept; values of 2^23 and more, infinities and NaN
+// returned as they are), inline: truncation, stepped down where it rounded a negative up. On
+// the SSE2 baseline std::floor is a call into libm (roundss needs SSE4.1).
+inline float floor_exact(float x) {
+  if (!(std::abs(x) < 8388608.0f)) return x;  // already integral, or not finite
+  const float t = static_cast<float>(static_cast<std::int32_t>(x));
+  return std::copysign(t > x ? t - 1.0f : t, x);  // floor's sign is always x's
+}
+
 // sin(2 pi u) and cos(2 pi u) for finite u (any range; exact period 1 in u, so 0.25 gives
 // exactly (1, 0)). Reduced to an octant of the turn by u alone, then degree-9 / degree-10
 // Taylor polynomials on [0, pi / 4]: absolute error below 3e-7, about 4 float steps at 1
 // (tested against double).
 inline void sincos_turns(float u, float& s, float& c) {
-  u -= std::floor(u);
+  u -= floor_exact(u);
   const float x = u * 8.0f;  // exact: a power of two
   int octant = static_cast<int>(x);
   float g = x - static_cast<float>(octant);  // position within the octant, [0, 1)

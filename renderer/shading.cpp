@@ -309,6 +309,11 @@ glm::vec3 pattern_albedo(const Material& m, const SurfacePoint& sp, float width,
     u = glm::normalize(glm::cross(sp.ng, major)) * width;
   }
   glm::vec3 sum(0.0f);
+  if (pattern_uniform(m, sp.p, u, v, sp.ns)) {  // all nine the colour at p: the same sum, without the nine evaluations
+    const glm::vec3 c = surface_albedo(m, sp.p, sp.ns);
+    for (int k = 0; k < 9; ++k) sum += c;
+    return sum / 9.0f;
+  }
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j) sum += surface_albedo(m, sp.p + (static_cast<float>(i) / 3.0f) * u + (static_cast<float>(j) / 3.0f) * v, sp.ns);
   return sum / 9.0f;

@@ -1,6 +1,7 @@
 #include "renderer/texture.h"
 
 #include "renderer/error.h"
+#include "renderer/portable_math.h"
 #include "portable/math.h"
 
 #include <OpenImageIO/imageio.h>
@@ -239,7 +240,7 @@ glm::vec4 Texture::fetch(const Level& l, int x, int y) const {
 
 glm::vec4 Texture::bilinear(const Level& l, const glm::vec2& uv) const {
   const float x = uv.x * static_cast<float>(l.width) - 0.5f, y = uv.y * static_cast<float>(l.height) - 0.5f;
-  const float fx = std::floor(x), fy = std::floor(y);
+  const float fx = floor_exact(x), fy = floor_exact(y);
   const float ax = x - fx, ay = y - fy;
   const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
   const int xa = wrap(x0, l.width, wrap_s_), xb = wrap(x0 + 1, l.width, wrap_s_);
@@ -253,8 +254,8 @@ glm::vec4 Texture::sample(const glm::vec2& uv_in, float lod) const {
   glm::vec2 uv = uv_in;
   if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = glm::vec2(0.0f);
   // Keep coordinates small so float texel arithmetic stays exact enough (repeat is periodic).
-  if (wrap_s_ == Wrap::kRepeat) uv.x -= std::floor(uv.x);
-  if (wrap_t_ == Wrap::kRepeat) uv.y -= std::floor(uv.y);
+  if (wrap_s_ == Wrap::kRepeat) uv.x -= floor_exact(uv.x);
+  if (wrap_t_ == Wrap::kRepeat) uv.y -= floor_exact(uv.y);
   const float max_lod = static_cast<float>(levels.size() - 1);
   lod = std::isfinite(lod) ? std::clamp(lod, 0.0f, max_lod) : 0.0f;
   const auto l0 = static_cast<std::size_t>(lod);

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <random>
+
 namespace renderer {
 namespace {
 
@@ -41,6 +44,57 @@ TEST(Pattern, WindowsAreOnWallsAboveTheFirstStoreyAndVaryPerCell) {
   bool varies = false;
   for (int cell = 1; cell < 8 && !varies; ++cell) varies = surface_albedo(m, {0.0f, 3.5f * 1.5f, 1.5f + 3.0f * cell}, kFacingX) != a;
   EXPECT_TRUE(varies) << "the glass colour varies from window to window";
+}
+
+// pattern_uniform may skip the shading's 3 x 3 filter only where all nine points have the
+// centre's colour, bit for bit: footprints of every size (from far inside a cell to across many),
+// at random places, many of them put just beside a window or line edge (a few float steps off),
+// on both patterns; and it must skip most small footprints (else it is no use).
+TEST(Pattern, UniformFootprintsHaveTheCentreColourAtAllNinePoints) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  Material windows{.base_color = {0.5f, 0.5f, 0.5f}};
+  windows.pattern = Pattern::kWindows;
+  windows.secondary_color = {0.3f, 0.5f, 0.7f};
+  windows.scale = 3.0f;
+  windows.scale_y = 3.5f;
+  windows.line_width = 0.6f;
+  Material grid{.base_color = {1, 1, 1}};
+  grid.pattern = Pattern::kGrid;
+  grid.secondary_color = {0, 0, 0};
+  grid.scale = 2.0f;
+  grid.line_width = 0.2f;
+  grid.offset = 0.5f;
+  auto bits = [](const glm::vec3& c) { return glm::uvec3(std::bit_cast<std::uint32_t>(c.x), std::bit_cast<std::uint32_t>(c.y), std::bit_cast<std::uint32_t>(c.z)); };
+  int uniform_small = 0, small = 0;
+  for (int i = 0; i < 400000; ++i) {
+    const Material& m = i % 2 == 0 ? windows : grid;
+    const float size = std::pow(10.0f, -6.0f + 7.0f * unit(rng));  // 1 um to 10 m
+    glm::vec3 p(200.0f * unit(rng) - 100.0f, 40.0f * unit(rng), 200.0f * unit(rng) - 100.0f);
+    if (i % 4 < 2) {  // beside an edge: a window's side, sill or lintel, or a grid line's edge
+      const float edge = std::floor(p.x / 3.0f) * 3.0f + (i % 8 < 4 ? 0.6f : 2.4f);
+      p.x = std::nextafter(edge, edge + (unit(rng) < 0.5f ? 1.0f : -1.0f)) + size * (unit(rng) - 0.5f) * 0.7f;
+      if (i % 8 == 1) p.y = std::floor(p.y / 3.5f) * 3.5f + 3.5f * 0.3f + size * (unit(rng) - 0.5f);
+      if (i % 8 == 3) p.z = std::floor(p.z / 2.0f) * 2.0f + 0.5f + 0.1f + size * (unit(rng) - 0.5f);
+    }
+    const glm::vec3 n = glm::normalize(glm::vec3(unit(rng) - 0.5f, 0.6f * (unit(rng) - 0.5f), (unit(rng) - 0.5f) * 0.01f));
+    const glm::vec3 u = size * glm::vec3(unit(rng) - 0.5f, unit(rng) - 0.5f, unit(rng) - 0.5f);
+    const glm::vec3 v = size * glm::vec3(unit(rng) - 0.5f, unit(rng) - 0.5f, unit(rng) - 0.5f);
+    const bool uniform = pattern_uniform(m, p, u, v, i % 3 == 0 ? kUp : n);
+    if (size < 1e-2f) ++small, uniform_small += uniform ? 1 : 0;
+    if (!uniform) continue;
+    const glm::vec3 centre = surface_albedo(m, p, i % 3 == 0 ? kUp : n);
+    for (int a = -1; a <= 1; ++a)
+      for (int b = -1; b <= 1; ++b) {
+        const glm::vec3 q = p + (static_cast<float>(a) / 3.0f) * u + (static_cast<float>(b) / 3.0f) * v;
+        ASSERT_EQ(bits(surface_albedo(m, q, i % 3 == 0 ? kUp : n)), bits(centre)) << "case " << i << " point " << a << "," << b;
+      }
+  }
+  EXPECT_GT(uniform_small, small / 2) << "small footprints should mostly be uniform";
+  // Not finite: never uniform.
+  const float nan = std::nanf("");
+  EXPECT_FALSE(pattern_uniform(windows, {nan, 5.0f, 1.0f}, {0.01f, 0, 0}, {0, 0.01f, 0}, kFacingX));
+  EXPECT_FALSE(pattern_uniform(grid, {1.5f, 0.0f, 1.5f}, {nan, 0, 0}, {0, 0, 0.01f}, kUp));
 }
 
 }  // namespace

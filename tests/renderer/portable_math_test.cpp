@@ -31,6 +31,18 @@ TEST(PortableMath, NextFloatUpAndDownAreNextafterBitForBit) {
   }
 }
 
+TEST(PortableMath, FloorExactIsStdFloorBitForBit) {
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> xs = {0.0f, -0.0f, 0.5f, -0.5f, 1.0f, -1.0f, std::nextafter(1.0f, 0.0f), std::nextafter(-1.0f, 0.0f),
+                           std::numeric_limits<float>::denorm_min(), -std::numeric_limits<float>::denorm_min(), 8388607.5f,
+                           -8388607.5f, 8388608.0f, -8388608.0f, 8388609.0f, 2147483648.0f, -2147483648.0f, 3e9f, -3e9f,
+                           std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), inf, -inf, std::nanf("")};
+  for (int i = 0; i < 200000; ++i) xs.push_back(static_cast<float>(i - 100000) / 64.0f + 1.0f / 3.0f);
+  for (std::uint32_t i = 0; i < 100000; ++i) xs.push_back(std::bit_cast<float>(i * 2654435761u));  // every exponent, both signs
+  auto same = [](float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) || (std::isnan(a) && std::isnan(b)); };
+  for (float x : xs) ASSERT_TRUE(same(floor_exact(x), std::floor(x))) << x;
+}
+
 TEST(PortableMath, FourLaneSinCosIsTheScalarOneBitForBit) {
   // Sample values (every octant edge of [0, 1), just below 1), negatives, -0, large values
   // (some beyond 2^23 and 2^31, where floor must keep them) and random bit patterns.
