@@ -5,6 +5,7 @@
 # per input) or runaway memory (2 GB); the input that did it is in build-fuzz/findings/TARGET/
 # (add it to tests/bad_inputs/catalogue.json once fixed).
 #   scripts/fuzz.sh [SECONDS] [TARGET ...]     targets: shot gltf lattice manifest (default: all)
+# Targets run side by side, one per core (each single-threaded for SECONDS).
 # Long runs: scripts/fuzz.sh 3600 gltf (the corpus in build-fuzz/corpus/ grows between runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -42,17 +43,32 @@ seed() {
   esac
 }
 
-failed=()
+# Each target runs single-threaded for SECONDS; as many run side by side as there are cores.
+fuzz_one() {
+  local t=$1
+  ASAN_OPTIONS=detect_leaks=0 "build-fuzz/fuzz/fuzz_$t" "build-fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$t/" \
+    >"build-fuzz/fuzz_$t.log" 2>&1
+}
 for t in "${targets[@]}"; do
   seed "$t"
   mkdir -p "build-fuzz/findings/$t"
+done
+jobs_max=$(nproc)
+for t in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; done
   echo "flythrough fuzz: $t for ${seconds} s" >&2
-  if ! ASAN_OPTIONS=detect_leaks=0 "build-fuzz/fuzz/fuzz_$t" "build-fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
-       -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$t/" \
-       >"build-fuzz/fuzz_$t.log" 2>&1; then
+  rm -f "build-fuzz/fuzz_$t.rc"
+  { if fuzz_one "$t"; then echo 0; else echo 1; fi >"build-fuzz/fuzz_$t.rc"; } &
+done
+wait
+failed=()
+for t in "${targets[@]}"; do
+  if [ "$(cat "build-fuzz/fuzz_$t.rc" 2>/dev/null)" != 0 ]; then
     failed+=("$t")
     tail -40 "build-fuzz/fuzz_$t.log" >&2
   else
+    echo -n "$t: " >&2
     grep -E '^stat::number_of_executed_units|^stat::peak_rss_mb' "build-fuzz/fuzz_$t.log" | tr '\n' ' ' >&2
     echo >&2
   fi
