@@ -77,6 +77,7 @@ struct DirectFrame {
   const FrameConstants& c;
   int sky_n;
   const Emitters* emitters;  // null: no emissive triangles to sample
+  const SkyModel& sky;
   // The (frame, pair) halves of the sun's and the sky's seeds (sampler.h's pair_seed_prefix).
   std::uint32_t sun_prefix, sky_prefix;
 };
@@ -180,7 +181,7 @@ void accumulate(const DirectFrame& ctx, const Scratch& s, TileFilm& film) {
     glm::vec3 sky_sum(0.0f);
     for (int j = 0; j < ctx.sky_n; ++j, ++sky_i) {
       const Ray& r = s.sky[sky_i];
-      if (r.tfar >= 0.0f) sky_sum += s.sky_value[sky_i] * sky_radiance(desc.sky, desc.sun, r.direction);
+      if (r.tfar >= 0.0f) sky_sum += s.sky_value[sky_i] * ctx.sky.radiance(r.direction);
     }
     if (ctx.sky_n > 0) l += sh.occlusion * sky_sum / static_cast<float>(ctx.sky_n);
     for (std::uint32_t j = 0; j < sh.lights; ++j, ++light_i) {
@@ -231,7 +232,7 @@ void shade_layer(const DirectFrame& ctx, int layer, std::uint32_t si, Scratch& s
     const RayHit& r = s.camera[c];
     const glm::vec3 dir = r.ray.direction;
     if (r.hit.geom_id == kNoHit) {
-      film.sum[static_cast<std::size_t>(k)] += w * background_radiance(desc.sky, desc.sun, dir);
+      film.sum[static_cast<std::size_t>(k)] += w * ctx.sky.background(dir);
       continue;
     }
     const SurfacePoint sp = surface_at(desc, r, pixel_angle, 0.0f, pixel_size);
@@ -279,7 +280,8 @@ Image render_direct(const RayScene& scene, const Camera& camera, const RenderSet
   const FrameConstants fc = frame_constants(desc, camera);
   std::optional<Emitters> emitters;
   if (settings.sample_emitters && settings.integrator == Integrator::kDirect) emitters.emplace(desc);
-  const DirectFrame ctx{desc, settings, fc, sky_n, emitters && !emitters->empty() ? &*emitters : nullptr,
+  const SkyModel sky(desc.sky, desc.sun);
+  const DirectFrame ctx{desc, settings, fc, sky_n, emitters && !emitters->empty() ? &*emitters : nullptr, sky,
                         pair_seed_prefix(settings.frame, kDimSun / 2), pair_seed_prefix(settings.frame, kDimSky / 2)};
   const AovSet& aovs = settings.aovs;
   Image image = make_image(width, height, aovs);

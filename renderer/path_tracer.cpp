@@ -69,6 +69,7 @@ struct Scratch {
 // (sun 0-1, sky 2-3, emitter point 4-5, emitter choice 6).
 struct NextEventInputs {
   const SceneDesc& desc;
+  const SkyModel& sky;
   const FrameConstants& fc;
   const Emitters* emitters;  // null (also when there are none): emissive meshes light only through BSDF sampling
   float time;                // the path's ray time (motion blur)
@@ -137,17 +138,17 @@ void next_event(const NextEventInputs& in, const SurfacePoint& sp, const Bsdf& b
     float pdf_bsdf = 0.0f;
     const glm::vec3 f = bsdf.eval(wi, &pdf_bsdf);
     const float w = power_heuristic(pdf_light, pdf_bsdf);
-    shadow_ray(wi, kInf, throughput * f * sky_radiance(in.desc.sky, in.desc.sun, wi) * (w / pdf_light));
+    shadow_ray(wi, kInf, throughput * f * in.sky.radiance(wi) * (w / pdf_light));
   }
 }
 
 // What a ray that left the scene along `dir` brings its path: a camera ray (maybe through thin
 // glass, whose tint its throughput holds) sees the sky and the sun's disc; a BSDF-sampled ray the sky with its MIS weight (the
 // sky was also sampled by next-event estimation).
-glm::vec3 escaped(const SceneDesc& desc, const Path& p, const glm::vec3& dir) {
-  if (p.depth == 0) return p.throughput * background_radiance(desc.sky, desc.sun, dir);  // tinted by thin glass passed
+glm::vec3 escaped(const SkyModel& sky, const Path& p, const glm::vec3& dir) {
+  if (p.depth == 0) return p.throughput * sky.background(dir);  // tinted by thin glass passed
   const float pdf_light = std::max(glm::dot(p.prev_normal, dir), 0.0f) / kPi;
-  return p.throughput * sky_radiance(desc.sky, desc.sun, dir) * power_heuristic(p.prev_pdf, pdf_light);
+  return p.throughput * sky.radiance(dir) * power_heuristic(p.prev_pdf, pdf_light);
 }
 
 struct Depth {
@@ -223,6 +224,7 @@ void settle(const RayScene& scene, Scratch& s, TileFilm& film, FrameStats& count
 // What the path integrator's steps share for one frame.
 struct PathFrame {
   const SceneDesc& desc;
+  const SkyModel& sky;
   const Camera& camera;
   const RenderSettings& settings;
   const FrameConstants& fc;
@@ -289,7 +291,7 @@ void shade_bounce(const PathFrame& f, int bounce, std::uint32_t si, Scratch& s) 
     const auto pk = static_cast<std::size_t>(p.pixel);
     if (p.sigma != glm::vec3(0.0f)) p.throughput *= beer_lambert(p.sigma, r.ray.tfar);  // inside a volume
     if (r.hit.geom_id == kNoHit) {
-      film.sum[pk] += p.radiance + escaped(f.desc, p, dir);
+      film.sum[pk] += p.radiance + escaped(f.sky, p, dir);
       continue;
     }
     const SurfacePoint sp = surface_at(f.desc, r, f.fc.pixel_angle, p.travelled, f.fc.pixel_size);
@@ -301,7 +303,7 @@ void shade_bounce(const PathFrame& f, int bounce, std::uint32_t si, Scratch& s) 
     if (bounce == 0) film.primary_hit(pk, r.ray.tfar * glm::dot(dir, f.fc.forward), sp.object, sp.mesh->material, sp.ns, sp.albedo);
     const Bsdf bsdf(sp, -dir);
     const VertexSamples u = vertex_samples(f, prefix, film.pixels[pk], si);
-    next_event({f.desc, f.fc, f.nee_emitters, r.ray.time, u.light}, sp, bsdf, p.throughput, static_cast<int>(i), s);
+    next_event({f.desc, f.sky, f.fc, f.nee_emitters, r.ray.time, u.light}, sp, bsdf, p.throughput, static_cast<int>(i), s);
     Path q = p;
     RayHit nr{};
     if (extend(sp, bsdf, r, {bounce, f.max_bounces}, u.scatter, q, nr)) {
@@ -325,7 +327,8 @@ Image render_path(const RayScene& scene, const Camera& camera, const RenderSetti
   const FrameConstants fc = frame_constants(desc, camera);
   std::optional<Emitters> emitters;
   if (settings.sample_emitters) emitters.emplace(desc);
-  const PathFrame f{desc, camera, settings, fc, emitters && !emitters->empty() ? &*emitters : nullptr,
+  const SkyModel sky(desc.sky, desc.sun);
+  const PathFrame f{desc, sky, camera, settings, fc, emitters && !emitters->empty() ? &*emitters : nullptr,
                     std::clamp(settings.max_bounces, 0, 1024)};
   Image image = make_image(width, height, settings.aovs);
   tbb::enumerable_thread_specific<Scratch> scratch;

@@ -11,7 +11,15 @@
 
 namespace renderer {
 
-glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
+SkyModel::SkyModel(const Sky& sky, const Sun& sun) : sky_(sky), sun_dir_(glm::normalize(sun.direction)) {
+  const float m = std::max({sun.irradiance.x, sun.irradiance.y, sun.irradiance.z, 1e-6f});
+  glow_tint_ = sun.irradiance / m;
+  cos_radius_ = portable::cos(std::max(sun.angular_radius_rad, 1e-4f));
+  disc_ = sun.irradiance / (2.0f * std::numbers::pi_v<float> * (1.0f - cos_radius_));
+}
+
+glm::vec3 SkyModel::radiance(const glm::vec3& dir) const {
+  const Sky& sky = sky_;
   if (sky.type == Sky::Type::kConstant) return sky.constant;
   if (sky.type == Sky::Type::kEnvironment && sky.environment) {
     const float u = 0.5f + portable::atan2(dir.x, -dir.z) / (2.0f * std::numbers::pi_v<float>);
@@ -25,27 +33,22 @@ glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
   } else {
     base = glm::mix(sky.horizon, sky.ground, std::min(-e * 8.0f, 1.0f));
   }
-  const glm::vec3 s = glm::normalize(sun.direction);
-  const float c = std::max(glm::dot(s, dir), 0.0f);
+  const float c = std::max(glm::dot(sun_dir_, dir), 0.0f);
   // The glow scales with the horizon's brightness and takes the sun's tint: a black sky has none.
   // c^48 and c^6 by multiplication (no libm pow: the same bits on every CPU, and cheaper).
   const float c2 = c * c, c6 = c2 * c2 * c2, c12 = c6 * c6, c24 = c12 * c12, c48 = c24 * c24;
   const float glow = 0.6f * c48 + 0.15f * c6;
-  const float m = std::max({sun.irradiance.x, sun.irradiance.y, sun.irradiance.z, 1e-6f});
-  return base + glow * sky.horizon * (sun.irradiance / m) * (e > -0.05f ? 1.0f : 0.0f);
+  return base + glow * sky.horizon * glow_tint_ * (e > -0.05f ? 1.0f : 0.0f);
 }
 
-glm::vec3 background_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) {
-  glm::vec3 l = sky_radiance(sky, sun, dir);
-  const float r = std::max(sun.angular_radius_rad, 1e-4f);
-  // Every escaped ray asks for the same radius: its cosine is kept per thread.
-  thread_local float last_r = -1.0f, cos_r = 1.0f;
-  if (r != last_r) last_r = r, cos_r = portable::cos(r);
-  if (glm::dot(glm::normalize(sun.direction), dir) >= cos_r) {
-    const float solid_angle = 2.0f * std::numbers::pi_v<float> * (1.0f - cos_r);
-    l += sun.irradiance / solid_angle;
-  }
+glm::vec3 SkyModel::background(const glm::vec3& dir) const {
+  glm::vec3 l = radiance(dir);
+  if (glm::dot(sun_dir_, dir) >= cos_radius_) l += disc_;
   return l;
 }
+
+glm::vec3 sky_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) { return SkyModel(sky, sun).radiance(dir); }
+
+glm::vec3 background_radiance(const Sky& sky, const Sun& sun, const glm::vec3& dir) { return SkyModel(sky, sun).background(dir); }
 
 }  // namespace renderer
