@@ -54,7 +54,8 @@ void Emitters::vertices(const Tri& t, const float* time, glm::vec3 v[3]) const {
   const Mesh& m = desc_.meshes[t.mesh];
   const glm::uvec3 tri = m.triangles[t.prim];
   const std::uint32_t idx[3] = {tri.x, tri.y, tri.z};
-  for (int k = 0; k < 3; ++k) v[k] = time ? mesh_position(m, idx[k], *time) : m.positions[idx[k]];
+  const bool stepped = time && m.step_positions.size() >= 2;  // motion steps (else the frame-time positions, no call)
+  for (int k = 0; k < 3; ++k) v[k] = stepped ? mesh_position(m, idx[k], *time) : m.positions[idx[k]];
   if (t.instance == kNoHit) return;
   const Instance& inst = desc_.instances[t.instance];
   const glm::mat4 to_world = time ? instance_transform(inst, *time) : inst.transform;

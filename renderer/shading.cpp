@@ -458,7 +458,7 @@ class TriangleHit {
     if (duv2) *duv2 = d2;
     const float texel_area = std::abs(d1.x * d2.y - d1.y * d2.x) * size.x * size.y;
     const float density = world_area_ > 0.0f ? std::sqrt(texel_area / world_area_) : 0.0f;
-    const float level = portable::log2(std::max(width_ * std::max(tap_widen_, 1.0f) * density, 1e-8f));
+    const float level = mip_level(std::max(width_ * std::max(tap_widen_, 1.0f) * density, 1e-8f));
     if (taps_ == 1) return tex.sample(uv, level);
     const glm::vec2 major = major_st_.x * d1 + major_st_.y * d2;  // the major axis in uv
     glm::vec4 sum(0.0f);
@@ -541,6 +541,11 @@ class TriangleHit {
   }
 
  private:
+  // log2(x), kept for the next map: a hit's maps mostly share their size and uv set, so their level.
+  float mip_level(float x) const {
+    if (x != last_x_) last_x_ = x, last_level_ = portable::log2(x);  // (NaN never matches)
+    return last_level_;
+  }
   glm::vec3 world_point(const glm::vec3& q) const { return inst_ ? glm::vec3(xform_ * glm::vec4(q, 1.0f)) : q; }
   // A vertex's object-space position and normal at the ray's time (motion blur steps).
   // (Without motion steps, the frame-time arrays directly: no call per vertex.)
@@ -560,6 +565,7 @@ class TriangleHit {
   float width_ = 0.0f, world_area_ = 0.0f, tap_widen_ = 1.0f;
   int taps_ = 1;
   glm::vec2 major_st_{0.0f};
+  mutable float last_x_ = std::numeric_limits<float>::quiet_NaN(), last_level_ = 0.0f;  // mip_level's
 };
 
 }  // namespace
