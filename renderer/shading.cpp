@@ -309,9 +309,8 @@ glm::vec3 pattern_albedo(const Material& m, const SurfacePoint& sp, float width,
     u = glm::normalize(glm::cross(sp.ng, major)) * width;
   }
   glm::vec3 sum(0.0f);
-  if (pattern_uniform(m, sp.p, u, v, sp.ns)) {  // all nine the colour at p: the same sum, without the nine evaluations
-    const glm::vec3 c = surface_albedo(m, sp.p, sp.ns);
-    for (int k = 0; k < 9; ++k) sum += c;
+  if (const std::optional<glm::vec3> c = pattern_uniform(m, sp.p, u, v, sp.ns)) {  // all nine one colour: the same sum, without the nine evaluations
+    for (int k = 0; k < 9; ++k) sum += *c;
     return sum / 9.0f;
   }
   for (int i = -1; i <= 1; ++i)
@@ -819,6 +818,9 @@ Bsdf::Bsdf(const SurfacePoint& sp, const glm::vec3& wo) : n_(sp.ns), wo_(wo), ba
   metallic_ = a_glass_ > 0.0f ? (a_opaque > 0.0f ? std::clamp(sp.metallic, 0.0f, 1.0f) / a_opaque : 0.0f) : std::clamp(sp.metallic, 0.0f, 1.0f);
   const float r = std::clamp(sp.roughness, 0.03f, 1.0f);
   alpha_ = r * r;
+  cos_o_ = glm::dot(n_, wo_);
+  const float a2 = alpha_ * alpha_;
+  if (cos_o_ > 0.0f) g1_o_ = 2.0f * cos_o_ / (cos_o_ + std::sqrt(a2 + (1.0f - a2) * cos_o_ * cos_o_));
   const float s = std::clamp(sp.specular, 0.0f, 1.0f);
   // glTF's dielectric F0: f0(ior) x specular colour (capped at 1) x specular; exactly 0.04 at
   // the default ior 1.5.
@@ -870,7 +872,7 @@ glm::vec3 Bsdf::fresnel(float c) const {
 }
 
 glm::vec3 Bsdf::eval_opaque(const glm::vec3& wi, float* pdf) const {
-  const float ci = glm::dot(n_, wi), co = glm::dot(n_, wo_);
+  const float ci = glm::dot(n_, wi), co = cos_o_;
   if (pdf) *pdf = 0.0f;
   if (!(ci > 0.0f) || !(co > 0.0f)) return glm::vec3(0.0f);
   const glm::vec3 h = glm::normalize(wi + wo_);
@@ -882,7 +884,7 @@ glm::vec3 Bsdf::eval_opaque(const glm::vec3& wi, float* pdf) const {
     const float dd = nh * nh * (a2 - 1.0f) + 1.0f;
     const float D = a2 / (kPi * dd * dd);
     auto g1 = [&](float c) { return 2.0f * c / (c + std::sqrt(a2 + (1.0f - a2) * c * c)); };
-    f += D * g1(ci) * g1(co) * F / (4.0f * ci * co);
+    f += D * g1(ci) * g1_o_ * F / (4.0f * ci * co);
     if (pdf) *pdf += p_spec_ * D * nh / (4.0f * std::max(glm::dot(wo_, h), 1e-8f));
   }
   return f * ci;

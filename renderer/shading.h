@@ -280,6 +280,7 @@ class Bsdf {
   glm::vec3 eval_layers(const glm::vec3& wi, float* pdf) const;  // coat + sheen (pdf: their share)
   glm::vec3 n_, wo_, base_, f0_, f90_;
   float metallic_ = 0.0f, alpha_ = 1.0f, p_spec_ = 0.0f;
+  float cos_o_ = 0.0f, g1_o_ = 0.0f;  // n . wo and the GGX masking of wo (eval_opaque's, kept)
   // Layers and glass (zero for plain materials: then only the opaque part above is used).
   glm::vec3 nc_{0.0f}, ng_{0.0f}, sheen_{0.0f};
   float coat_ = 0.0f, coat_alpha_ = 0.0f, sheen_alpha_ = 0.0f, under_ = 1.0f;  // under_: what coat and sheen leave

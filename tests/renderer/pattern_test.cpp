@@ -47,7 +47,7 @@ TEST(Pattern, WindowsAreOnWallsAboveTheFirstStoreyAndVaryPerCell) {
 }
 
 // pattern_uniform may skip the shading's 3 x 3 filter only where all nine points have the
-// centre's colour, bit for bit: footprints of every size (from far inside a cell to across many),
+// colour it returns (the centre's), bit for bit: footprints of every size (from far inside a cell to across many),
 // at random places, many of them put just beside a window or line edge (a few float steps off),
 // on both patterns; and it must skip most small footprints (else it is no use).
 TEST(Pattern, UniformFootprintsHaveTheCentreColourAtAllNinePoints) {
@@ -80,10 +80,11 @@ TEST(Pattern, UniformFootprintsHaveTheCentreColourAtAllNinePoints) {
     const glm::vec3 n = glm::normalize(glm::vec3(unit(rng) - 0.5f, 0.6f * (unit(rng) - 0.5f), (unit(rng) - 0.5f) * 0.01f));
     const glm::vec3 u = size * glm::vec3(unit(rng) - 0.5f, unit(rng) - 0.5f, unit(rng) - 0.5f);
     const glm::vec3 v = size * glm::vec3(unit(rng) - 0.5f, unit(rng) - 0.5f, unit(rng) - 0.5f);
-    const bool uniform = pattern_uniform(m, p, u, v, i % 3 == 0 ? kUp : n);
+    const std::optional<glm::vec3> uniform = pattern_uniform(m, p, u, v, i % 3 == 0 ? kUp : n);
     if (size < 1e-2f) ++small, uniform_small += uniform ? 1 : 0;
     if (!uniform) continue;
     const glm::vec3 centre = surface_albedo(m, p, i % 3 == 0 ? kUp : n);
+    ASSERT_EQ(bits(*uniform), bits(centre)) << "case " << i;
     for (int a = -1; a <= 1; ++a)
       for (int b = -1; b <= 1; ++b) {
         const glm::vec3 q = p + (static_cast<float>(a) / 3.0f) * u + (static_cast<float>(b) / 3.0f) * v;
