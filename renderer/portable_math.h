@@ -107,4 +107,29 @@ inline float next_float_up(float x) {
 }
 inline float next_float_down(float x) { return -next_float_up(-x); }
 
+// x[k] one float step towards n[k]'s sign for k < 3: next_float_up where n[k] > 0,
+// next_float_down where n[k] < 0, x[k] itself where n[k] is 0 or NaN; bit for bit, in SSE2's
+// lanes without branches (the signs of a hit's normal are random: branches on them mispredict).
+inline void next_float_along3(const float* x, const float* n, float* out) {
+#if defined(__SSE2__)
+  const __m128i xb = _mm_castps_si128(_mm_setr_ps(x[0], x[1], x[2], 0.0f));
+  const __m128 nv = _mm_setr_ps(n[0], n[1], n[2], 0.0f);
+  const __m128i pos = _mm_castps_si128(_mm_cmpgt_ps(nv, _mm_setzero_ps())), neg = _mm_castps_si128(_mm_cmplt_ps(nv, _mm_setzero_ps()));
+  auto select = [](__m128i mask, __m128i a, __m128i b) { return _mm_or_si128(_mm_and_si128(mask, a), _mm_andnot_si128(mask, b)); };
+  // Down is up of -x, negated: flip the sign bit where n < 0, step up, flip back.
+  const __m128i flip = _mm_and_si128(neg, _mm_set1_epi32(static_cast<int>(0x80000000u)));
+  const __m128i v = _mm_xor_si128(xb, flip);
+  const __m128i magnitude = _mm_and_si128(v, _mm_set1_epi32(0x7fffffff));
+  const __m128i keep = _mm_or_si128(_mm_cmpgt_epi32(magnitude, _mm_set1_epi32(0x7f800000)), _mm_cmpeq_epi32(v, _mm_set1_epi32(0x7f800000)));
+  __m128i up = _mm_add_epi32(v, _mm_or_si128(_mm_srai_epi32(v, 31), _mm_set1_epi32(1)));  // +1, or -1 when negative
+  up = select(_mm_cmpeq_epi32(magnitude, _mm_setzero_si128()), _mm_set1_epi32(1), up);   // zeros: the smallest denormal
+  up = _mm_xor_si128(select(keep, v, up), flip);                                          // NaN and +inf stay
+  alignas(16) float r[4];
+  _mm_store_ps(r, _mm_castsi128_ps(select(_mm_or_si128(pos, neg), up, xb)));
+  out[0] = r[0], out[1] = r[1], out[2] = r[2];
+#else
+  for (int k = 0; k < 3; ++k) out[k] = n[k] > 0.0f ? next_float_up(x[k]) : n[k] < 0.0f ? next_float_down(x[k]) : x[k];
+#endif
+}
+
 }  // namespace renderer

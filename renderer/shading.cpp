@@ -55,12 +55,10 @@ constexpr float gamma_bound(int n) {
 
 glm::vec3 offset_origin(const glm::vec3& p, const glm::vec3& n, const glm::vec3& error) {
   const float d = kOriginSafety * glm::dot(glm::abs(n), error);
-  glm::vec3 o = p + d * n;
-  for (int k = 0; k < 3; ++k) {
-    if (n[k] > 0.0f) o[k] = next_float_up(o[k]);
-    else if (n[k] < 0.0f) o[k] = next_float_down(o[k]);
-  }
-  return o;
+  const glm::vec3 o = p + d * n;
+  glm::vec3 out;
+  next_float_along3(&o.x, &n.x, &out.x);
+  return out;
 }
 
 StepLerp step_lerp(std::size_t steps, float time) {

@@ -31,6 +31,25 @@ TEST(PortableMath, NextFloatUpAndDownAreNextafterBitForBit) {
   }
 }
 
+TEST(PortableMath, FloatStepsAlongASignAreNextafterBitForBit) {
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> xs = {0.0f, -0.0f, std::numeric_limits<float>::denorm_min(), -std::numeric_limits<float>::denorm_min(),
+                           std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), inf, -inf, 1.0f, -1.0f, std::nanf("")};
+  for (std::uint32_t i = 0; i < 60000; ++i) xs.push_back(std::bit_cast<float>(i * 2654435761u));  // every exponent, both signs
+  const std::vector<float> ns = {1.0f, -1.0f, 0.0f, -0.0f, std::nanf(""), 1e-30f, -1e-30f, inf, -inf};
+  auto same = [](float a, float b) { return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) || (std::isnan(a) && std::isnan(b)); };
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const float x[3] = {xs[i], xs[(i * 7 + 1) % xs.size()], xs[(i * 13 + 2) % xs.size()]};
+    const float n[3] = {ns[i % ns.size()], ns[(i / ns.size()) % ns.size()], ns[(i / 81) % ns.size()]};
+    float out[3];
+    next_float_along3(x, n, out);
+    for (int k = 0; k < 3; ++k) {
+      const float want = n[k] > 0.0f ? std::nextafter(x[k], inf) : n[k] < 0.0f ? std::nextafter(x[k], -inf) : x[k];
+      ASSERT_TRUE(same(out[k], want)) << x[k] << " along " << n[k];
+    }
+  }
+}
+
 TEST(PortableMath, FloorExactIsStdFloorBitForBit) {
   constexpr float inf = std::numeric_limits<float>::infinity();
   std::vector<float> xs = {0.0f, -0.0f, 0.5f, -0.5f, 1.0f, -1.0f, std::nextafter(1.0f, 0.0f), std::nextafter(-1.0f, 0.0f),
