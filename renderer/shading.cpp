@@ -307,7 +307,8 @@ glm::vec3 pattern_albedo(const Material& m, const SurfacePoint& sp, float width,
     u = glm::normalize(glm::cross(sp.ng, major)) * width;
   }
   glm::vec3 sum(0.0f);
-  if (const std::optional<glm::vec3> c = pattern_uniform(m, sp.p, u, v, sp.ns)) {  // all nine one colour: the same sum, without the nine evaluations
+  // All nine points one colour: the same sum, without the nine evaluations.
+  if (const std::optional<glm::vec3> c = pattern_uniform(m, sp.p, u, v, sp.ns)) {
     for (int k = 0; k < 9; ++k) sum += *c;
     return sum / 9.0f;
   }
@@ -818,7 +819,7 @@ Bsdf::Bsdf(const SurfacePoint& sp, const glm::vec3& wo) : n_(sp.ns), wo_(wo), ba
   alpha_ = r * r;
   cos_o_ = glm::dot(n_, wo_);
   const float a2 = alpha_ * alpha_;
-  if (cos_o_ > 0.0f) g1_o_ = 2.0f * cos_o_ / (cos_o_ + std::sqrt(a2 + (1.0f - a2) * cos_o_ * cos_o_));
+  if (cos_o_ > 0.0f) g1_o_ = smith_g1(a2, cos_o_);
   const float s = std::clamp(sp.specular, 0.0f, 1.0f);
   // glTF's dielectric F0: f0(ior) x specular colour (capped at 1) x specular; exactly 0.04 at
   // the default ior 1.5.
@@ -881,8 +882,7 @@ glm::vec3 Bsdf::eval_opaque(const glm::vec3& wi, float* pdf) const {
     const float a2 = alpha_ * alpha_, nh = glm::dot(n_, h);
     const float dd = nh * nh * (a2 - 1.0f) + 1.0f;
     const float D = a2 / (kPi * dd * dd);
-    auto g1 = [&](float c) { return 2.0f * c / (c + std::sqrt(a2 + (1.0f - a2) * c * c)); };
-    f += D * g1(ci) * g1_o_ * F / (4.0f * ci * co);
+    f += D * smith_g1(a2, ci) * g1_o_ * F / (4.0f * ci * co);
     if (pdf) *pdf += p_spec_ * D * nh / (4.0f * std::max(glm::dot(wo_, h), 1e-8f));
   }
   return f * ci;
