@@ -67,6 +67,9 @@ struct Scratch {
   std::vector<Ray> sky;
   std::vector<Ray> light;             // shadow rays towards punctual lights
   std::vector<glm::vec3> light_value;  // what each light ray brings if unoccluded
+  // Per pixel of the tile, the samplers of its jitter, sun and sky pairs: their seeds do not
+  // depend on the sample, so they are hashed once per tile, not once per sample.
+  std::vector<PairSampler> jitter, sun, sky_pairs;
 };
 
 
@@ -82,13 +85,12 @@ struct DirectFrame {
   std::uint32_t sun_prefix, sky_prefix;
 };
 
-// The sky rays of one shaded hit (sky_n, cosine-weighted about ns), from its pixel's sky seed.
+// The sky rays of one shaded hit (sky_n, cosine-weighted about ns), from its pixel's sky sampler.
 // All sky rays of a pixel walk one 2D sequence, so they are stratified together; their
 // values and directions are made four at a time (PairSampler::four, DirectionFrame::cosine4:
 // the same bits as one by one).
-void queue_sky_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, std::uint32_t sky_seed, std::uint32_t si, Scratch& s) {
+void queue_sky_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, const PairSampler& sky, std::uint32_t si, Scratch& s) {
   const DirectionFrame about_ns(sp.ns);
-  const PairSampler sky(sky_seed);
   const bool lifted = sp.origin_shadow != sp.origin;
   for (int j0 = 0; j0 < ctx.sky_n; j0 += 4) {
     const int n = std::min(4, ctx.sky_n - j0);
@@ -113,6 +115,7 @@ void queue_sky_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, 
 // The sun, punctual-light, emitter and sky rays of one shaded hit (its Shade counts them).
 void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time, std::uint32_t upx, std::uint32_t upy, std::uint32_t si,
                       Scratch& s, Shade& sh) {
+  const auto k = static_cast<std::size_t>(sh.pixel);
   const RenderSettings& settings = ctx.settings;
   const glm::vec3 ng = sp.ng, ns = sp.ns, o = sp.origin_shadow;
   auto pair = [&](std::uint32_t index, std::uint32_t dim) { return sample_pair(settings.frame, upx, upy, index, dim); };
@@ -126,7 +129,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
   };
   // Below the facet but above the smooth surface: traced from the lifted origin (shading.h).
   const bool lifted = sp.origin_shadow != sp.origin;
-  const SamplePair sun = sample_pair(pixel_pair_seed(ctx.sun_prefix, upx, upy), si);
+  const SamplePair sun = s.sun[k](si);
   const glm::vec3 l = ctx.c.sun_frame.cone(ctx.c.sun_cos_max, sun.u0, sun.u1);
   sh.sun_cos = ctx.c.sun_on ? std::max(glm::dot(ns, l), 0.0f) : 0.0f;
   if (glm::dot(ng, l) <= 0.0f && !lifted) sh.sun_cos = 0.0f;
@@ -153,7 +156,7 @@ void queue_light_rays(const DirectFrame& ctx, const SurfacePoint& sp, float time
       light_ray(e.wi, e.tfar, e.radiance * (cos_l / (kPi * e.pdf)));
     }
   }
-  queue_sky_rays(ctx, sp, time, pixel_pair_seed(ctx.sky_prefix, upx, upy), si, s);
+  queue_sky_rays(ctx, sp, time, s.sky_pairs[k], si, s);
 }
 
 // Shadow rays (coherent: all towards the sun), sky rays (incoherent) and light rays; thin glass
@@ -191,6 +194,19 @@ void accumulate(const DirectFrame& ctx, const Scratch& s, TileFilm& film) {
   }
 }
 
+// The samplers of each pixel's jitter, sun and sky pairs (Scratch), for the tile in s.film.
+void pixel_samplers(const DirectFrame& ctx, Scratch& s) {
+  s.jitter.clear();
+  s.sun.clear();
+  s.sky_pairs.clear();
+  for (const glm::ivec2& px : s.film.pixels) {
+    const auto x = static_cast<std::uint32_t>(px.x), y = static_cast<std::uint32_t>(px.y);
+    s.jitter.emplace_back(pair_seed(ctx.settings.frame, x, y, kDimPixel / 2));
+    s.sun.emplace_back(pixel_pair_seed(ctx.sun_prefix, x, y));
+    s.sky_pairs.emplace_back(pixel_pair_seed(ctx.sky_prefix, x, y));
+  }
+}
+
 // Sample si's camera rays of the tile's pixels (jittered in the pixel, through camera_ray), each
 // pixel's own at full weight, and the sample's shading and light-ray lists emptied.
 void start_sample(const Camera& camera, const RenderSettings& settings, std::uint32_t si, Scratch& s) {
@@ -199,7 +215,7 @@ void start_sample(const Camera& camera, const RenderSettings& settings, std::uin
   s.camera.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto upx = static_cast<std::uint32_t>(film.pixels[k].x), upy = static_cast<std::uint32_t>(film.pixels[k].y);
-    const auto [jx, jy] = sample_pair(settings.frame, upx, upy, si, kDimPixel);
+    const auto [jx, jy] = s.jitter[k](si);
     s.camera[k] = RayHit{};
     s.camera[k].ray = camera_ray(camera, settings, upx, upy, si, static_cast<float>(film.pixels[k].x) + jx, static_cast<float>(film.pixels[k].y) + jy);
   }
@@ -291,6 +307,7 @@ Image render_direct(const RayScene& scene, const Camera& camera, const RenderSet
   for_each_tile(width, height, settings.tile_size, scratch, counts, [&](int x0, int y0, Scratch& s, FrameStats& count) {
     TileFilm& film = s.film;
     film.begin(x0, y0, settings.tile_size, width, height);
+    pixel_samplers(ctx, s);
 
     for (int sample = 0; sample < spp; ++sample) {
       const auto si = static_cast<std::uint32_t>(sample);
