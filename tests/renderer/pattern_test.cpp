@@ -11,18 +11,33 @@ namespace {
 
 const glm::vec3 kUp(0, 1, 0), kFacingX(1, 0, 0);
 
-TEST(Pattern, SolidIsTheBaseColourEverywhere) {
-  const Material m{.base_color = {0.2f, 0.4f, 0.6f}};
-  EXPECT_EQ(surface_albedo(m, {3.7f, -2.0f, 11.1f}, kUp), m.base_color);
-}
-
-TEST(Pattern, GridLinesSitAtOffsetPlusMultiplesOfTheScale) {
+// Grid lines 0.2 m wide every 2 m from 0.5; windows 0.6 of a 3 x 3.5 m cell.
+Material grid_material() {
   Material m{.base_color = {1, 1, 1}};
   m.pattern = Pattern::kGrid;
   m.secondary_color = {0, 0, 0};
   m.scale = 2.0f;
   m.line_width = 0.2f;
   m.offset = 0.5f;
+  return m;
+}
+Material windows_material() {
+  Material m{.base_color = {0.5f, 0.5f, 0.5f}};
+  m.pattern = Pattern::kWindows;
+  m.secondary_color = {0.3f, 0.5f, 0.7f};
+  m.scale = 3.0f;
+  m.scale_y = 3.5f;
+  m.line_width = 0.6f;
+  return m;
+}
+
+TEST(Pattern, SolidIsTheBaseColourEverywhere) {
+  const Material m{.base_color = {0.2f, 0.4f, 0.6f}};
+  EXPECT_EQ(surface_albedo(m, {3.7f, -2.0f, 11.1f}, kUp), m.base_color);
+}
+
+TEST(Pattern, GridLinesSitAtOffsetPlusMultiplesOfTheScale) {
+  const Material m = grid_material();
   EXPECT_EQ(surface_albedo(m, {0.5f, 0, 1.5f}, kUp), m.secondary_color);   // on the line x = 0.5
   EXPECT_EQ(surface_albedo(m, {2.55f, 0, 1.5f}, kUp), m.secondary_color);  // within half a width of x = 2.5
   EXPECT_EQ(surface_albedo(m, {1.5f, 0, 1.5f}, kUp), m.base_color);        // between lines
@@ -30,12 +45,7 @@ TEST(Pattern, GridLinesSitAtOffsetPlusMultiplesOfTheScale) {
 }
 
 TEST(Pattern, WindowsAreOnWallsAboveTheFirstStoreyAndVaryPerCell) {
-  Material m{.base_color = {0.5f, 0.5f, 0.5f}};
-  m.pattern = Pattern::kWindows;
-  m.secondary_color = {0.3f, 0.5f, 0.7f};
-  m.scale = 3.0f;
-  m.scale_y = 3.5f;
-  m.line_width = 0.6f;
+  const Material m = windows_material();
   EXPECT_EQ(surface_albedo(m, {1.5f, 5.0f, 1.5f}, kUp), m.base_color) << "roofs have no windows";
   EXPECT_EQ(surface_albedo(m, {0.0f, 2.0f, 1.5f}, kFacingX), m.base_color) << "no windows in the first storey";
   EXPECT_EQ(surface_albedo(m, {0.0f, 4.0f, 0.1f}, kFacingX), m.base_color) << "the wall between windows";
@@ -47,24 +57,14 @@ TEST(Pattern, WindowsAreOnWallsAboveTheFirstStoreyAndVaryPerCell) {
 }
 
 // pattern_uniform may skip the shading's 3 x 3 filter only where all nine points have the
-// colour it returns (the centre's), bit for bit: footprints of every size (from far inside a cell to across many),
-// at random places, many of them put just beside a window or line edge (a few float steps off),
-// on both patterns; and it must skip most small footprints (else it is no use).
+// colour it returns (the centre's), bit for bit: footprints of every size (from far inside a
+// cell to across many), at random places, many of them put just beside a window or line edge
+// (a few float steps off), on both patterns; and it must skip most small footprints (else it is
+// no use).
 TEST(Pattern, UniformFootprintsHaveTheCentreColourAtAllNinePoints) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  Material windows{.base_color = {0.5f, 0.5f, 0.5f}};
-  windows.pattern = Pattern::kWindows;
-  windows.secondary_color = {0.3f, 0.5f, 0.7f};
-  windows.scale = 3.0f;
-  windows.scale_y = 3.5f;
-  windows.line_width = 0.6f;
-  Material grid{.base_color = {1, 1, 1}};
-  grid.pattern = Pattern::kGrid;
-  grid.secondary_color = {0, 0, 0};
-  grid.scale = 2.0f;
-  grid.line_width = 0.2f;
-  grid.offset = 0.5f;
+  const Material windows = windows_material(), grid = grid_material();
   auto bits = [](const glm::vec3& c) { return glm::uvec3(std::bit_cast<std::uint32_t>(c.x), std::bit_cast<std::uint32_t>(c.y), std::bit_cast<std::uint32_t>(c.z)); };
   int uniform_small = 0, small = 0;
   for (int i = 0; i < 400000; ++i) {
