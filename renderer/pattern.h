@@ -66,23 +66,24 @@ inline glm::vec3 surface_albedo(const Material& m, const glm::vec3& p, const glm
 // all nine have one colour, returned. Empty where they may not (evaluate the points), also for
 // non-finite input.
 struct PatternSpan {
-  float lo, hi;  // bounds on a pattern coordinate over the points, after `to`
-  float cell_lo() const { return floor_exact(lo); }
-  bool one_cell() const { return cell_lo() == floor_exact(hi); }
-  // Every point's fraction within its cell in [a, b]; or every one outside [a, b] (one cell,
-  // or across one cell edge from above b to below a).
-  bool all_in(float a, float b) const { return one_cell() && lo - cell_lo() >= a && hi - floor_exact(hi) <= b; }
-  bool all_below(float a) const { return one_cell() && hi - floor_exact(hi) < a; }
+  float lo, hi;          // bounds on a pattern coordinate over the points, after `to`
+  float cell_lo, cell_hi;  // their floors
+  bool one_cell() const { return cell_lo == cell_hi; }
+  // Every point's fraction within its cell in [a, b], or below a; or every one outside [a, b]
+  // (one cell, or across one cell edge from above b to below a).
+  bool all_in(float a, float b) const { return one_cell() && lo - cell_lo >= a && hi - cell_hi <= b; }
+  bool all_below(float a) const { return one_cell() && hi - cell_hi < a; }
   bool all_out(float a, float b) const {
-    const float flo = lo - cell_lo(), fhi = hi - floor_exact(hi);
+    const float flo = lo - cell_lo, fhi = hi - cell_hi;
     if (one_cell()) return fhi < a || flo > b;
-    return floor_exact(hi) == cell_lo() + 1.0f && flo > b && fhi < a;
+    return cell_hi == cell_lo + 1.0f && flo > b && fhi < a;
   }
 };
 template <class To>
 PatternSpan pattern_span(float p, float u, float v, To to) {
   const float e = (std::abs(u) + std::abs(v)) * (1.0f / 3.0f + 1e-6f) + (std::abs(p) + std::abs(u) + std::abs(v)) * 1e-6f;
-  return {to(p - e), to(p + e)};
+  const float lo = to(p - e), hi = to(p + e);
+  return {lo, hi, floor_exact(lo), floor_exact(hi)};
 }
 inline std::optional<glm::vec3> pattern_uniform(const Material& m, const glm::vec3& p, const glm::vec3& u, const glm::vec3& v,
                                                 const glm::vec3& n) {

@@ -827,12 +827,12 @@ Bsdf::Bsdf(const SurfacePoint& sp, const glm::vec3& wo) : n_(sp.ns), wo_(wo), ba
   const glm::vec3 f0_d = sp.specular_color == glm::vec3(1.0f) ? glm::vec3(f0_ior * s) : glm::min(f0_ior * sp.specular_color, glm::vec3(1.0f)) * s;
   f0_ = glm::mix(f0_d, base_, metallic_);
   f90_ = glm::vec3(s + (1.0f - s) * metallic_);
-  const float spec = luminance(fresnel(std::max(glm::dot(n_, wo_), 0.0f)));
+  const float spec = luminance(fresnel(std::max(cos_o_, 0.0f)));
   const float diffuse = (1.0f - metallic_) * luminance(base_) * (1.0f - spec);
   p_spec_ = spec + diffuse > 0.0f ? std::clamp(spec / (spec + diffuse), 0.05f, 0.95f) : 0.5f;
   if (s == 0.0f && metallic_ == 0.0f) p_spec_ = 0.0f;  // pure Lambert
   // Layers over the base: coat, then sheen; under_ is what reaches the base.
-  const float co = std::max(glm::dot(n_, wo_), 0.0f);
+  const float co = std::max(cos_o_, 0.0f);
   float w_coat = 0.0f, w_sheen = 0.0f;
   if (sp.clearcoat > 0.0f) {
     nc_ = sp.nc;
@@ -914,7 +914,7 @@ glm::vec3 Bsdf::eval_layers(const glm::vec3& wi, float* pdf) const {
 // glass lobe's probability within the glass (Fresnel).
 glm::vec3 Bsdf::eval_glass(const glm::vec3& wi, float* pdf) const {
   *pdf = 0.0f;
-  const float co = glm::dot(n_, wo_), ci = glm::dot(n_, wi);
+  const float co = cos_o_, ci = glm::dot(n_, wi);
   if (!(co > 0.0f)) return glm::vec3(0.0f);
   const float a2 = alpha_ * alpha_;
   if (ci > 0.0f) {
@@ -1015,7 +1015,7 @@ BsdfSample Bsdf::sample_glass(float u_lobe, float u1, float u2) const {
 }
 
 BsdfSample Bsdf::sample(float u_lobe, float u1, float u2) const {
-  if (!(glm::dot(n_, wo_) > 0.0f)) return BsdfSample{};
+  if (!(cos_o_ > 0.0f)) return BsdfSample{};
   BsdfSample s;
   if (p_coat_ == 0.0f && p_sheen_ == 0.0f && a_glass_ == 0.0f) {
     s = sample_opaque(u_lobe, u1, u2);
